@@ -1,0 +1,22 @@
+//! Motion capture for kdcap.
+//!
+//! The bottom layer: it knows skeletons, poses and clips, reads and writes BVH, computes forward
+//! kinematics, and turns live streams (playback, UDP, VMC) into conditioned samples. It depends
+//! on `glam` and small parsing/network helpers only — never on physics, rendering or UI.
+//!
+//! ```
+//! use kdcap_mocap::{Joint, Pose, Skeleton};
+//! use glam::Vec3;
+//! let skeleton = Skeleton { joints: vec![
+//!     Joint { name: "Hips".into(), parent: None, offset: Vec3::ZERO, channels: vec![], end_site: None },
+//!     Joint { name: "Spine".into(), parent: Some(0), offset: Vec3::Y, channels: vec![], end_site: None },
+//! ]};
+//! let world = Pose::rest(&skeleton).forward_kinematics(&skeleton);
+//! assert_eq!(world.positions[1], Vec3::Y);
+//! ```
+
+mod pose;
+mod skeleton;
+
+pub use pose::{Pose, WorldPose};
+pub use skeleton::{Channel, Joint, Skeleton};
