@@ -16,7 +16,9 @@
 //! ```
 
 mod pose;
+mod source;
 mod skeleton;
 
 pub use pose::{Pose, WorldPose};
 pub use skeleton::{Channel, Joint, Skeleton};
+pub use source::{LiveSource, Sample};

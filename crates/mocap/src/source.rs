@@ -1,0 +1,33 @@
+//! The live-source contract: anything that yields timestamped poses (clip playback, the stand-in
+//! performer, UDP and VMC receivers, remote actors).
+
+use crate::{Pose, Skeleton};
+
+/// One pose from a live source, as captured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Monotonic sequence number assigned by the sender (or the source), starting anywhere.
+    pub sequence: u64,
+    /// Capture time in seconds on the source's clock (wall clock for live sources, the driving
+    /// clock for deterministic playback).
+    pub capture_time_s: f64,
+    /// The pose, on [`LiveSource::skeleton`], in skeleton units.
+    pub pose: Pose,
+}
+
+/// A stream of [`Sample`]s on one skeleton.
+///
+/// Sources are polled: `poll` appends every sample that has become available by `now_s` and
+/// returns at once. Playback-style sources compute samples from `now_s` itself, so a headless
+/// run that drives them with simulation time is deterministic; network sources drain their
+/// sockets and ignore it except for freshness.
+pub trait LiveSource: Send {
+    /// A short human-readable name for status displays and reports (`"default.ron"`, `"udp:9763"`).
+    fn name(&self) -> &str;
+
+    /// The skeleton every sample is on.
+    fn skeleton(&self) -> &Skeleton;
+
+    /// Appends the samples available by `now_s` (seconds on the source's clock) to `out`.
+    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>);
+}
