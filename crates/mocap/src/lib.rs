@@ -16,8 +16,8 @@
 //! ```
 
 mod pose;
-mod source;
 mod skeleton;
+mod source;
 
 pub use pose::{Pose, WorldPose};
 pub use skeleton::{Channel, Joint, Skeleton};

@@ -49,16 +49,13 @@ impl Pose {
         for (j, joint) in skeleton.joints.iter().enumerate() {
             let local_t = self.translations.get(j).copied().unwrap_or(joint.offset);
             let local_r = self.rotations.get(j).copied().unwrap_or(Quat::IDENTITY);
-            match joint.parent {
-                Some(p) => {
-                    let parent_r = out.rotations[p];
-                    out.positions[j] = out.positions[p] + parent_r * local_t;
-                    out.rotations[j] = parent_r * local_r;
-                }
-                None => {
-                    out.positions[j] = local_t;
-                    out.rotations[j] = local_r;
-                }
+            if let Some(p) = joint.parent {
+                let parent_r = out.rotations[p];
+                out.positions[j] = out.positions[p] + parent_r * local_t;
+                out.rotations[j] = parent_r * local_r;
+            } else {
+                out.positions[j] = local_t;
+                out.rotations[j] = local_r;
             }
         }
     }

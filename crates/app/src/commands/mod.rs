@@ -1,0 +1,21 @@
+//! The command groups of the `kdcap` CLI.
+
+mod mocap;
+
+use clap::Subcommand;
+
+/// A top-level command.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Inspect, convert, synthesize and stream motion capture.
+    #[command(subcommand)]
+    Mocap(mocap::MocapCommand),
+}
+
+/// Runs `command`; with none, opens the tool on the default scene.
+pub fn run(command: Option<Command>) -> anyhow::Result<()> {
+    match command {
+        Some(Command::Mocap(cmd)) => mocap::run(cmd),
+        None => anyhow::bail!("the GUI is not built yet: give a command (see --help)"),
+    }
+}
