@@ -15,10 +15,16 @@
 //! assert_eq!(world.positions[1], Vec3::Y);
 //! ```
 
+pub mod bvh;
+mod clip;
+mod euler;
 mod pose;
 mod skeleton;
 mod source;
+pub mod testdata;
 
+pub use bvh::{BvhError, BvhFileError, parse_bvh, read_bvh_file, to_bvh_string, write_bvh_file};
+pub use clip::{Clip, ClipError};
 pub use pose::{Pose, WorldPose};
 pub use skeleton::{Channel, Joint, Skeleton};
 pub use source::{LiveSource, Sample};
