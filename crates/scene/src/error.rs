@@ -1,0 +1,47 @@
+//! The errors of loading and running a scene.
+
+use std::path::PathBuf;
+
+/// Why a scene could not be loaded or run.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SceneError {
+    /// The scene file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// RON syntax, an unknown or missing field, or a value of the wrong type.
+    #[error("{}:{line}:{col}: {message}", path.display())]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// Line, from 1.
+        line: usize,
+        /// Column, from 1.
+        col: usize,
+        /// What the parser expected.
+        message: String,
+    },
+    /// A value out of range (`characters[0].mass_kg`, …).
+    #[error("{}: {field}: {reason}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The field, as a path into the file's structure.
+        field: String,
+        /// Why it was rejected.
+        reason: String,
+    },
+    /// A run option (from the command line) is out of range.
+    #[error("{field}: {reason}")]
+    BadOption {
+        /// The option (`--dt`, `--seconds`, `--clip`).
+        field: String,
+        /// Why it was rejected.
+        reason: String,
+    },
+}

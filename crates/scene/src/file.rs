@@ -1,0 +1,360 @@
+//! The scene file (RON): ground and characters, each with its source, gains and body.
+//!
+//! ```ron
+//! (
+//!     ground: (height_m: 0.0, friction: 1.0),
+//!     characters: [
+//!         (
+//!             name: "actor",
+//!             source: Performance("../assets/performances/default.ron"),
+//!             preset: "default",
+//!             gains: (kq: 500),          // optional, on top of the preset
+//!             multipliers: (feet: 125),  // optional, on top of the paper's table
+//!             mass_kg: 70.0,
+//!             scale: 1.0,
+//!         ),
+//!     ],
+//! )
+//! ```
+//!
+//! Paths are relative to the scene file's folder. Every struct denies unknown fields; errors say
+//! `FILE:LINE:COL: …` (syntax, unknown or missing fields) or name the field (`characters[0].mass_kg`).
+
+use std::path::{Path, PathBuf};
+
+use kdcap_kd::{ClassMultipliers, GainPreset, Gains};
+use serde::{Deserialize, Serialize};
+
+use crate::SceneError;
+
+/// The default physics step, seconds.
+pub const DEFAULT_PHYSICS_DT_S: f64 = 1.0 / 480.0;
+
+/// A parsed scene file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// The ground plane.
+    #[serde(default)]
+    pub ground: Ground,
+    /// Physics step, seconds (default 1/480).
+    #[serde(default = "default_dt")]
+    pub physics_dt_s: f64,
+    /// The characters, in order (`--clip` replaces their sources in this order).
+    pub characters: Vec<CharacterSpec>,
+    /// The folder relative paths are resolved against (the scene file's folder).
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+}
+
+fn default_dt() -> f64 {
+    DEFAULT_PHYSICS_DT_S
+}
+
+/// The ground plane, horizontal (Y up).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Ground {
+    /// Height of the ground surface, metres.
+    pub height_m: f32,
+    /// Coulomb friction coefficient.
+    pub friction: f32,
+}
+
+impl Default for Ground {
+    fn default() -> Self {
+        Self {
+            height_m: 0.0,
+            friction: 1.0,
+        }
+    }
+}
+
+/// Where a character's performance comes from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum SourceSpec {
+    /// A stand-in performer script (RON), path relative to the scene folder.
+    Performance(PathBuf),
+    /// A BVH clip replayed as a live source on the simulation clock, looping.
+    Clip(PathBuf),
+}
+
+impl SourceSpec {
+    /// The same source with its path resolved against `base`.
+    #[must_use]
+    pub fn resolved(&self, base: &Path) -> Self {
+        match self {
+            Self::Performance(p) => Self::Performance(base.join(p)),
+            Self::Clip(p) => Self::Clip(base.join(p)),
+        }
+    }
+}
+
+/// Gains to put on top of the preset: only the ones written change.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GainOverrides {
+    /// Cartesian stiffness per unit mass, s⁻².
+    pub kp: Option<f32>,
+    /// Cartesian damping per unit mass, s⁻¹.
+    pub dp: Option<f32>,
+    /// Joint stiffness per unit inertia, s⁻².
+    pub kq: Option<f32>,
+    /// Joint damping per unit inertia, s⁻¹.
+    pub dq: Option<f32>,
+}
+
+impl GainOverrides {
+    /// `base` with these overrides applied.
+    pub fn apply(&self, base: Gains) -> Gains {
+        Gains {
+            kp: self.kp.unwrap_or(base.kp),
+            dp: self.dp.unwrap_or(base.dp),
+            kq: self.kq.unwrap_or(base.kq),
+            dq: self.dq.unwrap_or(base.dq),
+        }
+    }
+}
+
+/// One simulated character.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CharacterSpec {
+    /// Name in reports and the UI; unique within the scene.
+    pub name: String,
+    /// The performance that drives it.
+    pub source: SourceSpec,
+    /// The gain preset's name (default `"default"`; see [`GainPreset`]).
+    #[serde(default = "default_preset")]
+    pub preset: String,
+    /// Gains on top of the preset.
+    #[serde(default)]
+    pub gains: GainOverrides,
+    /// Kinematic multipliers per limb class (default: the paper's 125/25/5/1).
+    #[serde(default)]
+    pub multipliers: ClassMultipliers,
+    /// Total mass, kg (default 70).
+    #[serde(default = "default_mass")]
+    pub mass_kg: f32,
+    /// Size factor (mass grows with scale³ on top of `mass_kg`), default 1.
+    #[serde(default = "default_scale")]
+    pub scale: f32,
+    /// Metres per file unit of a clip source; detected from the skeleton when absent.
+    #[serde(default)]
+    pub unit_scale: Option<f32>,
+}
+
+fn default_preset() -> String {
+    GainPreset::Default.name().to_owned()
+}
+
+fn default_mass() -> f32 {
+    70.0
+}
+
+fn default_scale() -> f32 {
+    1.0
+}
+
+impl CharacterSpec {
+    /// The gains: preset, then overrides (an unknown preset falls back to `default`; loading
+    /// a scene rejects unknown presets).
+    pub fn gains(&self) -> Gains {
+        let preset = self.preset.parse().unwrap_or(GainPreset::Default);
+        self.gains.apply(preset.gains())
+    }
+}
+
+impl Scene {
+    /// Reads and checks a scene file; relative paths resolve against its folder.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let base = path.parent().map(Path::to_owned).unwrap_or_default();
+        Self::parse(&text, path, &base)
+    }
+
+    /// Parses scene text; `origin` names it in errors, `base_dir` resolves relative paths.
+    pub fn parse(text: &str, origin: &Path, base_dir: &Path) -> Result<Self, SceneError> {
+        let options = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let mut scene: Self = options.from_str(text).map_err(|e| SceneError::Syntax {
+            path: origin.to_owned(),
+            line: e.position.line,
+            col: e.position.col,
+            message: e.code.to_string(),
+        })?;
+        base_dir.clone_into(&mut scene.base_dir);
+        scene
+            .validate()
+            .map_err(|(field, reason)| SceneError::Invalid {
+                path: origin.to_owned(),
+                field,
+                reason,
+            })?;
+        Ok(scene)
+    }
+
+    /// Checks values serde can't: ranges, finiteness, unique names.
+    fn validate(&self) -> Result<(), (String, String)> {
+        let dt = self.physics_dt_s;
+        if !(dt.is_finite() && dt > 0.0 && dt <= 0.02) {
+            return Err((
+                "physics_dt_s".into(),
+                format!("{dt} must be in (0, 0.02] seconds"),
+            ));
+        }
+        if !self.ground.height_m.is_finite() {
+            return Err(("ground.height_m".into(), "must be finite".into()));
+        }
+        if !(self.ground.friction.is_finite() && self.ground.friction >= 0.0) {
+            return Err(("ground.friction".into(), "must be finite and ≥ 0".into()));
+        }
+        if self.characters.is_empty() {
+            return Err(("characters".into(), "the scene has no character".into()));
+        }
+        for (i, c) in self.characters.iter().enumerate() {
+            let at = |f: &str| format!("characters[{i}].{f}");
+            if c.name.trim().is_empty() {
+                return Err((at("name"), "must not be empty".into()));
+            }
+            if self.characters[..i].iter().any(|o| o.name == c.name) {
+                return Err((at("name"), format!("`{}` is used twice", c.name)));
+            }
+            if !(c.mass_kg.is_finite() && c.mass_kg > 0.0) {
+                return Err((at("mass_kg"), format!("{} must be > 0", c.mass_kg)));
+            }
+            if !(c.scale.is_finite() && c.scale > 0.0) {
+                return Err((at("scale"), format!("{} must be > 0", c.scale)));
+            }
+            if let Some(u) = c.unit_scale
+                && !(u.is_finite() && u > 0.0)
+            {
+                return Err((at("unit_scale"), format!("{u} must be > 0")));
+            }
+            if let Err(e) = self.characters[i].preset.parse::<GainPreset>() {
+                return Err((at("preset"), e.to_string()));
+            }
+            if let Err(e) = c.gains().validate() {
+                return Err((at("gains"), e.to_string()));
+            }
+            if let Err(e) = c.multipliers.validate() {
+                return Err((at("multipliers"), e.to_string()));
+            }
+        }
+        Ok(())
+    }
+
+    /// The source of character `index` with its path resolved against the scene folder.
+    pub fn resolved_source(&self, index: usize) -> Option<SourceSpec> {
+        self.characters
+            .get(index)
+            .map(|c| c.source.resolved(&self.base_dir))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Scene, SceneError> {
+        Scene::parse(text, Path::new("t.ron"), Path::new("/base"))
+    }
+
+    const MINIMAL: &str = r#"(characters: [(name: "a", source: Performance("p.ron"))])"#;
+
+    #[test]
+    fn minimal_scene_gets_the_defaults() {
+        let s = parse(MINIMAL).unwrap();
+        assert_eq!(s.physics_dt_s, DEFAULT_PHYSICS_DT_S);
+        assert_eq!(s.ground, Ground::default());
+        let c = &s.characters[0];
+        assert_eq!(c.gains(), Gains::default());
+        assert_eq!(c.multipliers, ClassMultipliers::default());
+        assert_eq!((c.mass_kg, c.scale), (70.0, 1.0));
+        assert_eq!(
+            s.resolved_source(0).unwrap(),
+            SourceSpec::Performance(PathBuf::from("/base/p.ron"))
+        );
+    }
+
+    #[test]
+    fn preset_and_partial_overrides() {
+        let s = parse(
+            r#"(characters: [(name: "g", source: Clip("x.bvh"), preset: "giant",
+                gains: (dq: 20), multipliers: (feet: 50, scope: kp_only), scale: 2.0)])"#,
+        )
+        .unwrap();
+        let c = &s.characters[0];
+        assert_eq!(
+            c.gains(),
+            Gains {
+                kp: 420.0,
+                dp: 50.0,
+                kq: 1200.0,
+                dq: 20.0
+            }
+        );
+        assert_eq!(c.multipliers.feet, 50.0);
+        assert_eq!(c.multipliers.lower_legs, 25.0);
+    }
+
+    #[test]
+    fn unknown_and_missing_fields_are_named_with_position() {
+        let err = parse(r#"(characters: [(name: "a", source: Clip("x"), masss_kg: 3)])"#)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("masss_kg") && err.starts_with("t.ron:1:"),
+            "{err}"
+        );
+        let err = parse(r#"(characters: [(source: Clip("x"))])"#)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("name"), "{err}");
+    }
+
+    #[test]
+    fn bad_values_name_the_field_and_why() {
+        let cases = [
+            (
+                r#"(physics_dt_s: 0.0, characters: [(name: "a", source: Clip("x"))])"#,
+                "physics_dt_s",
+            ),
+            ("(characters: [])", "characters"),
+            (
+                r#"(characters: [(name: "a", source: Clip("x"), mass_kg: -1)])"#,
+                "characters[0].mass_kg",
+            ),
+            (
+                r#"(characters: [(name: "a", source: Clip("x"), preset: "moon")])"#,
+                "characters[0].preset",
+            ),
+            (
+                r#"(characters: [(name: "a", source: Clip("x"), scale: 0)])"#,
+                "characters[0].scale",
+            ),
+            (
+                r#"(characters: [(name: "a", source: Clip("x"), gains: (kp: -5))])"#,
+                "characters[0].gains",
+            ),
+            (
+                r#"(characters: [(name: "a", source: Clip("x"), multipliers: (feet: -5))])"#,
+                "characters[0].multipliers",
+            ),
+            (
+                r#"(characters: [(name: "a", source: Clip("x")), (name: "a", source: Clip("y"))])"#,
+                "characters[1].name",
+            ),
+        ];
+        for (text, field) in cases {
+            let err = parse(text).unwrap_err();
+            let SceneError::Invalid { field: f, .. } = &err else {
+                panic!("{text}: {err}");
+            };
+            assert_eq!(f, field, "{err}");
+        }
+    }
+}

@@ -1,0 +1,24 @@
+//! Scenes of kdcap: the scene file, the simulation world and the headless runner.
+//!
+//! Layer 3: it builds characters (`kdcap-physics`), drives them with the KD controller
+//! (`kdcap-kd`) from live sources (`kdcap-mocap` playback, the `kdcap-performer` stand-in) and
+//! reports on the run. It must not depend on networking, rendering or UI.
+//!
+//! ```
+//! use std::path::Path;
+//! let scene = kdcap_scene::Scene::parse(
+//!     r#"(characters: [(name: "actor", source: Performance("default.ron"), preset: "stapler")])"#,
+//!     Path::new("inline.ron"),
+//!     Path::new("."),
+//! )?;
+//! assert_eq!(scene.characters[0].gains().kp, 200.0);
+//! # Ok::<(), kdcap_scene::SceneError>(())
+//! ```
+
+mod error;
+mod file;
+mod report;
+
+pub use error::SceneError;
+pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
+pub use report::{CharacterReport, Report, median};

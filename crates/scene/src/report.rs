@@ -1,0 +1,165 @@
+//! The report of a headless run (`report.json`). Field names are a stable interface: other tools
+//! read them. Every field is documented in `docs/report.md`.
+
+use serde::{Deserialize, Serialize};
+
+/// What one headless run measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Report {
+    /// One entry per character, in scene order.
+    pub characters: Vec<CharacterReport>,
+    /// Simulated time, seconds.
+    pub sim_seconds: f64,
+    /// Physics step, seconds.
+    pub physics_dt: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// Wall-clock time the run took, seconds (measured only; it never drives the simulation).
+    pub wall_seconds: f64,
+    /// `sim_seconds / wall_seconds`.
+    pub realtime_factor: f64,
+    /// Median time of one controller step (targets, state read-out, `u_K`, `u_D` for all
+    /// characters), microseconds.
+    pub controller_us_median: f64,
+    /// Median time of one physics step (rapier), microseconds.
+    pub physics_us_median: f64,
+    /// Hex hash of the final simulation state (bit patterns of every body's pose and velocity).
+    pub state_hash: String,
+}
+
+/// What one run measured for one character.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CharacterReport {
+    /// The character's name in the scene.
+    pub name: String,
+    /// RMS over all bodies and steps of |p̂ − p|, metres.
+    pub tracking_rms_m: f64,
+    /// Largest |p̂ − p| of any body at any step, metres.
+    pub tracking_max_m: f64,
+    /// RMS over steps of the root (pelvis) body's |p̂ − p|, metres.
+    pub root_rms_m: f64,
+    /// RMS over all non-root joints and steps of the angle between q̂ and q, radians.
+    pub joint_rms_rad: f64,
+    /// Whether the pelvis stayed below half its standing height for more than 0.5 s.
+    pub fell: bool,
+    /// Steps at which a non-finite state, target or servo output was met (and not applied).
+    pub nan_events: u64,
+    /// Largest linear speed of any body's centre of mass at any step, m/s.
+    pub max_body_speed_mps: f64,
+    /// Highest pelvis centre-of-mass height above the ground over the run, metres.
+    pub pelvis_max_height_m: f64,
+}
+
+impl Report {
+    /// The report as pretty JSON.
+    pub fn to_json(&self) -> String {
+        // Serialising plain numbers, strings and bools cannot fail.
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The entry of the character called `name`.
+    pub fn character(&self, name: &str) -> Option<&CharacterReport> {
+        self.characters.iter().find(|c| c.name == name)
+    }
+}
+
+/// Median of `samples` (sorted in place); 0 with none.
+pub fn median(samples: &mut [f64]) -> f64 {
+    if samples.is_empty() {
+        return 0.0;
+    }
+    samples.sort_by(f64::total_cmp);
+    let n = samples.len();
+    if n % 2 == 1 {
+        samples[n / 2]
+    } else {
+        0.5 * (samples[n / 2 - 1] + samples[n / 2])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_has_exactly_the_documented_fields() {
+        let report = Report {
+            characters: vec![CharacterReport {
+                name: "a".into(),
+                tracking_rms_m: 0.01,
+                tracking_max_m: 0.1,
+                root_rms_m: 0.02,
+                joint_rms_rad: 0.1,
+                fell: false,
+                nan_events: 0,
+                max_body_speed_mps: 2.0,
+                pelvis_max_height_m: 1.0,
+            }],
+            sim_seconds: 1.0,
+            physics_dt: 1.0 / 480.0,
+            steps: 480,
+            wall_seconds: 0.1,
+            realtime_factor: 10.0,
+            controller_us_median: 1.0,
+            physics_us_median: 20.0,
+            state_hash: "00".into(),
+        };
+        let value: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+        let mut keys: Vec<_> = value.as_object().unwrap().keys().cloned().collect();
+        keys.sort();
+        assert_eq!(
+            keys,
+            [
+                "characters",
+                "controller_us_median",
+                "physics_dt",
+                "physics_us_median",
+                "realtime_factor",
+                "sim_seconds",
+                "state_hash",
+                "steps",
+                "wall_seconds"
+            ]
+        );
+        let mut ckeys: Vec<_> = value["characters"][0]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        ckeys.sort();
+        assert_eq!(
+            ckeys,
+            [
+                "fell",
+                "joint_rms_rad",
+                "max_body_speed_mps",
+                "name",
+                "nan_events",
+                "pelvis_max_height_m",
+                "root_rms_m",
+                "tracking_max_m",
+                "tracking_rms_m"
+            ]
+        );
+        // The documentation lists every field.
+        let doc = include_str!("../../../docs/report.md");
+        for key in keys.iter().chain(&ckeys) {
+            assert!(
+                doc.contains(&format!("`{key}`")),
+                "docs/report.md lacks `{key}`"
+            );
+        }
+        let back: Report = serde_json::from_str(&report.to_json()).unwrap();
+        assert_eq!(back, report);
+    }
+
+    #[test]
+    fn median_of_odd_even_and_empty() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), 2.5);
+        assert_eq!(median(&mut []), 0.0);
+    }
+}
