@@ -17,14 +17,26 @@
 
 pub mod bvh;
 mod clip;
+mod clock;
+mod clock_sync;
+mod conditioning;
 mod euler;
+pub mod osc;
 mod pose;
 mod skeleton;
 mod source;
 pub mod testdata;
+pub mod udp;
+pub mod vmc;
 
 pub use bvh::{BvhError, BvhFileError, parse_bvh, read_bvh_file, to_bvh_string, write_bvh_file};
 pub use clip::{Clip, ClipError};
+pub use clock::monotonic_now_s;
+pub use clock_sync::{ClockSync, OFFSET_WINDOW};
+pub use conditioning::{
+    ConditionCounters, Conditioned, Conditioner, ConditioningConfig, FilterSignal, OneEuroConfig,
+    OneEuroFilter, OneEuroRotation, Rejection,
+};
 pub use pose::{Pose, WorldPose};
 pub use skeleton::{Channel, Joint, Skeleton};
-pub use source::{LiveSource, Sample};
+pub use source::{LiveSource, Sample, SourceCounters};

@@ -1,0 +1,213 @@
+//! The non-blocking VMC receiver.
+
+use std::io::ErrorKind;
+use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
+
+use glam::{Quat, Vec3};
+
+use crate::osc::{OscMessage, OscPacket, parse_packet};
+use crate::vmc::{BONE_ADDRESS, BoneMap, OK_ADDRESS, ROOT_ADDRESS, VmcConfig};
+use crate::{LiveSource, Pose, Sample, Skeleton, SourceCounters};
+
+/// Datagrams drained per poll at most.
+const MAX_DATAGRAMS_PER_POLL: usize = 4096;
+/// The largest UDP payload.
+const RECEIVE_BUFFER_LEN: usize = 65_536;
+
+/// Receives VMC bone messages over UDP and turns each completed frame into a [`Sample`].
+///
+/// A frame is complete at `/VMC/Ext/OK`, or at the end of a top-level bundle that carried root
+/// or bone messages without one. Bones a frame does not mention keep their last value (their
+/// rest rotation until first received). VMC carries no sequence numbers or capture stamps, so
+/// frames are numbered in arrival order and stamped with the poll's `now_s` (receive time).
+/// Undecodable datagrams and root/bone messages with the wrong arguments count as `malformed`;
+/// bones that map to no joint are ignored and counted by [`VmcReceiver::unmapped_bones`].
+#[derive(Debug)]
+pub struct VmcReceiver {
+    name: String,
+    socket: UdpSocket,
+    skeleton: Skeleton,
+    map: BoneMap,
+    config: VmcConfig,
+    buffer: Vec<u8>,
+    frame: Pose,
+    /// Avatar root transform from Root/Pos (kdcap frame, metres).
+    root: (Vec3, Quat),
+    /// The Hips bone's transform relative to the root (kdcap frame, metres).
+    hips: (Vec3, Quat),
+    pending: bool,
+    next_sequence: u64,
+    counters: SourceCounters,
+    unmapped_bones: u64,
+}
+
+impl VmcReceiver {
+    /// Binds a non-blocking socket on `addr` (VMC's usual port is 39539) for `skeleton`.
+    pub fn bind(
+        addr: impl ToSocketAddrs,
+        skeleton: Skeleton,
+        config: VmcConfig,
+    ) -> std::io::Result<Self> {
+        let socket = UdpSocket::bind(addr)?;
+        socket.set_nonblocking(true)?;
+        let port = socket.local_addr()?.port();
+        let frame = Pose::rest(&skeleton);
+        let root_offset_m = frame.root_translation() / config.skeleton_units_per_metre;
+        Ok(Self {
+            name: format!("vmc:{port}"),
+            map: BoneMap::for_skeleton(&skeleton),
+            skeleton,
+            socket,
+            config,
+            buffer: vec![0; RECEIVE_BUFFER_LEN],
+            frame,
+            root: (Vec3::ZERO, Quat::IDENTITY),
+            hips: (root_offset_m, Quat::IDENTITY),
+            pending: false,
+            next_sequence: 0,
+            counters: SourceCounters::default(),
+            unmapped_bones: 0,
+        })
+    }
+
+    /// The address the socket is bound to.
+    pub fn local_addr(&self) -> std::io::Result<SocketAddr> {
+        self.socket.local_addr()
+    }
+
+    /// The bone ↔ joint assignment in use.
+    pub fn bone_map(&self) -> &BoneMap {
+        &self.map
+    }
+
+    /// Bone messages whose name maps to no joint, since the receiver was made.
+    pub fn unmapped_bones(&self) -> u64 {
+        self.unmapped_bones
+    }
+
+    fn handle_datagram(&mut self, len: usize, now_s: f64, out: &mut Vec<Sample>) {
+        self.counters.received += 1;
+        let buffer = std::mem::take(&mut self.buffer);
+        match parse_packet(&buffer[..len]) {
+            Ok(packet) => {
+                self.handle_packet(&packet, now_s, out);
+                if matches!(packet, OscPacket::Bundle(_)) {
+                    self.complete_frame(now_s, out);
+                }
+            }
+            Err(err) => {
+                self.counters.malformed += 1;
+                tracing::trace!(source = %self.name, %err, "dropped malformed OSC datagram");
+            }
+        }
+        self.buffer = buffer;
+    }
+
+    fn handle_packet(&mut self, packet: &OscPacket<'_>, now_s: f64, out: &mut Vec<Sample>) {
+        match packet {
+            OscPacket::Message(message) => self.handle_message(message, now_s, out),
+            OscPacket::Bundle(bundle) => {
+                // A checked packet's elements are all `Ok`.
+                for element in bundle.elements().flatten() {
+                    self.handle_packet(&element, now_s, out);
+                }
+            }
+        }
+    }
+
+    fn handle_message(&mut self, message: &OscMessage<'_>, now_s: f64, out: &mut Vec<Sample>) {
+        let address = message.address();
+        if address == OK_ADDRESS {
+            self.complete_frame(now_s, out);
+            return;
+        }
+        let is_root = address == ROOT_ADDRESS;
+        if !is_root && address != BONE_ADDRESS {
+            return;
+        }
+        let Some((name, position, rotation)) = transform_args(message) else {
+            self.counters.malformed += 1;
+            tracing::trace!(source = %self.name, address, "dropped VMC message with bad arguments");
+            return;
+        };
+        let axes = self.config.axes;
+        let (position, rotation) = (axes.position(position), axes.rotation(rotation));
+        if is_root {
+            self.root = (position, rotation);
+        } else {
+            match self.map.joint_for_bone(name) {
+                Some(0) => self.hips = (position, rotation),
+                Some(joint) => self.frame.rotations[joint] = rotation,
+                None => {
+                    self.unmapped_bones += 1;
+                    return;
+                }
+            }
+        }
+        self.pending = true;
+    }
+
+    fn complete_frame(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+        if !self.pending {
+            return;
+        }
+        self.pending = false;
+        let (root_p, root_q) = self.root;
+        let (hips_p, hips_q) = self.hips;
+        self.frame.translations[0] =
+            (root_p + root_q * hips_p) * self.config.skeleton_units_per_metre;
+        self.frame.rotations[0] = root_q * hips_q;
+        out.push(Sample {
+            sequence: self.next_sequence,
+            capture_time_s: now_s,
+            pose: self.frame.clone(),
+        });
+        self.next_sequence += 1;
+    }
+}
+
+/// `(name, position, rotation)` from `s f f f f f f f` (extra trailing arguments, such as
+/// VMC 2.1's root scale and offset, are allowed).
+fn transform_args<'a>(message: &OscMessage<'a>) -> Option<(&'a str, Vec3, Quat)> {
+    let mut args = message.args();
+    let crate::osc::OscArg::String(name) = args.next()?.ok()? else {
+        return None;
+    };
+    let mut v = [0.0_f32; 7];
+    for slot in &mut v {
+        *slot = args.next()?.ok()?.as_f32()?;
+    }
+    Some((
+        name,
+        Vec3::new(v[0], v[1], v[2]),
+        Quat::from_xyzw(v[3], v[4], v[5], v[6]),
+    ))
+}
+
+impl LiveSource for VmcReceiver {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn skeleton(&self) -> &Skeleton {
+        &self.skeleton
+    }
+
+    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+        for _ in 0..MAX_DATAGRAMS_PER_POLL {
+            match self.socket.recv_from(&mut self.buffer) {
+                Ok((len, _from)) => self.handle_datagram(len, now_s, out),
+                Err(err) if err.kind() == ErrorKind::WouldBlock => break,
+                Err(err) if err.kind() == ErrorKind::ConnectionReset => {}
+                Err(err) => {
+                    tracing::warn!(source = %self.name, %err, "UDP receive failed");
+                    break;
+                }
+            }
+        }
+    }
+
+    fn source_counters(&self) -> SourceCounters {
+        self.counters
+    }
+}
