@@ -23,11 +23,25 @@ pub enum ClipError {
         /// Channels per frame.
         channel_count: usize,
     },
-    /// A channel value is NaN or infinite.
-    #[error("channel value {index} is not finite")]
+    /// A channel value is NaN, infinite, or beyond `f32` range (poses are `f32`).
+    #[error("channel value {index} is not a finite number within f32 range")]
     NonFinite {
         /// Index into the value buffer.
         index: usize,
+    },
+    /// Resampling would produce more frames than allowed.
+    #[error("resampling at {rate_hz} Hz would give more than {max} frames")]
+    TooManyFrames {
+        /// The requested rate, frames per second.
+        rate_hz: f64,
+        /// The most frames allowed.
+        max: usize,
+    },
+    /// A joint's OFFSET or End Site is not finite.
+    #[error("joint `{joint}` has a non-finite offset or end site")]
+    NonFiniteSkeleton {
+        /// The joint's name.
+        joint: String,
     },
     /// A pose does not have one translation and one rotation per joint.
     #[error(
@@ -91,8 +105,18 @@ impl Clip {
                 channel_count,
             });
         }
-        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+        if let Some(index) = values
+            .iter()
+            .position(|v| v.is_nan() || v.abs() > f64::from(f32::MAX))
+        {
             return Err(ClipError::NonFinite { index });
+        }
+        let finite_joint =
+            |j: &crate::Joint| j.offset.is_finite() && j.end_site.is_none_or(Vec3::is_finite);
+        if let Some(joint) = skeleton.joints.iter().find(|j| !finite_joint(j)) {
+            return Err(ClipError::NonFiniteSkeleton {
+                joint: joint.name.clone(),
+            });
         }
         Ok(Self {
             skeleton,
@@ -206,9 +230,9 @@ impl Clip {
     }
 
     /// The same motion with every length (offsets, end sites, position channels) multiplied by
-    /// `scale` — e.g. a file's metres-per-unit to get a clip in metres.
-    #[must_use]
-    pub fn scaled(&self, scale: f64) -> Self {
+    /// `scale` — e.g. a file's metres-per-unit to get a clip in metres. Fails when the
+    /// scaled lengths leave `f32` range.
+    pub fn scaled(&self, scale: f64) -> Result<Self, ClipError> {
         let mut values = self.values.clone();
         if self.channel_count > 0 {
             for row in values.chunks_exact_mut(self.channel_count) {
@@ -220,12 +244,11 @@ impl Clip {
                 }
             }
         }
-        Self {
-            skeleton: self.skeleton.scaled(scale as f32),
-            frame_time_s: self.frame_time_s,
-            channel_count: self.channel_count,
+        Self::new(
+            self.skeleton.scaled(scale as f32),
+            self.frame_time_s,
             values,
-        }
+        )
     }
 }
 
@@ -331,12 +354,16 @@ mod tests {
     fn scaling_scales_lengths_not_angles() {
         let values = vec![1.0, 91.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
         let clip = Clip::new(two_joint_skeleton(), 0.01, values).unwrap();
-        let scaled = clip.scaled(0.5);
+        let scaled = clip.scaled(0.5).unwrap();
         assert_eq!(&scaled.values()[..6], &[0.5, 45.5, 0.5, 2.0, 3.0, 4.0]);
         assert_eq!(scaled.skeleton().joints[1].offset, Vec3::new(0.0, 6.0, 0.0));
         assert_eq!(
             scaled.skeleton().joints[1].end_site,
             Some(Vec3::new(0.0, 1.5, 0.0))
         );
+        assert!(matches!(
+            clip.scaled(1e300),
+            Err(ClipError::NonFinite { index: 0 })
+        ));
     }
 }

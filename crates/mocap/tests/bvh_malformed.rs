@@ -177,6 +177,18 @@ fn bad_number() {
         ),
         "{e}"
     );
+    let e = err(&VALID.replace("0 90 0 1", "0 1e39 0 1"));
+    assert!(
+        matches!(
+            e,
+            BvhError::BadNumber {
+                line: 19,
+                col: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 #[test]

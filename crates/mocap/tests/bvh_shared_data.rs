@@ -159,3 +159,59 @@ fn many_digit_frame_time_is_kept_exactly() {
     assert_eq!(clip.frame_count(), 3);
     assert!(to_bvh_string(&clip).contains("Frame Time: 0.0417083750417\n"));
 }
+
+#[test]
+fn unit_scale_is_detected_from_standing_height() {
+    use kdcap_mocap::units::{LengthUnit, UnitScale, standing_height_m, standing_height_units};
+    let cases = [
+        ("mocap/cmu/131_01.bvh", LengthUnit::CmuUnits),
+        ("mocap/cmu/131_02.bvh", LengthUnit::CmuUnits),
+        ("mocap/cmu/scaled_131_01.bvh", LengthUnit::Metres),
+        ("mocap/cmu/scaled_131_02.bvh", LengthUnit::Metres),
+    ];
+    for (file, unit) in cases {
+        let Some(path) = shared_data(file) else {
+            return;
+        };
+        let clip = read_bvh_file(path).unwrap();
+        let scale = UnitScale::detect(clip.skeleton());
+        let height_m = standing_height_m(clip.skeleton(), scale);
+        eprintln!(
+            "{file}: {} units, {:?}, {height_m:.3} m",
+            standing_height_units(clip.skeleton()),
+            scale.unit
+        );
+        assert_eq!(scale.unit, Some(unit), "{file}");
+        assert!((1.2..=2.1).contains(&height_m), "{file}: {height_m} m");
+    }
+    // The unscaled and scaled trials are the same performer.
+    let (Some(raw), Some(scaled)) = (
+        shared_data("mocap/cmu/131_01.bvh"),
+        shared_data("mocap/cmu/scaled_131_01.bvh"),
+    ) else {
+        return;
+    };
+    let raw = read_bvh_file(raw).unwrap();
+    let scaled = read_bvh_file(scaled).unwrap();
+    let ratio = standing_height_units(scaled.skeleton()) / standing_height_units(raw.skeleton());
+    assert!(
+        (ratio - 0.0565).abs() < 0.001,
+        "metres per CMU unit: {ratio}"
+    );
+    // The human-like fixtures (the frame-time fixture is a two-joint toy, not a person).
+    let fixtures = shared_data_files("mocap/fixtures", ".bvh").unwrap_or_default();
+    for file in fixtures
+        .iter()
+        .filter(|f| !f.ends_with("pybvh_full_precision_frame_time.bvh"))
+    {
+        let clip = read_bvh_file(file).unwrap();
+        let scale = UnitScale::detect(clip.skeleton());
+        let height_m = standing_height_m(clip.skeleton(), scale);
+        eprintln!("{}: {:?}, {height_m:.3} m", file.display(), scale.unit);
+        assert!(
+            (1.2..=2.2).contains(&height_m),
+            "{}: {height_m} m",
+            file.display()
+        );
+    }
+}

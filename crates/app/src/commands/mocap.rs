@@ -5,9 +5,20 @@ use clap::Subcommand;
 
 /// The `mocap` subcommands.
 #[derive(Subcommand, Debug)]
-pub enum MocapCommand {}
+pub enum MocapCommand {
+    /// Joints, frames, frame time, detected unit scale and standing height of a BVH file.
+    Info(super::mocap_info::InfoArgs),
+    /// World joint positions of every frame as CSV (`frame,joint,x,y,z`, file units).
+    Export(super::mocap_export::ExportArgs),
+    /// Rewrite a BVH file, optionally resampled (`--rate`) and scaled (`--scale`).
+    Convert(super::mocap_convert::ConvertArgs),
+}
 
 /// Runs one `mocap` subcommand.
 pub fn run(command: MocapCommand) -> anyhow::Result<()> {
-    match command {}
+    match command {
+        MocapCommand::Info(args) => super::mocap_info::run(&args),
+        MocapCommand::Export(args) => super::mocap_export::run(&args),
+        MocapCommand::Convert(args) => super::mocap_convert::run(&args),
+    }
 }

@@ -1,6 +1,10 @@
 //! The command groups of the `kdcap` CLI.
 
 mod mocap;
+mod mocap_convert;
+mod mocap_export;
+mod mocap_info;
+mod mocap_units;
 
 use clap::Subcommand;
 

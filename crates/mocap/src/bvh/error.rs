@@ -42,7 +42,7 @@ pub enum BvhError {
         /// The name found (escaped, shortened).
         name: String,
     },
-    /// A token that should be a finite number and is not.
+    /// A token that should be a finite number (within `f32` range) and is not.
     #[error("{line}:{col}: expected {expected} (a finite number), found `{found}`")]
     BadNumber {
         /// Line of the token.

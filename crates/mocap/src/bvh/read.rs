@@ -77,9 +77,14 @@ fn keyword(lexer: &mut Lexer<'_>, word: &str, expected: &'static str) -> Result<
     }
 }
 
+/// A finite number within `f32` range (poses and offsets are `f32`).
+fn in_f32_range(text: &[u8]) -> Option<f64> {
+    parse_number(text).filter(|v| v.abs() <= f64::from(f32::MAX))
+}
+
 fn number(lexer: &mut Lexer<'_>, expected: &'static str) -> Result<f64, BvhError> {
     let t = token(lexer, expected)?;
-    parse_number(t.text).ok_or_else(|| BvhError::BadNumber {
+    in_f32_range(t.text).ok_or_else(|| BvhError::BadNumber {
         line: t.line,
         col: t.col,
         expected,
@@ -252,7 +257,7 @@ fn parse_rows(
                     found,
                 });
             };
-            let value = parse_number(t.text).ok_or_else(|| BvhError::BadNumber {
+            let value = in_f32_range(t.text).ok_or_else(|| BvhError::BadNumber {
                 line: t.line,
                 col: t.col,
                 expected: "a channel value",
