@@ -22,11 +22,14 @@ mod clock_sync;
 mod conditioning;
 mod euler;
 pub mod osc;
+mod playback;
 mod pose;
+mod sampling;
 mod skeleton;
 mod source;
 pub mod testdata;
 pub mod udp;
+pub mod units;
 pub mod vmc;
 
 pub use bvh::{BvhError, BvhFileError, parse_bvh, read_bvh_file, to_bvh_string, write_bvh_file};
@@ -37,6 +40,9 @@ pub use conditioning::{
     ConditionCounters, Conditioned, Conditioner, ConditioningConfig, FilterSignal, OneEuroConfig,
     OneEuroFilter, OneEuroRotation, Rejection,
 };
+pub use playback::{ClipPlayback, WallClockPlayback};
 pub use pose::{Pose, WorldPose};
+pub use sampling::{MAX_RESAMPLED_FRAMES, Wrap, interpolate_pose_into};
 pub use skeleton::{Channel, Joint, Skeleton};
 pub use source::{LiveSource, Sample, SourceCounters};
+pub use units::{LengthUnit, UnitScale};
