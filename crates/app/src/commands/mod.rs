@@ -1,17 +1,13 @@
 //! The command groups of the `kdcap` CLI.
 
-mod gui;
 mod mocap;
 mod mocap_convert;
 mod mocap_export;
 mod mocap_info;
-mod mocap_preview;
 mod mocap_stream;
-mod mocap_synth;
 mod mocap_units;
 
 use clap::Subcommand;
-use kdcap::ui::gui_args::GuiArgs;
 
 /// A top-level command.
 #[derive(Subcommand, Debug)]
@@ -21,14 +17,10 @@ pub enum Command {
     Mocap(mocap::MocapCommand),
 }
 
-/// Runs `command`; with none, opens the tool on the default scene (`gui`: the GUI's options).
-pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
+/// Runs `command`; with none, opens the tool on the default scene.
+pub fn run(command: Option<Command>) -> anyhow::Result<()> {
     match command {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
-        None => gui::open(
-            &gui::default_scene_path(),
-            &kdcap_scene::RunOptions::default(),
-            gui,
-        ),
+        None => anyhow::bail!("the GUI is not built yet: give a command (see --help)"),
     }
 }
