@@ -1,7 +1,7 @@
 //! The KD controller of kdcap (Nguyen et al. 2010, §4).
 //!
 //! Layer 2: it sits on `kdcap-physics` (the character, its state read-out and the servo
-//! primitives) and `kdcap-mocap` (poses); it must not depend on scenes, networking, rendering
+//! primitives); it must not depend on scenes, networking, rendering
 //! or UI.
 //!
 //! Every step it turns the performance's targets into two inputs on the same simulated
@@ -20,6 +20,7 @@
 //! ```
 
 mod blend;
+mod controller;
 mod error;
 mod gains;
 mod metrics;
@@ -27,6 +28,7 @@ mod modes;
 mod multipliers;
 
 pub use blend::{DEFAULT_RAMP_S, Ramp, TemporalBlend};
+pub use controller::{KdController, StepOutcome, limb_class};
 pub use error::KdError;
 pub use gains::{GainPreset, Gains};
 pub use metrics::{ErrorStats, TrackingMetrics, angle_between};

@@ -74,13 +74,13 @@ impl TrackingMetrics {
     }
 
     /// Records one instant: body positions against their targets, joint rotations against
-    /// theirs. Slices are matched by index; extra entries on either side are ignored.
+    /// theirs. Matched by index; extra entries on either side are ignored.
     pub fn record(
         &mut self,
-        positions: &[Vec3],
-        target_positions: &[Vec3],
-        rotations: &[Quat],
-        target_rotations: &[Quat],
+        positions: impl IntoIterator<Item = Vec3>,
+        target_positions: impl IntoIterator<Item = Vec3>,
+        rotations: impl IntoIterator<Item = Quat>,
+        target_rotations: impl IntoIterator<Item = Quat>,
     ) {
         for (((stats, last), p), t) in self
             .bodies
@@ -89,12 +89,12 @@ impl TrackingMetrics {
             .zip(positions)
             .zip(target_positions)
         {
-            let e = p.distance(*t);
+            let e = p.distance(t);
             *last = e;
             stats.add(f64::from(e));
         }
         for ((stats, q), t) in self.joints.iter_mut().zip(rotations).zip(target_rotations) {
-            stats.add(f64::from(angle_between(*t, *q)));
+            stats.add(f64::from(angle_between(t, q)));
         }
     }
 
@@ -140,8 +140,8 @@ mod tests {
     fn rms_and_max_over_bodies_and_time() {
         let mut m = TrackingMetrics::new(2, 1);
         let targets = [Vec3::ZERO, Vec3::X];
-        m.record(&[Vec3::new(0.3, 0.0, 0.0), Vec3::X], &targets, &[], &[]);
-        m.record(&[Vec3::new(0.0, 0.4, 0.0), Vec3::X], &targets, &[], &[]);
+        m.record([Vec3::new(0.3, 0.0, 0.0), Vec3::X], targets, [], []);
+        m.record([Vec3::new(0.0, 0.4, 0.0), Vec3::X], targets, [], []);
         let b0 = m.body(0).unwrap();
         assert!((b0.rms() - (0.125_f64).sqrt()).abs() < 1e-6);
         assert!((b0.max() - 0.4).abs() < 1e-6);
@@ -155,7 +155,7 @@ mod tests {
     fn joint_angle_error_is_the_relative_rotation_angle() {
         let mut m = TrackingMetrics::new(0, 1);
         let q = Quat::from_rotation_y(0.3);
-        m.record(&[], &[], &[q], &[Quat::from_rotation_y(-0.2)]);
+        m.record([], [], [q], [Quat::from_rotation_y(-0.2)]);
         assert!((m.joint(0).unwrap().rms() - 0.5).abs() < 1e-5);
         // q and −q are the same rotation.
         assert!(angle_between(q, -q) < 1e-3);

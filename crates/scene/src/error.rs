@@ -36,6 +36,22 @@ pub enum SceneError {
         /// Why it was rejected.
         reason: String,
     },
+    /// A character's source could not be opened (missing file, bad BVH, bad script).
+    #[error("{}: {reason}", path.display())]
+    Source {
+        /// The source file.
+        path: PathBuf,
+        /// Why it could not be opened.
+        reason: String,
+    },
+    /// A character could not be built from its source's skeleton, or its source gave no pose.
+    #[error("character `{character}`: {reason}")]
+    Character {
+        /// The character's name.
+        character: String,
+        /// Why it could not be built.
+        reason: String,
+    },
     /// A run option (from the command line) is out of range.
     #[error("{field}: {reason}")]
     BadOption {

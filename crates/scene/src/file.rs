@@ -2,7 +2,7 @@
 //!
 //! ```ron
 //! (
-//!     ground: (height_m: 0.0, friction: 1.0),
+//!     ground: (friction: 1.0),
 //!     characters: [
 //!         (
 //!             name: "actor",
@@ -51,22 +51,17 @@ fn default_dt() -> f64 {
     DEFAULT_PHYSICS_DT_S
 }
 
-/// The ground plane, horizontal (Y up).
+/// The ground plane y = 0 (Y up).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Ground {
-    /// Height of the ground surface, metres.
-    pub height_m: f32,
     /// Coulomb friction coefficient.
     pub friction: f32,
 }
 
 impl Default for Ground {
     fn default() -> Self {
-        Self {
-            height_m: 0.0,
-            friction: 1.0,
-        }
+        Self { friction: 1.0 }
     }
 }
 
@@ -205,9 +200,6 @@ impl Scene {
                 "physics_dt_s".into(),
                 format!("{dt} must be in (0, 0.02] seconds"),
             ));
-        }
-        if !self.ground.height_m.is_finite() {
-            return Err(("ground.height_m".into(), "must be finite".into()));
         }
         if !(self.ground.friction.is_finite() && self.ground.friction >= 0.0) {
             return Err(("ground.friction".into(), "must be finite and ≥ 0".into()));

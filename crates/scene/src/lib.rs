@@ -15,10 +15,18 @@
 //! # Ok::<(), kdcap_scene::SceneError>(())
 //! ```
 
+mod driven;
 mod error;
 mod file;
 mod report;
+mod runner;
+mod sources;
+mod world;
 
+pub use driven::DrivenCharacter;
 pub use error::SceneError;
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use report::{CharacterReport, Report, median};
+pub use runner::{run_headless, run_world};
+pub use sources::{OpenedSource, open_source};
+pub use world::{RunOptions, World};

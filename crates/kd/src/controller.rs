@@ -1,0 +1,215 @@
+//! The KD controller: every step, `u_K` on every body and `u_D` on every non-root joint of one
+//! character, through `kdcap-physics`'s servo primitives.
+
+use glam::{DMat3, DVec3, Vec3};
+use kdcap_physics::{
+    BodyMass, Character, PdGains, PhysicsWorld, SegmentKind, ServoForm, TargetVelocities, Targets,
+    outboard_inertia_into,
+};
+
+use crate::{
+    ClassMultipliers, DEFAULT_RAMP_S, DampingMode, Gains, LimbClass, Multipliers, ServoMode,
+    TemporalBlend,
+};
+
+/// The limb class of a segment, for the paper's default multipliers.
+pub fn limb_class(kind: SegmentKind) -> LimbClass {
+    match kind {
+        SegmentKind::LeftFoot
+        | SegmentKind::RightFoot
+        | SegmentKind::LeftToe
+        | SegmentKind::RightToe => LimbClass::Foot,
+        SegmentKind::LeftShin | SegmentKind::RightShin => LimbClass::LowerLeg,
+        SegmentKind::LeftThigh | SegmentKind::RightThigh => LimbClass::UpperLeg,
+        _ => LimbClass::Other,
+    }
+}
+
+/// `1 + I_j / I_parent` (traces): how much faster the joint's parent body alone turns under
+/// the joint's torque than the outboard subtree does — the worst case of the relative motion
+/// the torque drives.
+fn inertia_ratio(outboard: &DMat3, parent_body: &DMat3) -> f32 {
+    let trace = |m: &DMat3| m.x_axis.x + m.y_axis.y + m.z_axis.z;
+    let parent = trace(parent_body);
+    if parent > 0.0 && parent.is_finite() {
+        (1.0 + trace(outboard) / parent) as f32
+    } else {
+        1.0
+    }
+}
+
+/// The stable joint servo as explicit gains on the current error: the PD law evaluated at
+/// the end of the step (Tan, Liu & Turk 2011) with the step's response scaled by `ratio`, so
+/// that it stays stable when the torque's reaction on a light parent body is what moves:
+/// `α = (kq·(e + h·ė) + dq·ė) / (1 + ratio·(h·dq + h²·kq))`.
+///
+/// `kdcap-physics`'s stable form is implicit in the child side only (ratio 1); its reaction
+/// `−u` on a parent much lighter than the outboard subtree (the pelvis under the whole upper
+/// body) then over-corrects each step and the damping itself goes unstable at dq = 10 and
+/// dt = 1/480.
+pub fn stable_joint_gains(kq: f32, dq: f32, h: f32, ratio: f32) -> PdGains {
+    let denominator = 1.0 + ratio.max(1.0) * (h * dq + h * h * kq);
+    PdGains::new(kq / denominator, (h * kq + dq) / denominator)
+}
+
+/// What one controller step did.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepOutcome {
+    /// Servos skipped because their target was not finite.
+    pub non_finite_outputs: u32,
+    /// Sum of |u_K| over the bodies, newtons (for plots and the no-step test).
+    pub kinematic_force_n: f32,
+    /// Sum of |u_D| over the joints, N·m.
+    pub dynamic_torque_nm: f32,
+}
+
+/// The KD controller of one character. All settings are public and may change between steps;
+/// switching the kinematic forces goes through [`TemporalBlend`] so it ramps.
+#[derive(Debug, Clone)]
+pub struct KdController {
+    /// kp, dp, kq, dq.
+    pub gains: Gains,
+    /// Per-body multipliers of the kinematic servo.
+    pub multipliers: Multipliers,
+    /// The kinematic on/off ramp and per-body blend weights.
+    pub blend: TemporalBlend,
+    /// Stable (implicit) or explicit servo integration.
+    pub servo: ServoMode,
+    /// Relative or absolute damping.
+    pub damping: DampingMode,
+    parents: Vec<Option<usize>>,
+    masses: Vec<BodyMass>,
+    joint_points: Vec<DVec3>,
+    inertia_scratch: Vec<DMat3>,
+    outboard: Vec<DMat3>,
+}
+
+impl KdController {
+    /// A controller for `character` with `gains` and multipliers from the class table.
+    pub fn new(character: &Character, gains: Gains, multipliers: &ClassMultipliers) -> Self {
+        let spec = character.spec();
+        let classes: Vec<LimbClass> = spec.segments.iter().map(|s| limb_class(s.kind)).collect();
+        let n = classes.len();
+        Self {
+            gains,
+            multipliers: Multipliers::from_classes(&classes, multipliers),
+            blend: TemporalBlend::new(n, DEFAULT_RAMP_S),
+            servo: ServoMode::default(),
+            damping: DampingMode::default(),
+            parents: spec.segments.iter().map(|s| s.parent).collect(),
+            masses: Vec::with_capacity(n),
+            joint_points: Vec::with_capacity(n),
+            inertia_scratch: Vec::with_capacity(n),
+            outboard: Vec::with_capacity(n),
+        }
+    }
+
+    fn form(&self) -> ServoForm {
+        match self.servo {
+            ServoMode::Stable => ServoForm::Stable,
+            ServoMode::Explicit => ServoForm::Explicit,
+        }
+    }
+
+    /// The outboard inertia of each joint as of the last step (world, about the joint, kg·m²).
+    pub fn outboard_inertia(&self) -> &[DMat3] {
+        &self.outboard
+    }
+
+    /// Computes and applies `u_K` and `u_D` for the next physics step toward `targets`
+    /// (with `velocities` for relative damping), then advances the blend ramps by one step.
+    pub fn apply(
+        &mut self,
+        world: &mut PhysicsWorld,
+        character: &Character,
+        targets: &Targets,
+        velocities: &TargetVelocities,
+    ) -> StepOutcome {
+        let form = self.form();
+        let relative = self.damping == DampingMode::Relative;
+        let mut outcome = StepOutcome::default();
+        let n = character.bodies().len().min(targets.com_m.len());
+
+        // u_K: mass-normalised Cartesian servo on every body, root included.
+        for s in 0..n {
+            let (fk, fd) = self.multipliers.factors(s);
+            let w = self.blend.kinematic_weight(s);
+            let gains = PdGains::new(self.gains.kp * fk * w, self.gains.dp * fd * w);
+            if gains.stiffness_per_s2 == 0.0 && gains.damping_per_s == 0.0 {
+                continue;
+            }
+            let target_velocity = if relative {
+                velocities.com_m_per_s.get(s).copied().unwrap_or(Vec3::ZERO)
+            } else {
+                Vec3::ZERO
+            };
+            let target = targets.com_m[s];
+            if !(target.is_finite() && target_velocity.is_finite()) {
+                outcome.non_finite_outputs += 1;
+                continue;
+            }
+            let force =
+                character.apply_cartesian_servo(world, s, target, target_velocity, gains, form);
+            outcome.kinematic_force_n += force.length();
+        }
+
+        // u_D: joint servo scaled by the outboard inertia on every non-root joint.
+        character.body_masses(world, &mut self.masses);
+        self.joint_points.clear();
+        self.joint_points.extend(
+            character
+                .bodies()
+                .iter()
+                .map(|h| world.rapier.bodies[*h].translation().as_dvec3()),
+        );
+        outboard_inertia_into(
+            &self.masses,
+            &self.parents,
+            &self.joint_points,
+            &mut self.inertia_scratch,
+            &mut self.outboard,
+        );
+        let (kq, dq) = (self.gains.kq, self.gains.dq);
+        let h = world.dt_s();
+        if kq != 0.0 || dq != 0.0 {
+            for j in 1..n.min(targets.joint_rotations.len()) {
+                let (joint_gains, joint_form) = match self.servo {
+                    ServoMode::Explicit => (PdGains::new(kq, dq), ServoForm::Explicit),
+                    ServoMode::Stable => {
+                        let parent = self.parents[j].unwrap_or(0);
+                        let ratio =
+                            inertia_ratio(&self.outboard[j], &self.masses[parent].inertia_kg_m2);
+                        (stable_joint_gains(kq, dq, h, ratio), ServoForm::Explicit)
+                    }
+                };
+                let target_velocity = if relative {
+                    velocities
+                        .joint_angular_velocity_rad_per_s
+                        .get(j)
+                        .copied()
+                        .unwrap_or(Vec3::ZERO)
+                } else {
+                    Vec3::ZERO
+                };
+                let target = targets.joint_rotations[j];
+                if !(target.is_finite() && target_velocity.is_finite()) {
+                    outcome.non_finite_outputs += 1;
+                    continue;
+                }
+                let torque = character.apply_joint_servo(
+                    world,
+                    j,
+                    target,
+                    target_velocity,
+                    &self.outboard[j],
+                    joint_gains,
+                    joint_form,
+                );
+                outcome.dynamic_torque_nm += torque.length();
+            }
+        }
+
+        self.blend.advance(world.dt_s());
+        outcome
+    }
+}

@@ -1,0 +1,299 @@
+//! One simulated character with its source, its KD controller, its targets and its metrics.
+
+use glam::Vec3;
+use kdcap_kd::{KdController, TrackingMetrics};
+use kdcap_mocap::{LiveSource, Sample, WorldPose};
+use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
+
+use crate::CharacterReport;
+
+/// A target body faster than this between two samples means the performance jumped (a loop
+/// restarting, a source reconnecting): the velocity is not used, m/s.
+const MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S: f32 = 15.0;
+
+/// How long the pelvis must stay below half its standing height to count as fallen, seconds.
+const FALL_HOLD_S: f64 = 0.5;
+
+/// How far to raise a performance so that the character's lowest capsule point, posed at
+/// `layout`, rests on the floor y = 0 instead of sinking below it (mocap puts the foot and toe
+/// joints on the floor; the capsules around them reach a radius lower). Only lifts, by at most
+/// 10 cm, so a performance that starts in the air stays there.
+pub(crate) fn lift_onto_floor(lowest_point_y_m: f32) -> Vec3 {
+    Vec3::Y * (-lowest_point_y_m).clamp(0.0, 0.1)
+}
+
+/// The targets of one character: the latest sample's, its velocities, and the targets for the
+/// instant being simulated (positions carried forward by the velocities since that sample).
+#[derive(Debug, Clone, Default)]
+struct TargetTrack {
+    latest: Targets,
+    previous: Targets,
+    latest_time_s: f64,
+    frame_interval_s: f64,
+    have_latest: bool,
+    velocities: TargetVelocities,
+    now: Targets,
+    fk_scratch: WorldPose,
+    /// Added to every target position: lifts the performance so that the capsules' soles, not
+    /// the mocap joints, stand on the floor.
+    lift_m: Vec3,
+}
+
+impl TargetTrack {
+    fn set_from_pose(&mut self, spec: &kdcap_physics::CharacterSpec, pose: &kdcap_mocap::Pose) {
+        spec.targets_into(pose, &mut self.fk_scratch, &mut self.latest);
+        if self.lift_m != Vec3::ZERO {
+            for p in self
+                .latest
+                .com_m
+                .iter_mut()
+                .chain(self.latest.poses.origins_m.iter_mut())
+            {
+                *p += self.lift_m;
+            }
+        }
+    }
+}
+
+/// A character driven by a live source through the KD controller.
+pub struct DrivenCharacter {
+    /// The name in the scene.
+    pub name: String,
+    /// The simulated body.
+    pub character: Character,
+    /// Its KD controller (gains, multipliers, blend, modes).
+    pub controller: KdController,
+    /// Position and angle errors against the performance.
+    pub metrics: TrackingMetrics,
+    source: Box<dyn LiveSource>,
+    samples: Vec<Sample>,
+    track: TargetTrack,
+    state: CharacterState,
+    ground_y_m: f32,
+    standing_pelvis_height_m: f32,
+    below_since_s: Option<f64>,
+    fell: bool,
+    nan_events: u64,
+    max_body_speed_m_per_s: f32,
+    pelvis_max_height_m: f32,
+}
+
+impl std::fmt::Debug for DrivenCharacter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DrivenCharacter")
+            .field("name", &self.name)
+            .field("source", &self.source.name())
+            .finish_non_exhaustive()
+    }
+}
+
+impl DrivenCharacter {
+    /// Wraps an inserted `character` driven by `source`; `first` is the sample the character
+    /// was posed from (its targets become the first targets). `lift_m` raises every target
+    /// (see [`lift_onto_floor`]).
+    pub(crate) fn new(
+        name: String,
+        character: Character,
+        controller: KdController,
+        source: Box<dyn LiveSource>,
+        first: &Sample,
+        lift_m: Vec3,
+    ) -> Self {
+        let ground_y_m = 0.0;
+        let n = character.bodies().len();
+        let mut track = TargetTrack {
+            lift_m,
+            ..TargetTrack::default()
+        };
+        track.set_from_pose(character.spec(), &first.pose);
+        track.previous.clone_from(&track.latest);
+        track.now.clone_from(&track.latest);
+        track.latest_time_s = first.capture_time_s;
+        track.have_latest = true;
+        track.velocities = TargetVelocities::zero(n);
+        let standing = track.latest.com_m.first().map_or(1.0, |p| p.y - ground_y_m);
+        Self {
+            name,
+            metrics: TrackingMetrics::new(n, n.saturating_sub(1)),
+            character,
+            controller,
+            source,
+            samples: Vec::new(),
+            track,
+            state: CharacterState::default(),
+            ground_y_m,
+            standing_pelvis_height_m: standing.max(0.05),
+            below_since_s: None,
+            fell: false,
+            nan_events: 0,
+            max_body_speed_m_per_s: 0.0,
+            pelvis_max_height_m: f32::NEG_INFINITY,
+        }
+    }
+
+    /// The targets used for the step being taken (p̂ per body, q̂ per joint).
+    pub fn targets(&self) -> &Targets {
+        &self.track.now
+    }
+
+    /// The target velocities (ṗ̂, q̇̂) of the latest sample.
+    pub fn target_velocities(&self) -> &TargetVelocities {
+        &self.track.velocities
+    }
+
+    /// The state read after the last step.
+    pub fn state(&self) -> &CharacterState {
+        &self.state
+    }
+
+    /// The live source's name.
+    pub fn source_name(&self) -> &str {
+        self.source.name()
+    }
+
+    /// Puts `source` in place of the live source and returns the old one (the GUI wraps each
+    /// source in its transport this way).
+    pub fn replace_source(&mut self, source: Box<dyn LiveSource>) -> Box<dyn LiveSource> {
+        std::mem::replace(&mut self.source, source)
+    }
+
+    /// Polls the source at `now_s` and updates the targets for that instant.
+    pub(crate) fn update_targets(&mut self, now_s: f64) -> bool {
+        self.samples.clear();
+        self.source.poll(now_s, &mut self.samples);
+        let joints = self.source.skeleton().joint_count();
+        let mut bad_sample = false;
+        let spec = self.character.spec();
+        let track = &mut self.track;
+        for sample in &self.samples {
+            let pose = &sample.pose;
+            if !pose.is_finite()
+                || pose.rotations.len() != joints
+                || pose.translations.len() != joints
+                || !sample.capture_time_s.is_finite()
+            {
+                bad_sample = true;
+                continue;
+            }
+            std::mem::swap(&mut track.previous, &mut track.latest);
+            track.set_from_pose(spec, pose);
+            let interval = sample.capture_time_s - track.latest_time_s;
+            track.latest_time_s = sample.capture_time_s;
+            if interval > 0.0 {
+                track.frame_interval_s = interval;
+                track.velocities.set_from_difference(
+                    &track.previous,
+                    &track.latest,
+                    interval as f32,
+                );
+                let jumped = track
+                    .velocities
+                    .com_m_per_s
+                    .iter()
+                    .any(|v| !v.is_finite() || v.length() > MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S);
+                if jumped {
+                    track.velocities = TargetVelocities::zero(track.latest.com_m.len());
+                }
+            }
+        }
+        // Carry the positions forward from the latest sample to `now_s` (at most one frame),
+        // so the targets move smoothly between samples instead of in 120 Hz steps.
+        let ahead = (now_s - track.latest_time_s).clamp(0.0, track.frame_interval_s) as f32;
+        track.now.clone_from(&track.latest);
+        for (p, v) in track
+            .now
+            .com_m
+            .iter_mut()
+            .zip(&track.velocities.com_m_per_s)
+        {
+            *p += *v * ahead;
+        }
+        bad_sample
+    }
+
+    /// Applies the controller for the next step; returns whether anything non-finite was met.
+    pub(crate) fn control(&mut self, world: &mut PhysicsWorld) -> bool {
+        let outcome = self.controller.apply(
+            world,
+            &self.character,
+            &self.track.now,
+            &self.track.velocities,
+        );
+        outcome.non_finite_outputs > 0
+    }
+
+    /// Reads the state after a step at time `now_s` and records metrics; a non-finite state
+    /// is reset to the targets at rest (and counted).
+    pub(crate) fn observe(&mut self, world: &mut PhysicsWorld, now_s: f64, nan_met: bool) {
+        self.character.read_state(world, &mut self.state);
+        let finite = self.state.segments.iter().all(|s| {
+            s.com_m.is_finite()
+                && s.com_velocity_m_per_s.is_finite()
+                && s.rotation.is_finite()
+                && s.angular_velocity_rad_per_s.is_finite()
+        });
+        if !finite {
+            self.nan_events += 1;
+            self.character.teleport(world, &self.track.now.poses, None);
+            self.character.read_state(world, &mut self.state);
+            return;
+        }
+        if nan_met {
+            self.nan_events += 1;
+        }
+        let positions = self.state.segments.iter().map(|s| s.com_m);
+        let rotations = self.state.joints.iter().skip(1).map(|j| j.rotation);
+        self.metrics.record(
+            positions,
+            self.track.now.com_m.iter().copied(),
+            rotations,
+            self.track.now.joint_rotations.iter().skip(1).copied(),
+        );
+        for s in &self.state.segments {
+            self.max_body_speed_m_per_s = self
+                .max_body_speed_m_per_s
+                .max(s.com_velocity_m_per_s.length());
+        }
+        let pelvis = self.state.segments.first().map_or(Vec3::ZERO, |s| s.com_m);
+        let height = pelvis.y - self.ground_y_m;
+        self.pelvis_max_height_m = self.pelvis_max_height_m.max(height);
+        if height < 0.5 * self.standing_pelvis_height_m {
+            let since = *self.below_since_s.get_or_insert(now_s);
+            if now_s - since > FALL_HOLD_S {
+                self.fell = true;
+            }
+        } else {
+            self.below_since_s = None;
+        }
+    }
+
+    /// The pelvis height above the ground the fall test compares against (at the start), m.
+    pub fn standing_pelvis_height_m(&self) -> f32 {
+        self.standing_pelvis_height_m
+    }
+
+    /// Whether the character has fallen so far.
+    pub fn has_fallen(&self) -> bool {
+        self.fell
+    }
+
+    /// This character's part of the report.
+    pub fn report(&self) -> CharacterReport {
+        let all = self.metrics.all_bodies();
+        CharacterReport {
+            name: self.name.clone(),
+            tracking_rms_m: all.rms(),
+            tracking_max_m: all.max(),
+            root_rms_m: self.metrics.body(0).map_or(0.0, kdcap_kd::ErrorStats::rms),
+            joint_rms_rad: self.metrics.all_joints().rms(),
+            fell: self.fell,
+            nan_events: self.nan_events,
+            max_body_speed_mps: f64::from(self.max_body_speed_m_per_s),
+            pelvis_max_height_m: if self.pelvis_max_height_m.is_finite() {
+                f64::from(self.pelvis_max_height_m)
+            } else {
+                0.0
+            },
+        }
+    }
+}

@@ -1,0 +1,51 @@
+//! The headless runner: steps a scene for a given simulated time and reports on it. Driven by
+//! simulation time alone; the wall clock is only read to measure, so runs are deterministic.
+
+use kdcap_mocap::monotonic_now_s;
+
+use crate::report::median;
+use crate::{Report, RunOptions, Scene, SceneError, World};
+
+/// Builds `scene` with `options` and runs it headless; see [`run_world`].
+pub fn run_headless(scene: &Scene, options: &RunOptions) -> Result<Report, SceneError> {
+    let mut world = World::from_scene(scene, options)?;
+    let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
+    Ok(run_world(&mut world, seconds))
+}
+
+/// Steps `world` for `seconds` of simulated time (rounded to whole steps) and reports.
+pub fn run_world(world: &mut World, seconds: f64) -> Report {
+    let dt = world.dt_s();
+    let steps = (seconds / dt).round().max(0.0) as u64;
+    let mut controller_us = Vec::with_capacity(steps as usize);
+    let mut physics_us = Vec::with_capacity(steps as usize);
+    let mut nan_met = Vec::with_capacity(world.characters.len());
+    let mut clock = monotonic_now_s;
+    let start = monotonic_now_s();
+    for _ in 0..steps {
+        let (controller_s, physics_s) = world.step_timed(&mut nan_met, &mut clock);
+        controller_us.push(controller_s * 1e6);
+        physics_us.push(physics_s * 1e6);
+    }
+    let wall_seconds = monotonic_now_s() - start;
+    let sim_seconds = steps as f64 * dt;
+    Report {
+        characters: world
+            .characters
+            .iter()
+            .map(crate::DrivenCharacter::report)
+            .collect(),
+        sim_seconds,
+        physics_dt: dt,
+        steps,
+        wall_seconds,
+        realtime_factor: if wall_seconds > 0.0 {
+            sim_seconds / wall_seconds
+        } else {
+            0.0
+        },
+        controller_us_median: median(&mut controller_us),
+        physics_us_median: median(&mut physics_us),
+        state_hash: world.state_hash(),
+    }
+}

@@ -1,0 +1,261 @@
+//! The simulation world of a scene: the physics world and its driven characters, stepped at a
+//! fixed dt on the simulation clock.
+
+use std::path::PathBuf;
+
+use glam::Vec3;
+use kdcap_kd::{DampingMode, GainPreset, KdController, ServoMode};
+use kdcap_mocap::Sample;
+use kdcap_physics::{
+    BuildOptions, Character, CharacterOptions, CharacterSpec as BodySpec, PhysicsWorld,
+    WorldSettings,
+};
+
+use crate::driven::lift_onto_floor;
+use crate::sources::open_source;
+use crate::{DrivenCharacter, Scene, SceneError, SourceSpec};
+
+/// Changes to a scene for one run (the `kdcap run` options).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunOptions {
+    /// Clips that replace the sources of the scene's characters, in order.
+    pub clips: Vec<PathBuf>,
+    /// Simulated seconds; `None`: one pass through the longest source.
+    pub seconds: Option<f64>,
+    /// A preset for every character in place of the scene's.
+    pub preset: Option<GainPreset>,
+    /// Gain overrides `kp=…,dp=…,kq=…,dq=…` on top of every character's gains.
+    pub set: Option<String>,
+    /// Physics step, seconds, in place of the scene's.
+    pub dt_s: Option<f64>,
+    /// Servo integration for every character.
+    pub servo: Option<ServoMode>,
+    /// Damping mode for every character.
+    pub damping: Option<DampingMode>,
+}
+
+impl RunOptions {
+    fn check(&self) -> Result<(), SceneError> {
+        let bad = |field: &str, reason: String| SceneError::BadOption {
+            field: field.to_owned(),
+            reason,
+        };
+        if let Some(s) = self.seconds
+            && !(s.is_finite() && s > 0.0)
+        {
+            return Err(bad(
+                "--seconds",
+                format!("{s} must be a positive number of seconds"),
+            ));
+        }
+        if let Some(dt) = self.dt_s
+            && !(dt.is_finite() && dt > 0.0 && dt <= 0.02)
+        {
+            return Err(bad("--dt", format!("{dt} must be in (0, 0.02] seconds")));
+        }
+        Ok(())
+    }
+}
+
+/// The simulation: physics world and characters, stepped on the simulation clock.
+pub struct World {
+    /// The physics world (add scene objects to `physics.rapier`).
+    pub physics: PhysicsWorld,
+    /// The characters, in scene order.
+    pub characters: Vec<DrivenCharacter>,
+    external_forces: Vec<(usize, usize, Vec3)>,
+    longest_source_s: f64,
+}
+
+impl std::fmt::Debug for World {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("World")
+            .field("physics", &self.physics)
+            .field("characters", &self.characters)
+            .finish_non_exhaustive()
+    }
+}
+
+impl World {
+    /// Builds the scene with `options`: opens every source, builds every character on its
+    /// source's skeleton, posed at the source's first sample.
+    pub fn from_scene(scene: &Scene, options: &RunOptions) -> Result<Self, SceneError> {
+        options.check()?;
+        if options.clips.len() > scene.characters.len() {
+            return Err(SceneError::BadOption {
+                field: "--clip".into(),
+                reason: format!(
+                    "{} clips given, the scene has {} characters",
+                    options.clips.len(),
+                    scene.characters.len()
+                ),
+            });
+        }
+        let dt = options.dt_s.unwrap_or(scene.physics_dt_s);
+        let mut physics = PhysicsWorld::new(&WorldSettings {
+            dt_s: dt as f32,
+            ground_friction: Some(scene.ground.friction),
+            ..WorldSettings::default()
+        });
+        let mut characters = Vec::with_capacity(scene.characters.len());
+        let mut longest_source_s: f64 = 0.0;
+        for (i, spec) in scene.characters.iter().enumerate() {
+            let source_spec = match options.clips.get(i) {
+                Some(clip) => SourceSpec::Clip(clip.clone()),
+                None => scene
+                    .resolved_source(i)
+                    .unwrap_or_else(|| spec.source.clone()),
+            };
+            let opened = open_source(&source_spec, spec.unit_scale)?;
+            longest_source_s = longest_source_s.max(opened.duration_s);
+            let fail = |reason: String| SceneError::Character {
+                character: spec.name.clone(),
+                reason,
+            };
+            let body = BodySpec::from_skeleton(
+                opened.source.skeleton(),
+                opened.metres_per_unit,
+                &BuildOptions {
+                    total_mass_kg: f64::from(spec.mass_kg),
+                    scale: spec.scale,
+                    ..BuildOptions::default()
+                },
+            )
+            .map_err(|e| fail(e.to_string()))?;
+            let mut source = opened.source;
+            let mut first: Vec<Sample> = Vec::new();
+            source.poll(0.0, &mut first);
+            let first = first
+                .into_iter()
+                .rev()
+                .find(|s| s.pose.is_finite())
+                .ok_or_else(|| fail("its source gave no pose at time 0".into()))?;
+            let mut layout = body.targets(&first.pose).poses;
+            let mut gains = options
+                .preset
+                .map_or_else(|| spec.gains(), GainPreset::gains);
+            if options.preset.is_some() {
+                gains = spec.gains.apply(gains);
+            }
+            if let Some(set) = &options.set {
+                gains = gains
+                    .with_overrides(set)
+                    .map_err(|e| SceneError::BadOption {
+                        field: "--set".into(),
+                        reason: e.to_string(),
+                    })?;
+            }
+            let character =
+                Character::insert(&mut physics, body, &layout, &CharacterOptions::default());
+            let lift = lift_onto_floor(character.lowest_point_y_m(&physics));
+            for o in &mut layout.origins_m {
+                *o += lift;
+            }
+            character.teleport(&mut physics, &layout, None);
+            let mut controller = KdController::new(&character, gains, &spec.multipliers);
+            controller.servo = options.servo.unwrap_or_default();
+            controller.damping = options.damping.unwrap_or_default();
+            characters.push(DrivenCharacter::new(
+                spec.name.clone(),
+                character,
+                controller,
+                source,
+                &first,
+                lift,
+            ));
+        }
+        Ok(Self {
+            physics,
+            characters,
+            external_forces: Vec::new(),
+            longest_source_s,
+        })
+    }
+
+    /// Length of one pass through the longest source, seconds (the default run length).
+    pub fn longest_source_s(&self) -> f64 {
+        self.longest_source_s
+    }
+
+    /// Simulated time, seconds.
+    pub fn time_s(&self) -> f64 {
+        self.physics.time_s()
+    }
+
+    /// The physics step, seconds.
+    pub fn dt_s(&self) -> f64 {
+        f64::from(self.physics.dt_s())
+    }
+
+    /// The character called `name`.
+    pub fn character(&self, name: &str) -> Option<&DrivenCharacter> {
+        self.characters.iter().find(|c| c.name == name)
+    }
+
+    /// The character called `name`, mutably (to change its controller's settings).
+    pub fn character_mut(&mut self, name: &str) -> Option<&mut DrivenCharacter> {
+        self.characters.iter_mut().find(|c| c.name == name)
+    }
+
+    /// Adds an external force (world, newtons) at the centre of mass of `segment` of
+    /// character `character` for the next step only.
+    pub fn push(&mut self, character: usize, segment: usize, force_n: Vec3) {
+        self.external_forces.push((character, segment, force_n));
+    }
+
+    /// One controller pass over all characters for the step ending at `now + dt`
+    /// (targets from the sources polled at that time); returns per character whether a
+    /// non-finite value was met.
+    fn control(&mut self, nan_met: &mut Vec<bool>) {
+        let t_next = self.time_s() + self.dt_s();
+        nan_met.clear();
+        for c in &mut self.characters {
+            let bad_sample = c.update_targets(t_next);
+            let bad_output = c.control(&mut self.physics);
+            nan_met.push(bad_sample || bad_output);
+        }
+        for (ci, segment, force) in self.external_forces.drain(..) {
+            let handle = self
+                .characters
+                .get(ci)
+                .and_then(|c| c.character.bodies().get(segment).copied());
+            if let (Some(h), true) = (handle, force.is_finite()) {
+                self.physics.rapier.bodies[h].add_force(force, true);
+            }
+        }
+    }
+
+    fn observe(&mut self, nan_met: &[bool]) {
+        let now = self.time_s();
+        for (c, nan) in self.characters.iter_mut().zip(nan_met) {
+            c.observe(&mut self.physics, now, *nan);
+        }
+    }
+
+    /// Advances the simulation by one physics step: sources, controller, physics, metrics.
+    pub fn step(&mut self) {
+        let mut nan_met = Vec::with_capacity(self.characters.len());
+        self.step_timed(&mut nan_met, &mut || 0.0);
+    }
+
+    /// [`World::step`], reading `clock` (seconds) around the controller and the physics
+    /// parts; returns their durations. The clock only measures, it never drives anything.
+    pub fn step_timed(
+        &mut self,
+        nan_met: &mut Vec<bool>,
+        clock: &mut dyn FnMut() -> f64,
+    ) -> (f64, f64) {
+        let t0 = clock();
+        self.control(nan_met);
+        let t1 = clock();
+        self.physics.step();
+        let t2 = clock();
+        self.observe(nan_met);
+        (t1 - t0, t2 - t1)
+    }
+
+    /// Hex hash of the simulation state (bit patterns of every body's pose and velocities).
+    pub fn state_hash(&self) -> String {
+        format!("{:016x}", self.physics.state_hash())
+    }
+}
