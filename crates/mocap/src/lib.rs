@@ -4,6 +4,11 @@
 //! kinematics, and turns live streams (playback, UDP, VMC) into conditioned samples. It depends
 //! on `glam` and small parsing/network helpers only — never on physics, rendering or UI.
 //!
+//! Files: a [`Clip`] (skeleton, exact frame time, raw channel values) comes from
+//! [`read_bvh_file`]/[`parse_bvh`] and goes back out through [`to_bvh_string`]/[`write_bvh_file`];
+//! [`Clip::pose`] and [`Clip::sample`] give [`Pose`]s, [`UnitScale::detect`] the metres per file
+//! unit. [`testdata`] finds the shared test data for tests in every crate.
+//!
 //! ```
 //! use kdcap_mocap::{Joint, Pose, Skeleton};
 //! use glam::Vec3;

@@ -127,44 +127,82 @@ const EXACT_POWERS_OF_TEN: [f64; 23] = [
 /// `None` for anything that is not a finite number.
 #[inline]
 pub(super) fn parse_number(text: &[u8]) -> Option<f64> {
-    fast_decimal(text).or_else(|| {
-        let value: f64 = std::str::from_utf8(text).ok()?.parse().ok()?;
-        value.is_finite().then_some(value)
-    })
+    match fast_decimal_prefix(text) {
+        Some((value, used)) if used == text.len() => Some(value),
+        _ => {
+            let value: f64 = std::str::from_utf8(text).ok()?.parse().ok()?;
+            value.is_finite().then_some(value)
+        }
+    }
 }
 
-/// The exact fast path for plain decimals of at most 15 digits: the digits form an integer
-/// below 2^53 and the divisor is an exact power of ten, so one IEEE division rounds correctly.
+/// The exact fast path for plain decimals of at most 15 digits at the start of `bytes`: the
+/// digits form an integer below 2^53 and the divisor is an exact power of ten, so one IEEE
+/// division rounds correctly. Returns the value and the bytes it spans, or `None` when the
+/// prefix has no digit or more than 15.
 #[inline]
-fn fast_decimal(text: &[u8]) -> Option<f64> {
-    let (negative, digits) = match text.first()? {
-        b'-' => (true, &text[1..]),
-        b'+' => (false, &text[1..]),
-        _ => (false, text),
+fn fast_decimal_prefix(bytes: &[u8]) -> Option<(f64, usize)> {
+    let (negative, mut pos) = match bytes.first() {
+        Some(b'-') => (true, 1),
+        Some(b'+') => (false, 1),
+        _ => (false, 0),
     };
     let mut mantissa: u64 = 0;
     let mut digit_count = 0_usize;
     let mut fraction_digits = 0_usize;
     let mut seen_point = false;
-    for &byte in digits {
-        match byte {
-            b'0'..=b'9' => {
-                mantissa = mantissa * 10 + u64::from(byte - b'0');
-                digit_count += 1;
-                fraction_digits += usize::from(seen_point);
-                if digit_count > 15 {
-                    return None;
-                }
-            }
-            b'.' if !seen_point => seen_point = true,
-            _ => return None,
+    while let Some(&byte) = bytes.get(pos) {
+        let digit = byte.wrapping_sub(b'0');
+        if digit < 10 {
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
+            digit_count += 1;
+            fraction_digits += usize::from(seen_point);
+        } else if byte == b'.' && !seen_point {
+            seen_point = true;
+        } else {
+            break;
         }
+        pos += 1;
     }
-    if digit_count == 0 {
+    if digit_count == 0 || digit_count > 15 {
         return None;
     }
     let magnitude = mantissa as f64 / EXACT_POWERS_OF_TEN[fraction_digits];
-    Some(if negative { -magnitude } else { magnitude })
+    Some((if negative { -magnitude } else { magnitude }, pos))
+}
+
+/// One value read by [`Lexer::next_number_on_line`].
+pub(super) enum LineValue<'a> {
+    /// A finite number within `f32` range (poses are `f32`).
+    Number(f64),
+    /// A token that is not such a number.
+    NotANumber(Token<'a>),
+    /// The line (or the input) ends.
+    EndOfLine,
+}
+
+impl<'a> Lexer<'a> {
+    /// The next number on the current line, scanning and converting in one pass for plain
+    /// decimals (the motion rows' hot path) and falling back to [`parse_number`] otherwise.
+    /// Plain decimals of at most 15 digits are always within `f32` range.
+    #[inline]
+    pub fn next_number_on_line(&mut self) -> LineValue<'a> {
+        self.skip_inline_space();
+        let rest = &self.bytes[self.pos..];
+        if let Some((value, used)) = fast_decimal_prefix(rest)
+            && rest.get(used).is_none_or(|&byte| is_space(byte))
+        {
+            self.pos += used;
+            return LineValue::Number(value);
+        }
+        match self.take_token() {
+            None => LineValue::EndOfLine,
+            Some(token) => match parse_number(token.text) {
+                Some(value) if value.abs() <= f64::from(f32::MAX) => LineValue::Number(value),
+                _ => LineValue::NotANumber(token),
+            },
+        }
+    }
 }
 
 #[cfg(test)]
@@ -204,6 +242,35 @@ mod tests {
             let expected: f64 = text.parse().unwrap();
             assert_eq!(parse_number(text.as_bytes()), Some(expected), "{text}");
         }
+    }
+
+    #[test]
+    fn row_values_take_the_fast_path_or_fall_back() {
+        let mut lexer = Lexer::new(b" 1.5\t-2 3e2 .25 12345678901234567 1e39 x7\r\n9");
+        let mut got = Vec::new();
+        loop {
+            match lexer.next_number_on_line() {
+                LineValue::Number(v) => got.push(v),
+                LineValue::NotANumber(t) => {
+                    got.push(f64::NAN);
+                    assert!(t.text == b"1e39" || t.text == b"x7", "{:?}", t.text);
+                }
+                LineValue::EndOfLine => break,
+            }
+        }
+        assert_eq!(
+            got[..5],
+            [
+                1.5,
+                -2.0,
+                300.0,
+                0.25,
+                "12345678901234567".parse::<f64>().unwrap()
+            ]
+        );
+        assert!(got[5].is_nan() && got[6].is_nan());
+        assert_eq!(got.len(), 7);
+        assert_eq!(lexer.position(), (1, 43), "stops before the newline");
     }
 
     #[test]

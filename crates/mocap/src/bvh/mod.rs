@@ -4,6 +4,19 @@
 //! joint, End Sites, CRLF or LF, tabs or spaces, exponent notation and keywords in any case.
 //! Errors say `LINE:COL: what was expected`. It never panics, bounds nesting at
 //! [`MAX_NESTING_DEPTH`] and never allocates from a header's claims.
+//!
+//! ```
+//! use kdcap_mocap::bvh::{parse_bvh, to_bvh_string};
+//! let text = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 4 Xposition Yposition Zposition Yrotation\n \
+//!     JOINT Head\n {\n  OFFSET 0 10 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.0083333\n1 90 0 90\n";
+//! let clip = parse_bvh(text)?;
+//! let world = clip.pose(0).forward_kinematics(clip.skeleton());
+//! assert!((world.positions[1] - glam::Vec3::new(1.0, 100.0, 0.0)).length() < 1e-5);
+//! assert_eq!(parse_bvh(&to_bvh_string(&clip))?, clip);
+//! let err = parse_bvh("HIERARCHY\nROOT Hips\n{\n OFFSET 0 zero 0").unwrap_err();
+//! assert_eq!(err.to_string(), "4:11: expected the Y offset (a finite number), found `zero`");
+//! # Ok::<(), kdcap_mocap::BvhError>(())
+//! ```
 
 mod error;
 mod lexer;

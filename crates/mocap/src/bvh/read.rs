@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::error::{BvhError, describe};
-use super::lexer::{Lexer, Token, parse_number};
+use super::lexer::{Lexer, LineValue, Token, parse_number};
 use crate::{Channel, Clip, Joint, Skeleton};
 
 /// The deepest joint nesting the reader accepts (real skeletons are under 30 deep).
@@ -247,23 +247,27 @@ fn parse_rows(
             });
         }
         for found in 0..channel_count {
-            let Some(t) = lexer.next_on_line() else {
-                let (line, col) = lexer.position();
-                return Err(BvhError::ValueCount {
-                    line,
-                    col,
-                    frame,
-                    expected: channel_count,
-                    found,
-                });
-            };
-            let value = in_f32_range(t.text).ok_or_else(|| BvhError::BadNumber {
-                line: t.line,
-                col: t.col,
-                expected: "a channel value",
-                found: describe(t.text),
-            })?;
-            values.push(value);
+            match lexer.next_number_on_line() {
+                LineValue::Number(value) => values.push(value),
+                LineValue::NotANumber(t) => {
+                    return Err(BvhError::BadNumber {
+                        line: t.line,
+                        col: t.col,
+                        expected: "a channel value",
+                        found: describe(t.text),
+                    });
+                }
+                LineValue::EndOfLine => {
+                    let (line, col) = lexer.position();
+                    return Err(BvhError::ValueCount {
+                        line,
+                        col,
+                        frame,
+                        expected: channel_count,
+                        found,
+                    });
+                }
+            }
         }
         if let Some(t) = lexer.next_on_line() {
             let mut found = channel_count + 1;
