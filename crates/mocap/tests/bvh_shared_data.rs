@@ -215,3 +215,33 @@ fn unit_scale_is_detected_from_standing_height() {
         );
     }
 }
+
+#[test]
+fn poses_of_every_shared_clip_survive_euler_conversion() {
+    use kdcap_mocap::Clip;
+    use kdcap_mocap::units::standing_height_units;
+    let Some(files) = shared_data_files("mocap", ".bvh") else {
+        return;
+    };
+    for path in files {
+        let clip = read_bvh_file(&path).unwrap();
+        let skeleton = clip.skeleton();
+        let frames: Vec<usize> = (0..clip.frame_count()).step_by(7).collect();
+        let poses: Vec<_> = frames.iter().map(|&f| clip.pose(f)).collect();
+        let rebuilt = Clip::from_poses(skeleton.clone(), clip.frame_time_s(), &poses).unwrap();
+        let tolerance = 1e-4 * standing_height_units(skeleton) as f32;
+        for (k, pose) in poses.iter().enumerate() {
+            let a = pose.forward_kinematics(skeleton);
+            let b = rebuilt.pose(k).forward_kinematics(skeleton);
+            for (p, q) in a.positions.iter().zip(&b.positions) {
+                let error = (*p - *q).abs().max_element();
+                assert!(
+                    error <= tolerance,
+                    "{}: frame {}: {p} vs {q}",
+                    path.display(),
+                    frames[k]
+                );
+            }
+        }
+    }
+}
