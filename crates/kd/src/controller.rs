@@ -25,17 +25,8 @@ pub fn limb_class(kind: SegmentKind) -> LimbClass {
     }
 }
 
-/// `1 + I_j / I_parent` (traces): how much faster the joint's parent body alone turns under
-/// the joint's torque than the outboard subtree does — the worst case of the relative motion
-/// the torque drives.
-fn inertia_ratio(outboard: &DMat3, parent_body: &DMat3) -> f32 {
-    let trace = |m: &DMat3| m.x_axis.x + m.y_axis.y + m.z_axis.z;
-    let parent = trace(parent_body);
-    if parent > 0.0 && parent.is_finite() {
-        (1.0 + trace(outboard) / parent) as f32
-    } else {
-        1.0
-    }
+fn trace(m: &DMat3) -> f64 {
+    m.x_axis.x + m.y_axis.y + m.z_axis.z
 }
 
 /// The stable joint servo as explicit gains on the current error: the PD law evaluated at
@@ -82,6 +73,7 @@ pub struct KdController {
     joint_points: Vec<DVec3>,
     inertia_scratch: Vec<DMat3>,
     outboard: Vec<DMat3>,
+    loads: Vec<f64>,
 }
 
 impl KdController {
@@ -101,6 +93,7 @@ impl KdController {
             joint_points: Vec::with_capacity(n),
             inertia_scratch: Vec::with_capacity(n),
             outboard: Vec::with_capacity(n),
+            loads: Vec::with_capacity(n),
         }
     }
 
@@ -109,6 +102,36 @@ impl KdController {
             ServoMode::Stable => ServoForm::Stable,
             ServoMode::Explicit => ServoForm::Explicit,
         }
+    }
+
+    /// Fills `self.loads`: for every body, the summed outboard inertia (trace) of the joints it
+    /// takes part in (its own and its children's) over its own inertia (trace) — how much
+    /// faster than nominal the joint servos' torques can turn that body on its own.
+    fn update_loads(&mut self) {
+        let n = self.masses.len();
+        self.loads.clear();
+        self.loads.resize(n, 0.0);
+        for j in 1..n.min(self.outboard.len()) {
+            let t = trace(&self.outboard[j]);
+            self.loads[j] += t;
+            if let Some(p) = self.parents[j] {
+                self.loads[p] += t;
+            }
+        }
+        for (load, body) in self.loads.iter_mut().zip(&self.masses) {
+            let own = trace(&body.inertia_kg_m2);
+            *load = if own > 0.0 && own.is_finite() {
+                (*load / own).max(1.0)
+            } else {
+                1.0
+            };
+        }
+    }
+
+    /// The stable-form ratio of joint `j`: the larger load of its two bodies.
+    fn joint_ratio(&self, j: usize) -> f32 {
+        let parent = self.parents[j].unwrap_or(0);
+        self.loads[j].max(self.loads[parent]) as f32
     }
 
     /// The outboard inertia of each joint as of the last step (world, about the joint, kg·m²).
@@ -169,6 +192,7 @@ impl KdController {
             &mut self.inertia_scratch,
             &mut self.outboard,
         );
+        self.update_loads();
         let (kq, dq) = (self.gains.kq, self.gains.dq);
         let h = world.dt_s();
         if kq != 0.0 || dq != 0.0 {
@@ -176,9 +200,7 @@ impl KdController {
                 let (joint_gains, joint_form) = match self.servo {
                     ServoMode::Explicit => (PdGains::new(kq, dq), ServoForm::Explicit),
                     ServoMode::Stable => {
-                        let parent = self.parents[j].unwrap_or(0);
-                        let ratio =
-                            inertia_ratio(&self.outboard[j], &self.masses[parent].inertia_kg_m2);
+                        let ratio = self.joint_ratio(j);
                         (stable_joint_gains(kq, dq, h, ratio), ServoForm::Explicit)
                     }
                 };

@@ -1,12 +1,12 @@
 //! Opening a character's live source from its [`SourceSpec`].
 
-use kdcap_mocap::{Clip, LiveSource, Sample, Skeleton, UnitScale, Wrap, read_bvh_file};
+use kdcap_mocap::{ClipPlayback, LiveSource, UnitScale, read_bvh_file};
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance, Performer};
 
 use crate::{SceneError, SourceSpec};
 
 /// An opened source: the live source, metres per skeleton unit, and the length of one pass
-/// through its performance (seconds).
+/// through its performance (seconds; a clip's pass ends on its last frame).
 pub struct OpenedSource {
     /// The source, polled with simulation time.
     pub source: Box<dyn LiveSource>,
@@ -47,56 +47,13 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
                 || path.display().to_string(),
                 |n| n.to_string_lossy().into_owned(),
             );
-            let duration_s = clip.duration_s();
+            // One pass ends on the last frame; the next poll would wrap to the first.
+            let duration_s = clip.frame_time_s() * clip.frame_count().saturating_sub(1) as f64;
             Ok(OpenedSource {
-                source: Box::new(SimClockPlayback::new(name, clip)),
+                source: Box::new(ClipPlayback::new(name, clip, 0.0, true)),
                 metres_per_unit,
                 duration_s,
             })
-        }
-    }
-}
-
-/// A clip replayed on the caller's clock: frame k is captured at k × frame time, looping.
-struct SimClockPlayback {
-    name: String,
-    clip: Clip,
-    next_frame: u64,
-}
-
-impl SimClockPlayback {
-    fn new(name: String, clip: Clip) -> Self {
-        Self {
-            name,
-            clip,
-            next_frame: 0,
-        }
-    }
-}
-
-impl LiveSource for SimClockPlayback {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn skeleton(&self) -> &Skeleton {
-        self.clip.skeleton()
-    }
-
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
-        if !now_s.is_finite() || now_s < 0.0 {
-            return;
-        }
-        let frame_time = self.clip.frame_time_s();
-        let last = (now_s / frame_time + 1e-9).floor() as u64;
-        while self.next_frame <= last {
-            let time = self.next_frame as f64 * frame_time;
-            out.push(Sample {
-                sequence: self.next_frame,
-                capture_time_s: time,
-                pose: self.clip.sample(time, Wrap::Loop),
-            });
-            self.next_frame += 1;
         }
     }
 }
