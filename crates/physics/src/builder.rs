@@ -1,0 +1,356 @@
+//! [`CharacterSpec::from_skeleton`]: segments, merged joints, geometry, mass and inertia.
+
+use std::collections::BTreeMap;
+
+use glam::{Quat, Vec3};
+use kdcap_mocap::{Pose, Skeleton, WorldPose};
+
+use crate::mapping::detect_start_joints;
+use crate::spec::{BuildError, BuildOptions, CharacterSpec, SegmentSpec};
+use crate::{SegmentKind, SegmentPoses};
+
+/// Bones shorter than this are degenerate, metres.
+const MIN_LENGTH_M: f32 = 1e-4;
+
+fn positive(name: &'static str, value: f64) -> Result<(), BuildError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(BuildError::InvalidParameter { name, value })
+    }
+}
+
+pub(crate) fn build(
+    skeleton: &Skeleton,
+    unit_scale_m: f32,
+    options: &BuildOptions,
+) -> Result<CharacterSpec, BuildError> {
+    positive("unit scale (m per unit)", f64::from(unit_scale_m))?;
+    positive("scale", f64::from(options.scale))?;
+    positive("total mass (kg)", options.total_mass_kg)?;
+    let detected = detect_start_joints(skeleton, options.mapping.as_ref());
+    let (mut starts, missing, unknown) = (detected.found, detected.missing, detected.unknown);
+    if let Some((segment, joint)) = unknown.into_iter().next() {
+        return Err(BuildError::UnknownJoint { segment, joint });
+    }
+    if !missing.is_empty() {
+        return Err(BuildError::MissingSegments { missing });
+    }
+    let with_toes = options.with_toes
+        && starts.contains_key(&SegmentKind::LeftToe)
+        && starts.contains_key(&SegmentKind::RightToe);
+    if !with_toes {
+        starts.remove(&SegmentKind::LeftToe);
+        starts.remove(&SegmentKind::RightToe);
+    }
+    let metres_per_unit = unit_scale_m * options.scale;
+    let rest = Pose::rest(skeleton);
+    let reference = match &options.reference_pose {
+        Some(pose) => {
+            let n = skeleton.joint_count();
+            if pose.translations.len() != n || pose.rotations.len() != n || !pose.is_finite() {
+                return Err(BuildError::BadReferencePose {
+                    expected: n,
+                    got: pose.rotations.len(),
+                });
+            }
+            pose
+        }
+        None => &rest,
+    };
+    let mut world = reference.forward_kinematics(skeleton);
+    for p in &mut world.positions {
+        *p *= metres_per_unit;
+    }
+    let height_m = standing_height(skeleton, &rest) * metres_per_unit;
+
+    let kinds: Vec<SegmentKind> = SegmentKind::ALL
+        .into_iter()
+        .filter(|k| starts.contains_key(k))
+        .collect();
+    let index_of: BTreeMap<SegmentKind, usize> =
+        kinds.iter().enumerate().map(|(i, k)| (*k, i)).collect();
+    let owner = owners(skeleton, &kinds, &starts);
+    let parents = segment_parents(skeleton, &kinds, &starts, &owner, &index_of)?;
+
+    let mut frame_joints = Vec::with_capacity(kinds.len());
+    let mut bones = Vec::with_capacity(kinds.len());
+    for (s, &kind) in kinds.iter().enumerate() {
+        let (frame, bone) =
+            frame_and_bone(skeleton, &world, kind, s, &starts, &owner, metres_per_unit)?;
+        frame_joints.push(frame);
+        bones.push(bone);
+    }
+
+    let total_mass_kg = options.total_mass_kg * f64::from(options.scale).powi(3);
+    let mut layout = SegmentPoses::default();
+    let mut segments = Vec::with_capacity(kinds.len());
+    for (s, &kind) in kinds.iter().enumerate() {
+        let start = starts[&kind];
+        let frame = frame_joints[s];
+        let origin = world.positions[start];
+        let rotation = world.rotations[frame];
+        layout.origins_m.push(origin);
+        layout.rotations.push(rotation);
+        let to_body = |p: Vec3| rotation.inverse() * (p - origin);
+        let bone = [to_body(bones[s][0]), to_body(bones[s][1])];
+        let length_m = bone[0].distance(bone[1]);
+        let driving_joints = driving_joints(skeleton, parents[s].map(|p| frame_joints[p]), frame);
+        let anchor_in_parent_m = match parents[s] {
+            Some(p) => layout.rotations[p].inverse() * (origin - layout.origins_m[p]),
+            None => Vec3::ZERO,
+        };
+        let mass_kg = kind.de_leva_mass_fraction(with_toes) * total_mass_kg;
+        let geometry = capsule(kind, bone, length_m, height_m);
+        segments.push(SegmentSpec {
+            kind,
+            parent: parents[s],
+            start_joint: start,
+            frame_joint: frame,
+            driving_joints,
+            merged_joints: (0..skeleton.joint_count())
+                .filter(|&j| owner[j] == Some(s))
+                .collect(),
+            anchor_in_parent_m,
+            com_in_body_m: (bone[0] + bone[1]) * 0.5,
+            bone_in_body_m: bone,
+            length_m,
+            radius_m: geometry.radius_m,
+            capsule_half_height_m: geometry.half_height_m,
+            capsule_in_body: geometry.rotation,
+            mass_kg,
+            principal_inertia_kg_m2: capsule_inertia(
+                mass_kg,
+                geometry.half_height_m,
+                geometry.radius_m,
+            ),
+        });
+    }
+    Ok(CharacterSpec {
+        total_mass_kg: segments.iter().map(|s| s.mass_kg).sum(),
+        segments,
+        metres_per_unit,
+        scale: options.scale,
+        height_m,
+        skeleton: skeleton.clone(),
+        reference_layout: layout,
+    })
+}
+
+/// The joints from the deepest common ancestor of `parent_frame` and `frame` (exclusive; the
+/// mocap root's parent for the root segment) down to `frame` (inclusive).
+fn driving_joints(skeleton: &Skeleton, parent_frame: Option<usize>, frame: usize) -> Vec<usize> {
+    let mut above_parent = vec![false; skeleton.joint_count()];
+    let mut j = parent_frame;
+    while let Some(p) = j {
+        above_parent[p] = true;
+        j = skeleton.joints[p].parent;
+    }
+    let mut path = vec![frame];
+    let mut j = skeleton.joints[frame].parent;
+    while let Some(p) = j {
+        if above_parent[p] {
+            break;
+        }
+        path.push(p);
+        j = skeleton.joints[p].parent;
+    }
+    path.reverse();
+    path
+}
+
+/// Vertical extent of the rest pose, joints and end sites, in skeleton units.
+fn standing_height(skeleton: &Skeleton, rest: &Pose) -> f32 {
+    let world = rest.forward_kinematics(skeleton);
+    let mut lo = f32::INFINITY;
+    let mut hi = f32::NEG_INFINITY;
+    for (j, joint) in skeleton.joints.iter().enumerate() {
+        let mut points = vec![world.positions[j]];
+        if let Some(end) = joint.end_site {
+            points.push(world.positions[j] + world.rotations[j] * end);
+        }
+        for p in points {
+            lo = lo.min(p.y);
+            hi = hi.max(p.y);
+        }
+    }
+    (hi - lo).max(0.0)
+}
+
+/// The segment each mocap joint rides on: its nearest ancestor-or-self that starts a segment
+/// (joints above the pelvis' start ride on the pelvis).
+fn owners(
+    skeleton: &Skeleton,
+    kinds: &[SegmentKind],
+    starts: &BTreeMap<SegmentKind, usize>,
+) -> Vec<Option<usize>> {
+    let mut owner: Vec<Option<usize>> = vec![None; skeleton.joint_count()];
+    let start_of: BTreeMap<usize, usize> = kinds
+        .iter()
+        .enumerate()
+        .map(|(s, k)| (starts[k], s))
+        .collect();
+    for j in 0..skeleton.joint_count() {
+        owner[j] = match start_of.get(&j) {
+            Some(&s) => Some(s),
+            None => skeleton.joints[j].parent.and_then(|p| owner[p]),
+        };
+    }
+    for o in &mut owner {
+        if o.is_none() {
+            *o = Some(0);
+        }
+    }
+    owner
+}
+
+fn segment_parents(
+    skeleton: &Skeleton,
+    kinds: &[SegmentKind],
+    starts: &BTreeMap<SegmentKind, usize>,
+    owner: &[Option<usize>],
+    index_of: &BTreeMap<SegmentKind, usize>,
+) -> Result<Vec<Option<usize>>, BuildError> {
+    let mut parents = Vec::with_capacity(kinds.len());
+    for &kind in kinds {
+        let start = starts[&kind];
+        let Some(expected) = kind.expected_parent() else {
+            parents.push(None);
+            continue;
+        };
+        let found = skeleton.joints[start].parent.and_then(|p| owner[p]);
+        if found != index_of.get(&expected).copied() || found.is_none() {
+            return Err(BuildError::UnexpectedParent {
+                segment: kind,
+                joint: skeleton.joints[start].name.clone(),
+                expected,
+                found: found.map_or_else(|| "none".to_owned(), |f| kinds[f].name().to_owned()),
+            });
+        }
+        parents.push(found);
+    }
+    Ok(parents)
+}
+
+/// The frame joint and the bone's two world end points of segment `s`.
+fn frame_and_bone(
+    skeleton: &Skeleton,
+    world: &WorldPose,
+    kind: SegmentKind,
+    s: usize,
+    starts: &BTreeMap<SegmentKind, usize>,
+    owner: &[Option<usize>],
+    metres_per_unit: f32,
+) -> Result<(usize, [Vec3; 2]), BuildError> {
+    let start = starts[&kind];
+    let degenerate = || BuildError::DegenerateSegment {
+        segment: kind,
+        joint: skeleton.joints[start].name.clone(),
+    };
+    let child_start = kind.primary_child().and_then(|c| starts.get(&c)).copied();
+    let (frame, mut bone) = if let Some(c) = child_start {
+        (
+            skeleton.joints[c].parent.ok_or_else(degenerate)?,
+            [world.positions[start], world.positions[c]],
+        )
+    } else {
+        // An end segment: its bone runs to the farthest point that rides on it.
+        let origin = world.positions[start];
+        let mut best: Option<(f32, usize, Vec3)> = None;
+        for (j, joint) in skeleton.joints.iter().enumerate() {
+            if owner[j] != Some(s) {
+                continue;
+            }
+            let mut candidates = Vec::with_capacity(2);
+            if let (Some(p), true) = (joint.parent, j != start) {
+                candidates.push((p, world.positions[j]));
+            }
+            if let Some(end) = joint.end_site {
+                candidates.push((
+                    j,
+                    world.positions[j] + world.rotations[j] * (end * metres_per_unit),
+                ));
+            }
+            for (frame, point) in candidates {
+                let d = point.distance(origin);
+                if best.is_none_or(|(bd, _, _)| d > bd) {
+                    best = Some((d, frame, point));
+                }
+            }
+        }
+        let (_, frame, point) = best.ok_or_else(degenerate)?;
+        (frame, [origin, point])
+    };
+    if kind == SegmentKind::Pelvis {
+        // The pelvis' bone runs between the hip joints.
+        if let (Some(l), Some(r)) = (
+            starts.get(&SegmentKind::LeftThigh),
+            starts.get(&SegmentKind::RightThigh),
+        ) {
+            bone = [world.positions[*l], world.positions[*r]];
+        }
+    }
+    if bone[0].distance(bone[1]) < MIN_LENGTH_M {
+        return Err(degenerate());
+    }
+    Ok((frame, bone))
+}
+
+struct CapsuleGeometry {
+    radius_m: f32,
+    half_height_m: f32,
+    rotation: Quat,
+}
+
+/// The capsule of a segment: limbs span their bone exactly (rounded ends at the joints);
+/// trunk and head capsules have their cylinder along the whole bone.
+fn capsule(kind: SegmentKind, bone: [Vec3; 2], length_m: f32, height_m: f32) -> CapsuleGeometry {
+    let table_radius = kind.radius_fraction_of_height() * height_m;
+    let is_trunk = kind.side().is_none();
+    let (radius_m, half_height_m) = if is_trunk {
+        (table_radius, length_m * 0.5)
+    } else {
+        let r = table_radius.min(length_m * 0.5);
+        (r, (length_m * 0.5 - r).max(0.0))
+    };
+    let axis = (bone[1] - bone[0]).normalize_or(Vec3::Y);
+    CapsuleGeometry {
+        radius_m,
+        half_height_m,
+        rotation: Quat::from_rotation_arc(Vec3::Y, axis),
+    }
+}
+
+/// Principal moments of a solid capsule of uniform density along Y (cylinder of height
+/// `2·half_height`, two hemispherical caps), about its centre: (transverse, axial, transverse).
+pub(crate) fn capsule_inertia(mass_kg: f64, half_height_m: f32, radius_m: f32) -> Vec3 {
+    let r = f64::from(radius_m);
+    let h = 2.0 * f64::from(half_height_m);
+    let v_cyl = std::f64::consts::PI * r * r * h;
+    let v_ball = 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+    let m_cyl = mass_kg * v_cyl / (v_cyl + v_ball);
+    let m_ball = mass_kg - m_cyl;
+    let axial = m_cyl * r * r / 2.0 + m_ball * 2.0 / 5.0 * r * r;
+    let transverse = m_cyl * (h * h / 12.0 + r * r / 4.0)
+        + m_ball * (2.0 / 5.0 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
+    Vec3::new(transverse as f32, axial as f32, transverse as f32)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn capsule_inertia_reduces_to_a_ball() {
+        let i = capsule_inertia(2.0, 0.0, 0.5);
+        let ball = 2.0 / 5.0 * 2.0 * 0.25;
+        assert!((i - Vec3::splat(ball as f32)).abs().max_element() < 1e-6);
+    }
+
+    #[test]
+    fn capsule_inertia_of_a_long_capsule_approaches_a_rod() {
+        let i = capsule_inertia(1.0, 50.0, 0.01);
+        let rod = 100.0_f32 * 100.0 / 12.0;
+        assert!((i.x / rod - 1.0).abs() < 1e-3, "{} vs {rod}", i.x);
+    }
+}
