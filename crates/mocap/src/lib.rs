@@ -42,8 +42,8 @@ pub use clip::{Clip, ClipError};
 pub use clock::monotonic_now_s;
 pub use clock_sync::{ClockSync, OFFSET_WINDOW};
 pub use conditioning::{
-    ConditionCounters, Conditioned, Conditioner, ConditioningConfig, FilterSignal, OneEuroConfig,
-    OneEuroFilter, OneEuroRotation, Rejection,
+    AngularSpeedPolicy, ConditionCounters, Conditioned, Conditioner, ConditioningConfig,
+    FilterSignal, OneEuroConfig, OneEuroFilter, OneEuroRotation, Rejection,
 };
 pub use playback::{ClipPlayback, WallClockPlayback};
 pub use pose::{Pose, WorldPose};

@@ -3,7 +3,8 @@
 use glam::{Quat, Vec3};
 
 use crate::conditioning::{
-    ConditionCounters, ConditioningConfig, OneEuroFilter, OneEuroRotation, Rejection,
+    AngularSpeedPolicy, ConditionCounters, ConditioningConfig, OneEuroFilter, OneEuroRotation,
+    Rejection,
 };
 use crate::{Pose, Sample};
 
@@ -108,16 +109,15 @@ impl Conditioner {
             if (now_s - sample.capture_time_s).abs() > self.config.freshness_window_s {
                 return Err(Rejection::Stale);
             }
+            let rejects = self.config.angular_speed_policy == AngularSpeedPolicy::RejectSample;
             let dt = sample.capture_time_s - newest_time_s;
-            if dt > 0.0 {
-                let limit = f64::from(self.config.max_angular_speed_rad_per_s);
-                let max_angle = self
+            if rejects && let Some(max_angle) = self.max_plausible_angle(dt) {
+                let too_fast = self
                     .raw_rotations
                     .iter()
                     .zip(&pose.rotations)
-                    .map(|(a, b)| a.angle_between(*b))
-                    .fold(0.0_f32, f32::max);
-                if f64::from(max_angle) / dt > limit {
+                    .any(|(a, b)| a.angle_between(*b) > max_angle);
+                if too_fast {
                     return Err(Rejection::AngularSpeed);
                 }
             }
@@ -125,6 +125,12 @@ impl Conditioner {
             return Err(Rejection::Stale);
         }
         Ok(())
+    }
+
+    /// The largest plausible rotation of a joint over `dt` seconds; `None` when capture times
+    /// do not advance (they carry no speed information then).
+    fn max_plausible_angle(&self, dt: f64) -> Option<f32> {
+        (dt > 0.0).then(|| (f64::from(self.config.max_angular_speed_rad_per_s) * dt) as f32)
     }
 
     /// Checks `sample` at `now_s`; accepts it (counting, filtering, and holding it as the
@@ -142,7 +148,9 @@ impl Conditioner {
     fn accept(&mut self, sample: &Sample) {
         self.counters.accepted += 1;
         let mut dt = DEFAULT_INTERVAL_S;
+        let mut max_angle = None;
         if let Some((newest, newest_time_s)) = self.newest {
+            max_angle = self.max_plausible_angle(sample.capture_time_s - newest_time_s);
             let step = sample.sequence - newest;
             self.counters.sequence_gaps += step - 1;
             self.seen = if step >= SEEN_WINDOW {
@@ -158,8 +166,23 @@ impl Conditioner {
         }
         self.seen |= 1;
         self.newest = Some((sample.sequence, sample.capture_time_s));
-        self.raw_rotations.clear();
-        self.raw_rotations.extend_from_slice(&sample.pose.rotations);
+        let hold = self.config.angular_speed_policy == AngularSpeedPolicy::HoldJoint;
+        match max_angle {
+            Some(max_angle) if hold => {
+                // Offending joints keep their last good rotation, which stays the baseline.
+                for (good, new) in self.raw_rotations.iter_mut().zip(&sample.pose.rotations) {
+                    if good.angle_between(*new) > max_angle {
+                        self.counters.held_joints += 1;
+                    } else {
+                        *good = *new;
+                    }
+                }
+            }
+            _ => {
+                self.raw_rotations.clear();
+                self.raw_rotations.extend_from_slice(&sample.pose.rotations);
+            }
+        }
 
         let latest = self.latest.get_or_insert_with(|| Sample {
             sequence: sample.sequence,
@@ -177,10 +200,7 @@ impl Conditioner {
             .translations
             .extend_from_slice(&sample.pose.translations);
         latest.pose.rotations.clear();
-        latest
-            .pose
-            .rotations
-            .extend_from_slice(&sample.pose.rotations);
+        latest.pose.rotations.extend_from_slice(&self.raw_rotations);
         let dt = dt as f32;
         if let (Some(root_filter), Some(root)) =
             (&mut self.root_filter, latest.pose.translations.first_mut())
@@ -307,6 +327,29 @@ mod tests {
             Some(Rejection::OutOfOrder)
         );
         assert_eq!(c.counters().sequence_gaps, 1);
+    }
+
+    #[test]
+    fn hold_joint_keeps_the_body_and_freezes_the_glitching_joint() {
+        let config = ConditioningConfig {
+            angular_speed_policy: AngularSpeedPolicy::HoldJoint,
+            ..unfiltered()
+        };
+        let mut c = Conditioner::new(2, config);
+        c.offer(&sample(1, 0.0, 0.1), 0.0).unwrap();
+        // Joint 1 jumps by 2 rad in one frame; joint 0 (the root) moves plausibly.
+        let mut glitch = sample(2, DT, 2.1);
+        glitch.pose.rotations[0] = Quat::from_rotation_y(0.05);
+        glitch.pose.translations[0].x = 0.5;
+        let out = c.offer(&glitch, DT).unwrap();
+        assert_eq!(out.pose.rotations[0], Quat::from_rotation_y(0.05));
+        assert_eq!(out.pose.rotations[1], Quat::from_rotation_z(0.1), "held");
+        assert_eq!(out.pose.translations[0].x, 0.5);
+        // The held value stays the baseline: back near it is plausible again.
+        let out = c.offer(&sample(3, 2.0 * DT, 0.12), 2.0 * DT).unwrap();
+        assert!((out.pose.rotations[1].angle_between(Quat::IDENTITY) - 0.12).abs() < 1e-5);
+        let n = c.counters();
+        assert_eq!((n.accepted, n.angular_speed, n.held_joints), (3, 0, 1));
     }
 
     #[test]

@@ -15,6 +15,9 @@ pub struct ConditioningConfig {
     /// A sample whose rotation of any joint changed faster than this since the last accepted
     /// sample is implausible, rad/s. Default 40.
     pub max_angular_speed_rad_per_s: f32,
+    /// What an implausible angular speed costs: the whole sample (default), or only the
+    /// offending joints, which keep their last good rotation.
+    pub angular_speed_policy: AngularSpeedPolicy,
     /// How far a quaternion's length may be from 1. Default 1e-3.
     pub unit_quaternion_tolerance: f32,
     /// The One Euro filter on rotations and the root translation; `None` passes accepted
@@ -27,10 +30,23 @@ impl Default for ConditioningConfig {
         Self {
             freshness_window_s: 0.05,
             max_angular_speed_rad_per_s: 40.0,
+            angular_speed_policy: AngularSpeedPolicy::RejectSample,
             unit_quaternion_tolerance: 1e-3,
             filter: Some(OneEuroConfig::default()),
         }
     }
+}
+
+/// What conditioning does with a sample in which some joint turned implausibly fast.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AngularSpeedPolicy {
+    /// Reject the sample ([`Rejection::AngularSpeed`]).
+    #[default]
+    RejectSample,
+    /// Accept the sample but give the offending joints their last good rotation (counted in
+    /// [`ConditionCounters::held_joints`]). Real captures glitch one joint at a time — CMU
+    /// `131_02`'s right thumb flips by π within a frame — and this keeps the rest of the body live.
+    HoldJoint,
 }
 
 /// Why a sample was thrown out.
@@ -79,6 +95,8 @@ pub struct ConditionCounters {
     pub stale: u64,
     /// Rejected: implausible angular speed.
     pub angular_speed: u64,
+    /// Joint rotations replaced by their last good value ([`AngularSpeedPolicy::HoldJoint`]).
+    pub held_joints: u64,
     /// Sequence numbers skipped between consecutive accepted samples (lost or rejected).
     pub sequence_gaps: u64,
     /// Polls that brought no new accepted sample, so the last good one was held.

@@ -15,5 +15,5 @@ mod one_euro;
 
 pub use conditioned::Conditioned;
 pub use conditioner::Conditioner;
-pub use config::{ConditionCounters, ConditioningConfig, Rejection};
+pub use config::{AngularSpeedPolicy, ConditionCounters, ConditioningConfig, Rejection};
 pub use one_euro::{FilterSignal, OneEuroConfig, OneEuroFilter, OneEuroRotation};

@@ -26,8 +26,8 @@ pub struct OneEuroConfig {
 impl Default for OneEuroConfig {
     fn default() -> Self {
         Self {
-            min_cutoff_hz: 1.5,
-            beta: 0.5,
+            min_cutoff_hz: 1.0,
+            beta: 5.0,
             derivative_cutoff_hz: 1.0,
         }
     }
@@ -246,6 +246,7 @@ mod tests {
                 out += y.angle_between(base).powi(2);
             }
         }
+        eprintln!("rotation jitter energy ratio {}", out / raw);
         assert!(out < 0.1 * raw, "raw {raw}, filtered {out}");
     }
 
