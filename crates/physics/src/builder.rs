@@ -302,11 +302,14 @@ struct CapsuleGeometry {
     rotation: Quat,
 }
 
-/// The capsule of a segment: limbs span their bone exactly (rounded ends at the joints);
-/// trunk and head capsules have their cylinder along the whole bone.
+/// The capsule of a segment: limbs and head span their bone exactly (rounded ends at the
+/// joints); trunk capsules have their cylinder along the whole bone.
 fn capsule(kind: SegmentKind, bone: [Vec3; 2], length_m: f32, height_m: f32) -> CapsuleGeometry {
     let table_radius = kind.radius_fraction_of_height() * height_m;
-    let is_trunk = kind.side().is_none();
+    let is_trunk = matches!(
+        kind,
+        SegmentKind::Pelvis | SegmentKind::Abdomen | SegmentKind::Chest
+    );
     let (radius_m, half_height_m) = if is_trunk {
         (table_radius, length_m * 0.5)
     } else {

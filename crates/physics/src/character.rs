@@ -3,8 +3,9 @@
 
 use glam::{Quat, Vec3};
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, ImpulseJointHandle, InteractionGroups, MassProperties, Pose,
-    RigidBodyBuilder, RigidBodyHandle, RigidBodyType, SphericalJointBuilder,
+    ColliderBuilder, ColliderHandle, ImpulseJointHandle, InteractionGroups, JointAxis,
+    MassProperties, MotorModel, Pose, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
+    SphericalJointBuilder,
 };
 
 use crate::{CharacterSpec, PhysicsWorld, SegmentPoses, TargetVelocities};
@@ -28,6 +29,11 @@ pub struct CharacterOptions {
     pub friction: f32,
     /// Symmetric limit on each of the three joint angles (radians); `None`: no limits.
     pub joint_limit_rad: Option<f32>,
+    /// Passive viscous joint friction, N·m·s/rad (default 0.05): a rapier joint motor with
+    /// zero target velocity on each angular axis. Without it nothing dissipates a limb's spin
+    /// about an axis through its joint and its ground contact (rapier has no torsional
+    /// friction), and a ragdoll never comes to rest. 0 disables it.
+    pub joint_damping_n_m_s_per_rad: f32,
 }
 
 impl Default for CharacterOptions {
@@ -36,6 +42,7 @@ impl Default for CharacterOptions {
             role: CharacterRole::Simulated,
             friction: 0.9,
             joint_limit_rad: None,
+            joint_damping_n_m_s_per_rad: 0.05,
         }
     }
 }
@@ -132,10 +139,14 @@ impl Character {
                     .local_anchor1(seg.anchor_in_parent_m)
                     .local_anchor2(Vec3::ZERO)
                     .contacts_enabled(false);
-                if let Some(limit) = options.joint_limit_rad {
-                    use rapier3d::prelude::JointAxis;
-                    for axis in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ] {
+                for axis in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ] {
+                    if let Some(limit) = options.joint_limit_rad {
                         joint = joint.limits(axis, [-limit, limit]);
+                    }
+                    if options.joint_damping_n_m_s_per_rad > 0.0 {
+                        joint = joint
+                            .motor_model(axis, MotorModel::ForceBased)
+                            .motor_velocity(axis, 0.0, options.joint_damping_n_m_s_per_rad);
                     }
                 }
                 rapier.impulse_joints.insert(bodies[p], body, joint, true)

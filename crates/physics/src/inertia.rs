@@ -1,7 +1,7 @@
 //! Outboard inertia `I_j`: the inertia about joint j, in the world frame, of all bodies outboard
 //! of j (Zordan & Hodgins 2002), accumulated child-to-parent in one pass, in f64.
 
-use glam::{DMat3, DVec3, Mat3};
+use glam::{DMat3, DVec3};
 
 use crate::{Character, PhysicsWorld};
 
@@ -81,8 +81,8 @@ impl Character {
         out.clear();
         for (seg, handle) in self.spec().segments.iter().zip(self.bodies()) {
             let body = &world.rapier.bodies[*handle];
-            let r = Mat3::from_quat(*body.rotation()).as_dmat3();
-            let local = seg.inertia_in_body_kg_m2().as_dmat3();
+            let r = DMat3::from_quat(body.rotation().as_dquat());
+            let local = seg.inertia_in_body_kg_m2();
             out.push(BodyMass {
                 mass_kg: seg.mass_kg,
                 com_m: body.center_of_mass().as_dvec3(),

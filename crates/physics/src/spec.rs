@@ -1,7 +1,7 @@
 //! The character description built from a mocap skeleton: segments, their geometry, mass and
 //! inertia (no rapier objects yet; see [`crate::Character`] for those).
 
-use glam::{Mat3, Quat, Vec3};
+use glam::{DMat3, Quat, Vec3};
 use kdcap_mocap::{Pose, Skeleton};
 
 use crate::{SegmentKind, SegmentMapping};
@@ -144,10 +144,11 @@ pub struct SegmentSpec {
 }
 
 impl SegmentSpec {
-    /// The inertia tensor about the COM in the body frame, kg·m².
-    pub fn inertia_in_body_kg_m2(&self) -> Mat3 {
-        let r = Mat3::from_quat(self.capsule_in_body);
-        r * Mat3::from_diagonal(self.principal_inertia_kg_m2) * r.transpose()
+    /// The inertia tensor about the COM in the body frame, kg·m² (f64, exactly symmetric up
+    /// to rounding).
+    pub fn inertia_in_body_kg_m2(&self) -> DMat3 {
+        let r = DMat3::from_quat(self.capsule_in_body.as_dquat());
+        r * DMat3::from_diagonal(self.principal_inertia_kg_m2.as_dvec3()) * r.transpose()
     }
 }
 
