@@ -1,0 +1,122 @@
+//! Commands from the UI to the simulation, and their log in simulation time.
+
+use kdcap_kd::{DampingMode, Gains, ServoMode};
+
+/// A hand, for grasps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Hand {
+    /// The left hand.
+    Left,
+    /// The right hand.
+    Right,
+}
+
+/// A grasp's strength: soft (a spring) or hard (a fixed joint).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum GraspKind {
+    /// A spring between hand and object.
+    #[default]
+    Soft,
+    /// A rigid joint between hand and object.
+    Hard,
+}
+
+/// What to do with a performance source's transport.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TransportCommand {
+    /// Start advancing.
+    Play,
+    /// Stop advancing (the character holds the last pose).
+    Pause,
+    /// Loop at the end of the clip, or not.
+    SetLooping(bool),
+    /// Back to the source's start.
+    Restart,
+    /// Playback speed factor (> 0).
+    SetSpeed(f64),
+    /// Offset added to the source's clock, seconds.
+    SetOffset(f64),
+}
+
+/// One operator action, applied by the simulation before its next step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimCommand {
+    /// Replace a character's gains.
+    SetGains {
+        /// Character index in scene order.
+        character: usize,
+        /// The new gains.
+        gains: Gains,
+    },
+    /// Set one body's kinematic-servo multiplier.
+    SetMultiplier {
+        /// Character index.
+        character: usize,
+        /// Body index in the character's body order.
+        body: usize,
+        /// The multiplier (finite, ≥ 0).
+        value: f32,
+    },
+    /// Back to the paper's multipliers (feet 125, lower legs 25, upper legs 5, others 1).
+    ResetMultipliers {
+        /// Character index.
+        character: usize,
+    },
+    /// Kinematic forces on or off (ramped by the controller).
+    SetKinematic {
+        /// Character index.
+        character: usize,
+        /// On (true) or off.
+        on: bool,
+    },
+    /// What the servos damp.
+    SetDamping {
+        /// Character index.
+        character: usize,
+        /// The mode.
+        mode: DampingMode,
+    },
+    /// How the servos are integrated.
+    SetServo {
+        /// Character index.
+        character: usize,
+        /// The mode.
+        mode: ServoMode,
+    },
+    /// Drive a performance source's transport.
+    Transport {
+        /// Source index (scene order).
+        source: usize,
+        /// What to do.
+        command: TransportCommand,
+    },
+    /// Start a grasp with one hand on an object.
+    GraspStart {
+        /// Character index.
+        character: usize,
+        /// Which hand.
+        hand: Hand,
+        /// Soft or hard.
+        kind: GraspKind,
+        /// Object index.
+        object: usize,
+    },
+    /// Release a hand's grasp.
+    GraspStop {
+        /// Character index.
+        character: usize,
+        /// Which hand.
+        hand: Hand,
+    },
+}
+
+/// A command as it was applied: simulation time and step it took effect at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedCommand {
+    /// Simulated time at which the command took effect (before that step ran), seconds.
+    pub sim_time_s: f64,
+    /// The step index it took effect at.
+    pub step: u64,
+    /// The command.
+    pub command: SimCommand,
+}

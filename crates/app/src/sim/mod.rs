@@ -1,0 +1,20 @@
+//! The simulation side of the GUI: the thread that owns the world, the commands the UI sends
+//! it and the snapshots it publishes.
+
+mod command;
+mod latency;
+mod pacer;
+mod scene_world;
+mod snapshot;
+mod thread;
+mod transport;
+
+pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
+pub use latency::{LatencySummary, LatencyWindow};
+pub use pacer::Pacer;
+pub use scene_world::{GRASP_UNAVAILABLE, RECORD_UNAVAILABLE, SceneSim};
+pub use snapshot::{
+    BodyView, CharacterView, ObjectView, SimStats, Snapshot, SnapshotSlot, TransportView,
+};
+pub use thread::{SimHandle, SimOptions, SimWorld, StepTiming};
+pub use transport::{TransportSource, TransportState};

@@ -1,0 +1,190 @@
+//! What the simulation thread publishes for the UI, and the slot it is published through.
+//!
+//! The slot is a mutex around an `Arc<Snapshot>`: publishing swaps a pointer, reading clones
+//! one, so the lock is held for a few nanoseconds on either side and neither thread ever waits
+//! on the other's work. (A triple buffer or arc-swap would remove even that; a pointer swap under
+//! a mutex is enough at the rates we run — hundreds of publishes a second — and needs no extra
+//! dependency.) The simulation recycles the previous snapshot's allocation when the UI no longer
+//! holds it, so steady-state publishing does not allocate.
+
+use std::sync::{Arc, Mutex, PoisonError};
+
+use glam::{Quat, Vec3};
+use kdcap_kd::{DampingMode, Gains, LimbClass, ServoMode};
+
+/// One rigid body of a character, as drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyView {
+    /// Segment name (`pelvis`, `l_thigh`, …).
+    pub name: String,
+    /// Leg class of the segment, for the multiplier body map.
+    pub class: LimbClass,
+    /// Centre of mass in the world, metres.
+    pub position: Vec3,
+    /// Orientation in the world.
+    pub rotation: Quat,
+    /// The capsule's segment (bone) end points in the world, metres.
+    pub bone: [Vec3; 2],
+    /// Capsule radius, metres.
+    pub radius: f32,
+    /// The kinematic servo multiplier the simulation uses for this body now.
+    pub multiplier: f32,
+    /// Force the controller applied to this body in the last step, newtons.
+    pub force: Vec3,
+}
+
+/// A scene object, as drawn and listed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectView {
+    /// Name in the scene file.
+    pub name: String,
+    /// Object kind (`box`, `balloon`, …).
+    pub kind: String,
+    /// Position in the world, metres.
+    pub position: Vec3,
+    /// Orientation in the world.
+    pub rotation: Quat,
+    /// Half extents of its bounding box, metres.
+    pub half_extents: Vec3,
+}
+
+/// One character's state and controller settings.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CharacterView {
+    /// Name in the scene file.
+    pub name: String,
+    /// Simulated bodies, in body order.
+    pub bodies: Vec<BodyView>,
+    /// The raw performance on the character's segments (the ghost): each segment's bone end
+    /// points as the performance places them, world metres.
+    pub ghost_bones: Vec<[Vec3; 2]>,
+    /// Whole-body centre of mass, when the simulation reports it.
+    pub com: Option<Vec3>,
+    /// Support polygon on the ground (convex, counter-clockwise), when contacts report it.
+    pub support_polygon: Option<Vec<Vec3>>,
+    /// The controller's gains now.
+    pub gains: Gains,
+    /// Whether kinematic forces are switched on (the ramp's goal).
+    pub kinematic_on: bool,
+    /// The kinematic forces' ramp weight now, 0‥1.
+    pub kinematic_weight: f32,
+    /// Damping mode in use.
+    pub damping: DampingMode,
+    /// Servo integration in use.
+    pub servo: ServoMode,
+    /// RMS position error of the bodies against the performance now, metres.
+    pub tracking_error_m: f32,
+}
+
+/// The performance source's transport, as the simulation runs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransportView {
+    /// Source name.
+    pub source: String,
+    /// Whether the source advances.
+    pub playing: bool,
+    /// Whether a clip source loops at its end.
+    pub looping: bool,
+    /// Playback speed factor.
+    pub speed: f64,
+    /// Offset added to the source's clock, seconds.
+    pub offset_s: f64,
+    /// The source's own time now, seconds.
+    pub source_time_s: f64,
+}
+
+/// Per-step timings and the pipeline's health figures.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SimStats {
+    /// Steps run.
+    pub steps: u64,
+    /// Physics step, seconds of simulated time.
+    pub dt_s: f64,
+    /// Steps per wall-clock second over the last second.
+    pub rate_hz: f64,
+    /// Controller time of the last step, microseconds.
+    pub controller_us: f64,
+    /// Physics time of the last step, microseconds.
+    pub physics_us: f64,
+    /// Wall-clock seconds the simulation could not keep up with, in total.
+    pub slipped_s: f64,
+    /// Sample capture → state published, median, seconds.
+    pub capture_to_publish_p50_s: f64,
+    /// Sample capture → state published, 99th percentile, seconds.
+    pub capture_to_publish_p99_s: f64,
+    /// Rejected samples per reason, since the start.
+    pub rejected: Vec<(String, u64)>,
+    /// Commands applied since the start.
+    pub commands_applied: u64,
+    /// The last command the simulation refused, and why.
+    pub last_command_error: Option<String>,
+}
+
+/// Everything the UI shows about one instant of the simulation.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Snapshot {
+    /// Scene name.
+    pub scene: String,
+    /// Simulated time, seconds.
+    pub sim_time_s: f64,
+    /// Session clock (seconds since the simulation thread started) at publishing.
+    pub published_at_s: f64,
+    /// Capture time (session clock) of the newest performance sample the state includes.
+    pub newest_capture_s: Option<f64>,
+    /// Characters, in scene order.
+    pub characters: Vec<CharacterView>,
+    /// Scene objects.
+    pub objects: Vec<ObjectView>,
+    /// Performance sources' transport.
+    pub transport: Vec<TransportView>,
+    /// Why grasping cannot be used, when it cannot (`None` once the build supports it).
+    pub grasp_unavailable: Option<String>,
+    /// Why takes cannot be recorded, when they cannot.
+    pub record_unavailable: Option<String>,
+    /// Timings and counters.
+    pub stats: SimStats,
+}
+
+/// The newest snapshot, shared between the simulation (writer) and the UI (readers).
+#[derive(Debug, Default)]
+pub struct SnapshotSlot {
+    current: Mutex<Arc<Snapshot>>,
+}
+
+impl SnapshotSlot {
+    /// A slot holding `first`.
+    pub fn new(first: Snapshot) -> Self {
+        Self {
+            current: Mutex::new(Arc::new(first)),
+        }
+    }
+
+    /// The newest snapshot (a pointer clone).
+    pub fn latest(&self) -> Arc<Snapshot> {
+        Arc::clone(&self.current.lock().unwrap_or_else(PoisonError::into_inner))
+    }
+
+    /// Publishes `next`, returning the snapshot it replaces (for reuse).
+    pub fn publish(&self, next: Arc<Snapshot>) -> Arc<Snapshot> {
+        let mut guard = self.current.lock().unwrap_or_else(PoisonError::into_inner);
+        std::mem::replace(&mut *guard, next)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn readers_see_the_newest_and_writers_get_the_old_back() {
+        let slot = SnapshotSlot::new(Snapshot::default());
+        let first = slot.latest();
+        let next = Snapshot {
+            sim_time_s: 1.5,
+            ..Snapshot::default()
+        };
+        let old = slot.publish(Arc::new(next));
+        assert!(Arc::ptr_eq(&old, &first));
+        assert_eq!(slot.latest().sim_time_s, 1.5);
+    }
+}

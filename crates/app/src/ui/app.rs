@@ -1,0 +1,259 @@
+//! The eframe application: the operator window (panel + 3D viewport) and the actor projection
+//! (a second OS window), reading the simulation's newest snapshot each frame.
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::Instant;
+
+use egui::{Key, ViewportBuilder, ViewportCommand, ViewportId};
+
+use super::actor::{ActorCameraMode, ActorWindow};
+use super::panel::OperatorPanel;
+use super::scene_view::ViewOptions;
+use super::shortcuts::{self, Shortcut};
+use super::viewport3d::SceneViewport;
+use crate::sim::{LatencyWindow, SimHandle, Snapshot};
+
+/// Unattended-run settings: when to take screenshots and when to quit.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Unattended {
+    /// Seconds after start to take the screenshots.
+    pub screenshot_after_s: Option<f64>,
+    /// Where the operator window's screenshot goes; the actor window's goes next to it with
+    /// `-actor` added to the file stem.
+    pub screenshot: Option<PathBuf>,
+    /// Seconds after start to close the app (after pending screenshots are written).
+    pub exit_after_s: Option<f64>,
+}
+
+impl Unattended {
+    /// Where the actor window's screenshot goes for `operator` (`shot.png` → `shot-actor.png`).
+    pub fn actor_path(operator: &std::path::Path) -> PathBuf {
+        let stem = operator
+            .file_stem()
+            .map_or_else(|| "screenshot".into(), |s| s.to_string_lossy().into_owned());
+        operator.with_file_name(format!("{stem}-actor.png"))
+    }
+}
+
+/// Screenshots in flight: `None` until taken, then the outcome.
+type ShotResult = Arc<Mutex<Vec<Result<PathBuf, String>>>>;
+
+/// The kdcap GUI.
+pub struct KdcapApp {
+    sim: SimHandle,
+    panel: OperatorPanel,
+    operator_view: SceneViewport,
+    actor: ActorWindow,
+    view_options: ViewOptions,
+    unattended: Unattended,
+    started: Instant,
+    shots_requested: bool,
+    shots: ShotResult,
+    presented: LatencyWindow,
+    shown_capture: Option<f64>,
+    counted_capture: Option<f64>,
+}
+
+impl KdcapApp {
+    /// A GUI on the running simulation `sim`.
+    pub fn new(sim: SimHandle, unattended: Unattended) -> Self {
+        Self {
+            sim,
+            panel: OperatorPanel::default(),
+            operator_view: SceneViewport::new("operator view"),
+            actor: ActorWindow::default(),
+            view_options: ViewOptions::default(),
+            unattended,
+            started: Instant::now(),
+            shots_requested: false,
+            shots: Arc::default(),
+            presented: LatencyWindow::new(1024),
+            shown_capture: None,
+            counted_capture: None,
+        }
+    }
+
+    /// The operator panel's state (tests read it).
+    pub fn panel(&self) -> &OperatorPanel {
+        &self.panel
+    }
+
+    /// Capture → frame presented: by the start of this frame, the previous frame (which showed
+    /// `shown_capture`) has been handed to the compositor.
+    fn measure_presented(&mut self) {
+        if let Some(capture) = self.shown_capture
+            && self.counted_capture != Some(capture)
+        {
+            self.presented.push(self.sim.session_now_s() - capture);
+            self.counted_capture = Some(capture);
+        }
+        self.panel.presented = self.presented.summary();
+    }
+
+    fn handle_window_shortcuts(&mut self, ctx: &egui::Context, rest: &[Shortcut]) {
+        for shortcut in rest {
+            match shortcut {
+                Shortcut::FullScreen => self.actor.toggle_fullscreen(ctx),
+                Shortcut::ToggleForces => self.view_options.forces = !self.view_options.forces,
+                Shortcut::ToggleActorCamera => {
+                    self.actor.camera_mode = match self.actor.camera_mode {
+                        ActorCameraMode::Follow => ActorCameraMode::FirstPerson,
+                        ActorCameraMode::FirstPerson => ActorCameraMode::Follow,
+                    };
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn unattended_steps(&mut self, ctx: &egui::Context) {
+        let elapsed = self.started.elapsed().as_secs_f64();
+        if let (Some(after), Some(path)) = (
+            self.unattended.screenshot_after_s,
+            &self.unattended.screenshot,
+        ) && !self.shots_requested
+            && elapsed >= after
+        {
+            self.shots_requested = true;
+            request_shot(ctx, ViewportId::ROOT, path.clone(), Arc::clone(&self.shots));
+            request_shot(
+                ctx,
+                self.actor.viewport_id(),
+                Unattended::actor_path(path),
+                Arc::clone(&self.shots),
+            );
+        }
+        if let Some(exit) = self.unattended.exit_after_s
+            && elapsed >= exit
+        {
+            let pending = self.shots_requested
+                && self
+                    .shots
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .len()
+                    < 2;
+            if !pending {
+                for outcome in self
+                    .shots
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .iter()
+                {
+                    match outcome {
+                        Ok(path) => tracing::info!("screenshot written to {}", path.display()),
+                        Err(e) => tracing::error!("screenshot failed: {e}"),
+                    }
+                }
+                ctx.send_viewport_cmd_to(ViewportId::ROOT, ViewportCommand::Close);
+            }
+        }
+    }
+
+    /// The screenshots' outcomes so far.
+    pub fn screenshot_outcomes(&self) -> Vec<Result<PathBuf, String>> {
+        self.shots
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .clone()
+    }
+}
+
+fn request_shot(ctx: &egui::Context, viewport: ViewportId, path: PathBuf, shots: ShotResult) {
+    let ctx2 = ctx.clone();
+    ctx.send_viewport_cmd_to(
+        viewport,
+        ViewportCommand::Screenshot(egui::ScreenshotCallback::new(move |image| {
+            let outcome = save_png(&image, &path).map(|()| path);
+            shots
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .push(outcome);
+            ctx2.request_repaint();
+        })),
+    );
+}
+
+fn save_png(image: &egui::ColorImage, path: &std::path::Path) -> Result<(), String> {
+    let [w, h] = image.size;
+    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let buffer = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
+        .ok_or_else(|| format!("screenshot of {w}×{h} has the wrong pixel count"))?;
+    buffer
+        .save(path)
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+impl eframe::App for KdcapApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.measure_presented();
+        let snap: Arc<Snapshot> = self.sim.latest();
+        let render = frame.wgpu_render_state().cloned();
+        let pressed = shortcuts::pressed(&ctx);
+        let mut commands = Vec::new();
+        let rest = self.panel.shortcuts(&pressed, &snap, &mut commands);
+        self.handle_window_shortcuts(&ctx, &rest);
+
+        egui::Panel::left("operator panel")
+            .default_size(430.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    commands.extend(self.panel.show(ui, &snap));
+                });
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut self.view_options.ghost, "ghost");
+                ui.checkbox(&mut self.view_options.forces, "forces (F)");
+                ui.checkbox(&mut self.view_options.balance, "support polygon + COM");
+                ui.separator();
+                ui.label("actor camera (C):");
+                ui.radio_value(
+                    &mut self.actor.camera_mode,
+                    ActorCameraMode::Follow,
+                    "follow",
+                );
+                ui.radio_value(
+                    &mut self.actor.camera_mode,
+                    ActorCameraMode::FirstPerson,
+                    "first person",
+                );
+                if ui.button("actor full screen (F11)").clicked() {
+                    self.actor.toggle_fullscreen(&ctx);
+                }
+            });
+            self.operator_view
+                .show_orbit(ui, render.as_ref(), &snap, self.view_options);
+        });
+        self.actor
+            .show(&ctx, render.as_ref(), &snap, self.view_options);
+        if ctx.input(|i| i.key_pressed(Key::Escape)) && self.actor.is_fullscreen() {
+            self.actor.toggle_fullscreen(&ctx);
+        }
+        for command in commands {
+            self.sim.send(command);
+        }
+        self.shown_capture = snap.newest_capture_s;
+        self.unattended_steps(&ctx);
+        ctx.request_repaint();
+    }
+}
+
+/// Opens the GUI on `sim` and blocks until its window closes.
+pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<(), eframe::Error> {
+    let options = eframe::NativeOptions {
+        viewport: ViewportBuilder::default()
+            .with_title(title)
+            .with_inner_size([1280.0, 800.0]),
+        renderer: eframe::Renderer::Wgpu,
+        ..eframe::NativeOptions::default()
+    };
+    eframe::run_native(
+        title,
+        options,
+        Box::new(move |_cc| Ok(Box::new(KdcapApp::new(sim, unattended)))),
+    )
+}
