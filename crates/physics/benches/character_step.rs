@@ -1,1 +1,130 @@
-fn main() {}
+//! One character (18 segments, the built-in stand-in skeleton) standing on the ground under
+//! both servos (Cartesian on every body, joint servo on every joint, stable form, the paper's
+//! default gains and per-limb multipliers): time per physics step at 1/480 s, servo
+//! computation and outboard inertia included, at 4 (rapier's default), 2 and 1 solver
+//! iterations. Before timing, each variant prints its accuracy after 2 s of standing.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::{DMat3, Vec3};
+use kdcap_mocap::Pose;
+use kdcap_physics::{
+    BuildOptions, Character, CharacterOptions, CharacterSpec, PdGains, PhysicsWorld, SegmentKind,
+    ServoForm, Targets, WorldSettings,
+};
+
+struct Standing {
+    world: PhysicsWorld,
+    character: Character,
+    targets: Targets,
+    inertia: Vec<DMat3>,
+}
+
+/// The paper's per-limb multipliers: feet 125×, lower legs 25×, upper legs 5×, the rest 1×.
+fn multiplier(kind: SegmentKind) -> f32 {
+    match kind {
+        SegmentKind::LeftFoot
+        | SegmentKind::RightFoot
+        | SegmentKind::LeftToe
+        | SegmentKind::RightToe => 125.0,
+        SegmentKind::LeftShin | SegmentKind::RightShin => 25.0,
+        SegmentKind::LeftThigh | SegmentKind::RightThigh => 5.0,
+        _ => 1.0,
+    }
+}
+
+impl Standing {
+    fn new(solver_iterations: usize) -> Self {
+        let skeleton = kdcap_performer::humanoid_skeleton(1.75);
+        let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
+            .expect("stand-in skeleton builds");
+        let mut targets = spec.targets(&Pose::rest(&skeleton));
+        targets.translate(Vec3::Y * -spec.lowest_point_y_m(&targets.poses));
+        let settings = WorldSettings {
+            solver_iterations,
+            ..WorldSettings::default()
+        };
+        let mut world = PhysicsWorld::new(&settings);
+        let character = Character::insert(
+            &mut world,
+            spec,
+            &targets.poses,
+            &CharacterOptions::default(),
+        );
+        Self {
+            world,
+            character,
+            targets,
+            inertia: Vec::new(),
+        }
+    }
+
+    fn step(&mut self) {
+        let kp = PdGains::new(160.0, 25.0);
+        let kq = PdGains::new(450.0, 10.0);
+        self.character
+            .outboard_inertia(&self.world, &mut self.inertia);
+        for (s, seg) in self.character.spec().segments.iter().enumerate() {
+            self.character.apply_cartesian_servo(
+                &mut self.world,
+                s,
+                self.targets.com_m[s],
+                Vec3::ZERO,
+                kp.scaled(multiplier(seg.kind)),
+                ServoForm::Stable,
+            );
+            if seg.parent.is_some() {
+                self.character.apply_joint_servo(
+                    &mut self.world,
+                    s,
+                    self.targets.joint_rotations[s],
+                    Vec3::ZERO,
+                    &self.inertia[s],
+                    kq,
+                    ServoForm::Stable,
+                );
+            }
+        }
+        self.world.step();
+    }
+
+    /// Largest COM tracking error (m) and joint separation (m) over `steps` steps.
+    fn accuracy(&mut self, steps: usize) -> (f32, f32) {
+        let mut state = kdcap_physics::CharacterState::default();
+        let (mut tracking, mut separation) = (0.0_f32, 0.0_f32);
+        for _ in 0..steps {
+            self.step();
+            self.character.read_state(&self.world, &mut state);
+            for (s, seg) in state.segments.iter().enumerate() {
+                tracking = tracking.max(seg.com_m.distance(self.targets.com_m[s]));
+            }
+            separation = separation.max(self.character.max_joint_separation_m(&self.world));
+        }
+        (tracking, separation)
+    }
+}
+
+fn standing(c: &mut Criterion) {
+    let mut group = c.benchmark_group("character_step");
+    for iterations in [4, 2, 1] {
+        let (tracking, separation) = Standing::new(iterations).accuracy(960);
+        println!(
+            "solver iterations {iterations}: over 2 s standing, worst COM tracking error \
+             {:.2} mm, worst joint separation {:.4} mm",
+            tracking * 1e3,
+            separation * 1e3
+        );
+        let mut standing = Standing::new(iterations);
+        group.bench_function(format!("standing_both_servos_iter{iterations}"), |b| {
+            b.iter(|| {
+                standing.step();
+                black_box(&standing.world);
+            });
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, standing);
+criterion_main!(benches);

@@ -284,15 +284,20 @@ impl Character {
 
     /// The lowest point of any capsule, world y, metres (negative: below the ground).
     pub fn lowest_point_y_m(&self, world: &PhysicsWorld) -> f32 {
-        let mut lowest = f32::INFINITY;
-        for (s, seg) in self.spec.segments.iter().enumerate() {
-            let body = &world.rapier.bodies[self.bodies[s]];
-            let axis = seg.capsule_in_body * Vec3::Y * seg.capsule_half_height_m;
-            for end in [seg.com_in_body_m + axis, seg.com_in_body_m - axis] {
-                lowest = lowest.min(body.position().transform_point(end).y - seg.radius_m);
-            }
+        self.spec.lowest_point_y_m(&self.poses(world))
+    }
+
+    /// The current world pose of every segment's body frame.
+    pub fn poses(&self, world: &PhysicsWorld) -> SegmentPoses {
+        let bodies = &world.rapier.bodies;
+        SegmentPoses {
+            origins_m: self
+                .bodies
+                .iter()
+                .map(|h| bodies[*h].translation())
+                .collect(),
+            rotations: self.bodies.iter().map(|h| *bodies[*h].rotation()).collect(),
         }
-        lowest
     }
 
     /// World positions of every joint as seen from the parent and from the child body.

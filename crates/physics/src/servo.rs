@@ -69,6 +69,46 @@ pub fn servo_acceleration(
     }
 }
 
+/// The joint servo's commanded acceleration α (world axes; the torque is `I_j·α`).
+///
+/// `error` is `log(q̂·q⁻¹)` and `velocity_error` is `q̇̂ − q̇`, both in world axes.
+/// `mobility` is `M = (I_c⁻¹ + I_p⁻¹)·I_j`: how much relative angular acceleration of the joint
+/// one unit of commanded α produces when the torque `±I_j·α` turns the child and parent bodies
+/// about their own centres of mass (`I_c`, `I_p`, world axes). Joints pass forces but no
+/// torque, so that is the most the pair can turn; the outboard inertia `I_j` is larger than
+/// either body's own inertia, so a one-body implicit form would under-damp a light body (the
+/// pelvis between two legs and the trunk) and blow up.
+///
+/// The stable form solves the PD law at the end of the step for the relative motion,
+/// `α = kp·(e + h·ė − h²·M·α) + dp·(ė − h·M·α)`, that is
+/// `α = (E + (h·dp + h²·kp)·M)⁻¹ · (kp·(e + h·ė) + dp·ė)`.
+/// The explicit form ignores `mobility`.
+pub fn joint_servo_acceleration(
+    form: ServoForm,
+    gains: PdGains,
+    error: Vec3,
+    velocity_error: Vec3,
+    dt_s: f32,
+    mobility: &DMat3,
+) -> Vec3 {
+    match form {
+        ServoForm::Explicit => servo_acceleration(form, gains, error, velocity_error, dt_s),
+        ServoForm::Stable => {
+            let h = f64::from(dt_s);
+            let kp = f64::from(gains.stiffness_per_s2);
+            let dp = f64::from(gains.damping_per_s);
+            let e = error.as_dvec3();
+            let v = velocity_error.as_dvec3();
+            let rhs = (e + v * h) * kp + v * dp;
+            let system = DMat3::IDENTITY + *mobility * (h * dp + h * h * kp);
+            if system.determinant().abs() < 1e-300 {
+                return Vec3::ZERO;
+            }
+            (system.inverse() * rhs).as_vec3()
+        }
+    }
+}
+
 impl Character {
     /// Applies the Cartesian servo on `segment`: `f = m·a` with `a` from
     /// [`servo_acceleration`] toward `target_com_m` (p̂) with `target_velocity_m_per_s` (ṗ̂;
@@ -98,8 +138,8 @@ impl Character {
     }
 
     /// Applies the joint servo on joint `joint` (between segment `joint` and its parent):
-    /// `u = I_j·α`, α from [`servo_acceleration`] with error `log(q̂·q⁻¹)` and velocity error
-    /// `q̇̂ − q̇`, both turned into world axes; `+u` on the child, `−u` on the parent.
+    /// `u = I_j·α`, α from [`joint_servo_acceleration`] with error `log(q̂·q⁻¹)` and velocity
+    /// error `q̇̂ − q̇`, both turned into world axes; `+u` on the child, `−u` on the parent.
     /// `target_rotation` (q̂) and `target_angular_velocity_rad_per_s` (q̇̂) are in the parent's
     /// body frame; `outboard_inertia_kg_m2` is `I_j` (world, about the joint). Returns u, world, N·m.
     #[expect(
@@ -134,7 +174,15 @@ impl Character {
         let error = parent_rotation * rotation_vector(target_rotation * current.inverse());
         let velocity_error =
             parent_rotation * target_angular_velocity_rad_per_s - (child_angvel - parent_angvel);
-        let alpha = servo_acceleration(form, gains, error, velocity_error, dt);
+        let inverse_inertia = |segment: usize, rotation: Quat| {
+            let r = DMat3::from_quat(rotation.as_dquat());
+            let local = self.spec().segments[segment].inertia_in_body_kg_m2();
+            (r * local * r.transpose()).inverse()
+        };
+        let mobility = (inverse_inertia(joint, child_rotation)
+            + inverse_inertia(parent, parent_rotation))
+            * *outboard_inertia_kg_m2;
+        let alpha = joint_servo_acceleration(form, gains, error, velocity_error, dt, &mobility);
         let torque = (*outboard_inertia_kg_m2 * alpha.as_dvec3()).as_vec3();
         if !torque.is_finite() {
             return Vec3::ZERO;

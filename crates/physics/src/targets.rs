@@ -49,7 +49,33 @@ pub fn rotation_vector(q: Quat) -> Vec3 {
     }
 }
 
+impl Targets {
+    /// Moves every target by `offset_m` (world, metres), e.g. to lift the feet onto the floor.
+    pub fn translate(&mut self, offset_m: Vec3) {
+        for p in self.poses.origins_m.iter_mut().chain(&mut self.com_m) {
+            *p += offset_m;
+        }
+    }
+}
+
 impl CharacterSpec {
+    /// The lowest point of any capsule with the segments at `poses`, world y, metres.
+    pub fn lowest_point_y_m(&self, poses: &SegmentPoses) -> f32 {
+        let mut lowest = f32::INFINITY;
+        for ((seg, origin), rotation) in self
+            .segments
+            .iter()
+            .zip(&poses.origins_m)
+            .zip(&poses.rotations)
+        {
+            let axis = seg.capsule_in_body * Vec3::Y * seg.capsule_half_height_m;
+            for end in [seg.com_in_body_m + axis, seg.com_in_body_m - axis] {
+                lowest = lowest.min((*origin + *rotation * end).y - seg.radius_m);
+            }
+        }
+        lowest
+    }
+
     /// Forward kinematics of `pose` (skeleton units) on the character: each segment's world
     /// rotation is its frame joint's, the root sits at the pelvis joint, and every other
     /// segment at its anchor on the parent. `scratch` keeps the mocap FK between calls.

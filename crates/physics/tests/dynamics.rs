@@ -171,15 +171,7 @@ fn dropped_ragdoll(clip: &Clip, height_m: f32) -> (PhysicsWorld, Character) {
     let spec = cmu_spec(clip);
     let mut layout = spec.reference_layout.clone();
     let mut world = PhysicsWorld::new(&WorldSettings::default());
-    // Lowest capsule point of the layout, computed on a scratch world.
-    let mut scratch = PhysicsWorld::new(&WorldSettings::default());
-    let lowest = Character::insert(
-        &mut scratch,
-        spec.clone(),
-        &layout,
-        &CharacterOptions::default(),
-    )
-    .lowest_point_y_m(&scratch);
+    let lowest = spec.lowest_point_y_m(&layout);
     for o in &mut layout.origins_m {
         o.y += height_m - lowest;
     }
