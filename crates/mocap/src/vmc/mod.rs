@@ -85,6 +85,21 @@ pub struct VmcConfig {
     pub skeleton_units_per_metre: f32,
 }
 
+impl VmcConfig {
+    /// Checks that the unit scale is a positive finite number.
+    pub fn validate(&self) -> std::io::Result<()> {
+        let units = self.skeleton_units_per_metre;
+        if units.is_finite() && units > 0.0 {
+            Ok(())
+        } else {
+            Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!("skeleton units per metre must be positive and finite, got {units}"),
+            ))
+        }
+    }
+}
+
 impl Default for VmcConfig {
     fn default() -> Self {
         Self {
@@ -118,5 +133,21 @@ mod tests {
             assert_eq!(axes.position(v), v * mirror);
         }
         assert_eq!(VmcAxes::AsIs.rotation(q), q);
+    }
+
+    #[test]
+    fn unit_scales_must_be_positive() {
+        assert!(VmcConfig::default().validate().is_ok());
+        for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            let config = VmcConfig {
+                skeleton_units_per_metre: bad,
+                ..VmcConfig::default()
+            };
+            assert!(config.validate().is_err(), "{bad}");
+            assert!(
+                VmcReceiver::bind("127.0.0.1:0", crate::Skeleton { joints: vec![] }, config)
+                    .is_err()
+            );
+        }
     }
 }

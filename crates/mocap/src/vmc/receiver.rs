@@ -48,6 +48,7 @@ impl VmcReceiver {
         skeleton: Skeleton,
         config: VmcConfig,
     ) -> std::io::Result<Self> {
+        config.validate()?;
         let socket = UdpSocket::bind(addr)?;
         socket.set_nonblocking(true)?;
         let port = socket.local_addr()?.port();
@@ -154,9 +155,13 @@ impl VmcReceiver {
         self.pending = false;
         let (root_p, root_q) = self.root;
         let (hips_p, hips_q) = self.hips;
-        self.frame.translations[0] =
-            (root_p + root_q * hips_p) * self.config.skeleton_units_per_metre;
-        self.frame.rotations[0] = root_q * hips_q;
+        if let (Some(t), Some(r)) = (
+            self.frame.translations.first_mut(),
+            self.frame.rotations.first_mut(),
+        ) {
+            *t = (root_p + root_q * hips_p) * self.config.skeleton_units_per_metre;
+            *r = root_q * hips_q;
+        }
         out.push(Sample {
             sequence: self.next_sequence,
             capture_time_s: now_s,
@@ -209,5 +214,154 @@ impl LiveSource for VmcReceiver {
 
     fn source_counters(&self) -> SourceCounters {
         self.counters
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::net::UdpSocket;
+    use std::time::{Duration, Instant};
+
+    use super::*;
+    use crate::Joint;
+    use crate::osc::{OscArg, encode_message};
+    use crate::vmc::VmcAxes;
+
+    fn skeleton(names: &[&str]) -> Skeleton {
+        Skeleton {
+            joints: names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| Joint {
+                    name: (*n).into(),
+                    parent: i.checked_sub(1),
+                    offset: Vec3::new(0.0, 1.0, 0.0),
+                    channels: vec![],
+                    end_site: None,
+                })
+                .collect(),
+        }
+    }
+
+    fn bone(name: &str, q: Quat) -> Vec<u8> {
+        let mut out = Vec::new();
+        let f = OscArg::Float;
+        let args = [
+            OscArg::String(name),
+            f(0.0),
+            f(0.0),
+            f(0.0),
+            f(q.x),
+            f(q.y),
+            f(q.z),
+            f(q.w),
+        ];
+        encode_message(&mut out, BONE_ADDRESS, &args);
+        out
+    }
+
+    fn message(address: &str, args: &[OscArg<'_>]) -> Vec<u8> {
+        let mut out = Vec::new();
+        encode_message(&mut out, address, args);
+        out
+    }
+
+    /// Sends `datagrams` to a fresh receiver and polls until all arrived.
+    fn receive(names: &[&str], datagrams: &[Vec<u8>]) -> (VmcReceiver, Vec<Sample>) {
+        let config = VmcConfig {
+            axes: VmcAxes::AsIs,
+            ..VmcConfig::default()
+        };
+        let mut receiver = VmcReceiver::bind("127.0.0.1:0", skeleton(names), config).unwrap();
+        let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+        for d in datagrams {
+            socket.send_to(d, receiver.local_addr().unwrap()).unwrap();
+        }
+        let mut out = Vec::new();
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while receiver.source_counters().received < datagrams.len() as u64 {
+            assert!(Instant::now() < deadline);
+            receiver.poll(1.5, &mut out);
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        (receiver, out)
+    }
+
+    #[test]
+    fn loose_messages_make_a_frame_at_ok_and_bad_input_is_counted() {
+        let q = Quat::from_rotation_x(0.5);
+        let datagrams = [
+            bone("Head", q),
+            bone("NoSuchBone", q),
+            message(BONE_ADDRESS, &[OscArg::String("Head"), OscArg::Float(1.0)]),
+            message(BONE_ADDRESS, &[OscArg::Int(3)]),
+            b"garbage!".to_vec(),
+            message(
+                "/VMC/Ext/Blend/Val",
+                &[OscArg::String("Joy"), OscArg::Float(1.0)],
+            ),
+            message(OK_ADDRESS, &[OscArg::Int(1)]),
+            // An OK with nothing new since the last frame makes no frame.
+            message(OK_ADDRESS, &[OscArg::Int(1)]),
+        ];
+        let (receiver, out) = receive(&["Hips", "Spine", "Head"], &datagrams);
+        assert_eq!(out.len(), 1);
+        assert_eq!((out[0].sequence, out[0].capture_time_s), (0, 1.5));
+        assert_eq!(out[0].pose.rotations[2], q);
+        assert_eq!(out[0].pose.rotations[1], Quat::IDENTITY, "never sent: rest");
+        assert_eq!(
+            out[0].pose.translations[0],
+            Vec3::new(0.0, 1.0, 0.0),
+            "root offset"
+        );
+        let counters = receiver.source_counters();
+        assert_eq!((counters.received, counters.malformed), (8, 3));
+        assert_eq!(receiver.unmapped_bones(), 1);
+    }
+
+    #[test]
+    fn root_and_hips_compose_into_the_root_joint() {
+        let root_q = Quat::from_rotation_y(0.3);
+        let hips_q = Quat::from_rotation_x(0.2);
+        let f = OscArg::Float;
+        let root = [
+            OscArg::String("root"),
+            f(1.0),
+            f(0.0),
+            f(2.0),
+            f(root_q.x),
+            f(root_q.y),
+            f(root_q.z),
+            f(root_q.w),
+        ];
+        let hips = [
+            OscArg::String("Hips"),
+            f(0.0),
+            f(0.9),
+            f(0.1),
+            f(hips_q.x),
+            f(hips_q.y),
+            f(hips_q.z),
+            f(hips_q.w),
+        ];
+        let datagrams = [
+            message(ROOT_ADDRESS, &root),
+            message(BONE_ADDRESS, &hips),
+            message(OK_ADDRESS, &[]),
+        ];
+        let (_, out) = receive(&["Hips", "Head"], &datagrams);
+        let expected_t = Vec3::new(1.0, 0.0, 2.0) + root_q * Vec3::new(0.0, 0.9, 0.1);
+        assert!(out[0].pose.translations[0].distance(expected_t) < 1e-6);
+        assert!(out[0].pose.rotations[0].angle_between(root_q * hips_q) < 1e-6);
+    }
+
+    #[test]
+    fn an_empty_skeleton_does_not_panic() {
+        let (receiver, out) = receive(
+            &[],
+            &[bone("Hips", Quat::IDENTITY), message(OK_ADDRESS, &[])],
+        );
+        assert!(out.is_empty());
+        assert_eq!(receiver.unmapped_bones(), 1);
     }
 }

@@ -26,6 +26,7 @@ impl VmcSender {
         skeleton: &Skeleton,
         config: VmcConfig,
     ) -> std::io::Result<Self> {
+        config.validate()?;
         let to = to
             .to_socket_addrs()?
             .next()
