@@ -52,10 +52,10 @@ impl MeshBatches {
             run.clear();
         }
         for primitive in &draw_list.primitives {
-            let (mesh, instance) = instance_of(primitive, model_count)?;
-            if !primitive.world_from_local.is_finite() {
+            let Some((mesh, instance)) = instance_of(primitive, model_count)? else {
+                tracing::trace!("skipping a primitive with a non-finite transform or material");
                 continue;
-            }
+            };
             if primitive.material.is_translucent() {
                 let distance = eye.distance_squared(primitive.world_from_local.w_axis.truncate());
                 self.translucent_by_mesh[mesh].push((distance, instance));
@@ -102,11 +102,12 @@ impl MeshBatches {
     }
 }
 
-/// The mesh a primitive draws and its GPU instance.
+/// The mesh a primitive draws and its GPU instance; `None` when its transform, shape or
+/// material is not finite (NaN must not reach the GPU).
 fn instance_of(
     primitive: &Primitive,
     model_count: usize,
-) -> Result<(usize, MeshInstance), RenderError> {
+) -> Result<Option<(usize, MeshInstance)>, RenderError> {
     let (mesh, scale, half_height) = match primitive.shape {
         Shape::Capsule {
             radius_m,
@@ -137,15 +138,30 @@ fn instance_of(
         }
     };
     let model = primitive.world_from_local * Mat4::from_scale(scale);
+    let material = &primitive.material;
+    let color = material.color;
+    let finite = model.is_finite()
+        && half_height.is_finite()
+        && [
+            color.r,
+            color.g,
+            color.b,
+            material.opacity,
+            material.roughness,
+        ]
+        .iter()
+        .all(|v| v.is_finite());
+    if !finite {
+        return Ok(None);
+    }
     let normal = Mat3::from_mat4(model).inverse().transpose();
+    // A zero scale makes the inverse infinite; such an instance is invisible anyway.
     let normal = if normal.is_finite() {
         normal
     } else {
         Mat3::IDENTITY
     };
-    let material = &primitive.material;
-    let color = material.color;
-    Ok((
+    Ok(Some((
         mesh,
         MeshInstance {
             model: model.to_cols_array_2d(),
@@ -153,7 +169,7 @@ fn instance_of(
             color: [color.r, color.g, color.b, material.opacity.clamp(0.0, 1.0)],
             params: [material.roughness.clamp(0.0, 1.0), half_height, 0.0, 0.0],
         },
-    ))
+    )))
 }
 
 #[cfg(test)]
@@ -220,6 +236,40 @@ mod tests {
         assert_eq!(batches.instances[6].color[3], 0.4);
         // Capsule half-height is carried in radius units.
         assert!((batches.instances[0].params[1] - 3.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn non_finite_primitives_are_skipped() {
+        let mut list = DrawList::default();
+        let sphere = Shape::Sphere { radius_m: 0.1 };
+        list.push_primitive(
+            sphere,
+            Mat4::from_translation(Vec3::NAN),
+            Material::default(),
+        );
+        list.push_primitive(
+            sphere,
+            Mat4::IDENTITY,
+            Material::default().with_roughness(f32::NAN),
+        );
+        list.push_primitive(
+            Shape::Sphere {
+                radius_m: f32::INFINITY,
+            },
+            Mat4::IDENTITY,
+            Material::default(),
+        );
+        list.push_primitive(sphere, Mat4::IDENTITY, Material::default());
+        let mut batches = MeshBatches::default();
+        batches.build(&list, Vec3::ZERO, 0).unwrap();
+        assert_eq!(batches.instances.len(), 1);
+        assert!(
+            batches.instances[0]
+                .model
+                .iter()
+                .flatten()
+                .all(|v| v.is_finite())
+        );
     }
 
     #[test]

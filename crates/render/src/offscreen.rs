@@ -148,9 +148,14 @@ impl OffscreenRenderer {
         &self.renderer
     }
 
-    /// The device, e.g. for benchmarks that submit work themselves.
+    /// The device, e.g. for benchmarks that record and submit frames themselves.
     pub fn device(&self) -> &wgpu::Device {
         &self.device
+    }
+
+    /// The queue belonging to [`Self::device`].
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
     }
 
     /// Renders `draw_list` from `camera` into a `width` × `height` image (sRGB RGBA).
