@@ -43,7 +43,7 @@ pub use clock::monotonic_now_s;
 pub use clock_sync::{ClockSync, OFFSET_WINDOW};
 pub use conditioning::{
     AngularSpeedPolicy, ConditionCounters, Conditioned, Conditioner, ConditioningConfig,
-    FilterSignal, OneEuroConfig, OneEuroFilter, OneEuroRotation, Rejection,
+    FilterSignal, OneEuroConfig, OneEuroFilter, OneEuroRotation, RESTART_BEHIND, Rejection,
 };
 pub use playback::{ClipPlayback, WallClockPlayback};
 pub use pose::{Pose, WorldPose};

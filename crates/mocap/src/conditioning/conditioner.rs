@@ -11,6 +11,9 @@ use crate::{Pose, Sample};
 /// Accepted sequence numbers remembered behind the newest, to tell a duplicate from a late
 /// packet.
 const SEEN_WINDOW: u64 = 64;
+/// A fresh sample this many sequence numbers behind the newest means the sender restarted its
+/// numbering (a reconnect); older fresh samples cannot exist otherwise.
+pub const RESTART_BEHIND: u64 = 1024;
 /// The step assumed between samples before two with distinct capture times were seen, seconds.
 const DEFAULT_INTERVAL_S: f64 = 1.0 / 120.0;
 
@@ -79,7 +82,8 @@ impl Conditioner {
 
     /// Whether `sample` would be accepted at `now_s`, and if not why. Checks run in a fixed
     /// order and the first failure is the reason: joint set, finiteness, unit quaternions,
-    /// sequence, freshness, angular speed.
+    /// sequence, freshness, angular speed. A fresh sample more than [`RESTART_BEHIND`] behind
+    /// the newest is a sender restart and is accepted as a new start.
     pub fn check(&self, sample: &Sample, now_s: f64) -> Result<(), Rejection> {
         let pose = &sample.pose;
         if pose.translations.len() != self.joints || pose.rotations.len() != self.joints {
@@ -99,6 +103,11 @@ impl Conditioner {
         if let Some((newest, newest_time_s)) = self.newest {
             if sample.sequence <= newest {
                 let behind = newest - sample.sequence;
+                let fresh = (now_s - sample.capture_time_s).abs() <= self.config.freshness_window_s;
+                if behind > RESTART_BEHIND && fresh {
+                    // The sender restarted: start over from this sample (see `accept`).
+                    return Ok(());
+                }
                 let seen = behind < SEEN_WINDOW && self.seen & (1 << behind) != 0;
                 return Err(if seen {
                     Rejection::Duplicate
@@ -147,6 +156,21 @@ impl Conditioner {
 
     fn accept(&mut self, sample: &Sample) {
         self.counters.accepted += 1;
+        if self
+            .newest
+            .is_some_and(|(newest, _)| sample.sequence <= newest)
+        {
+            // A restarted sender: forget the old numbering, speed baseline and filter history.
+            self.counters.sender_restarts += 1;
+            self.newest = None;
+            self.seen = 0;
+            self.rotation_filters
+                .iter_mut()
+                .for_each(OneEuroRotation::reset);
+            if let Some(root_filter) = &mut self.root_filter {
+                root_filter.reset();
+            }
+        }
         let mut dt = DEFAULT_INTERVAL_S;
         let mut max_angle = None;
         if let Some((newest, newest_time_s)) = self.newest {
@@ -350,6 +374,28 @@ mod tests {
         assert!((out.pose.rotations[1].angle_between(Quat::IDENTITY) - 0.12).abs() < 1e-5);
         let n = c.counters();
         assert_eq!((n.accepted, n.angular_speed, n.held_joints), (3, 0, 1));
+    }
+
+    #[test]
+    fn a_restarted_sender_is_followed_and_old_packets_are_not() {
+        let mut c = Conditioner::new(2, unfiltered());
+        for seq in 5000..5010 {
+            let t = seq as f64 * DT;
+            c.offer(&sample(seq, t, 0.0), t).unwrap();
+        }
+        let now = 5010.0 * DT;
+        // Far behind but stale: an old packet, not a restart.
+        let old = sample(10, now - 1.0, 0.0);
+        assert_eq!(c.offer(&old, now).err(), Some(Rejection::OutOfOrder));
+        // Far behind and fresh: the sender restarted its numbering.
+        assert!(c.offer(&sample(3, now, 0.0), now).is_ok());
+        assert!(c.offer(&sample(4, now + DT, 0.0), now + DT).is_ok());
+        assert_eq!(
+            c.offer(&sample(3, now, 0.0), now + DT).err(),
+            Some(Rejection::Duplicate)
+        );
+        let n = c.counters();
+        assert_eq!((n.accepted, n.sender_restarts, n.sequence_gaps), (12, 1, 0));
     }
 
     #[test]

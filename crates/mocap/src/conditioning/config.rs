@@ -97,6 +97,8 @@ pub struct ConditionCounters {
     pub angular_speed: u64,
     /// Joint rotations replaced by their last good value ([`AngularSpeedPolicy::HoldJoint`]).
     pub held_joints: u64,
+    /// Samples accepted as a new start because the sender restarted its numbering.
+    pub sender_restarts: u64,
     /// Sequence numbers skipped between consecutive accepted samples (lost or rejected).
     pub sequence_gaps: u64,
     /// Polls that brought no new accepted sample, so the last good one was held.

@@ -14,6 +14,6 @@ mod config;
 mod one_euro;
 
 pub use conditioned::Conditioned;
-pub use conditioner::Conditioner;
+pub use conditioner::{Conditioner, RESTART_BEHIND};
 pub use config::{AngularSpeedPolicy, ConditionCounters, ConditioningConfig, Rejection};
 pub use one_euro::{FilterSignal, OneEuroConfig, OneEuroFilter, OneEuroRotation};
