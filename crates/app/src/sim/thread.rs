@@ -95,6 +95,11 @@ impl SimHandle {
         self.slot.latest()
     }
 
+    /// The slot snapshots are published through, for readers on other threads or windows.
+    pub fn snapshots(&self) -> Arc<SnapshotSlot> {
+        Arc::clone(&self.slot)
+    }
+
     /// Queues a command for the next step. Returns false if the simulation thread has ended.
     pub fn send(&self, command: SimCommand) -> bool {
         self.commands.send(command).is_ok()

@@ -1,5 +1,8 @@
-//! The actor projection: a second OS window with its own camera (third-person follow or
-//! first person from the character's head), full screen on F11.
+//! The actor projection: a second OS window (an egui deferred viewport, so it repaints and
+//! screenshots on its own) with its own camera — third-person follow or first person from the
+//! character's head — full screen on F11.
+
+use std::sync::{Arc, Mutex, PoisonError};
 
 use egui::{ViewportBuilder, ViewportCommand, ViewportId};
 use glam::Mat4;
@@ -8,7 +11,7 @@ use kdcap_render::{Camera, FirstPersonCamera, FollowCamera};
 use super::body_map::BodyRegion;
 use super::scene_view::ViewOptions;
 use super::viewport3d::SceneViewport;
-use crate::sim::Snapshot;
+use crate::sim::{Snapshot, SnapshotSlot};
 
 /// Which camera the actor sees through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -20,106 +23,143 @@ pub enum ActorCameraMode {
     FirstPerson,
 }
 
-/// The actor window's state.
-pub struct ActorWindow {
-    /// The camera in use.
-    pub camera_mode: ActorCameraMode,
+/// What the projection window's callback works on (it runs in that window's own frames).
+struct ActorState {
+    camera_mode: ActorCameraMode,
     follow: FollowCamera,
     first_person: FirstPersonCamera,
     fullscreen: bool,
+    options: ViewOptions,
+    render: Option<egui_wgpu::RenderState>,
     view: SceneViewport,
     last_time_s: Option<f64>,
+    snapshots: Arc<SnapshotSlot>,
 }
 
-impl Default for ActorWindow {
-    fn default() -> Self {
-        Self {
-            camera_mode: ActorCameraMode::Follow,
-            follow: FollowCamera::default(),
-            first_person: FirstPersonCamera::default(),
-            fullscreen: false,
-            view: SceneViewport::new("actor view"),
-            last_time_s: None,
-        }
-    }
+/// The actor projection window.
+pub struct ActorWindow {
+    state: Arc<Mutex<ActorState>>,
+}
+
+/// The projection window's viewport id.
+pub fn actor_viewport_id() -> ViewportId {
+    ViewportId::from_hash_of("kdcap actor projection")
 }
 
 impl ActorWindow {
-    /// The egui viewport (OS window) id of the projection.
-    pub fn viewport_id(&self) -> ViewportId {
-        ViewportId::from_hash_of("kdcap actor projection")
+    /// A projection of the snapshots published through `snapshots`.
+    pub fn new(snapshots: Arc<SnapshotSlot>) -> Self {
+        Self {
+            state: Arc::new(Mutex::new(ActorState {
+                camera_mode: ActorCameraMode::Follow,
+                follow: FollowCamera::default(),
+                first_person: FirstPersonCamera::default(),
+                fullscreen: false,
+                options: ViewOptions::default(),
+                render: None,
+                view: SceneViewport::new("actor view"),
+                last_time_s: None,
+                snapshots,
+            })),
+        }
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, ActorState> {
+        self.state.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// The camera in use.
+    pub fn camera_mode(&self) -> ActorCameraMode {
+        self.lock().camera_mode
+    }
+
+    /// Chooses the camera.
+    pub fn set_camera_mode(&self, mode: ActorCameraMode) {
+        self.lock().camera_mode = mode;
     }
 
     /// Whether the projection is full screen.
     pub fn is_fullscreen(&self) -> bool {
-        self.fullscreen
+        self.lock().fullscreen
     }
 
     /// Full screen on or off.
-    pub fn toggle_fullscreen(&mut self, ctx: &egui::Context) {
-        self.fullscreen = !self.fullscreen;
-        ctx.send_viewport_cmd_to(
-            self.viewport_id(),
-            ViewportCommand::Fullscreen(self.fullscreen),
-        );
+    pub fn toggle_fullscreen(&self, ctx: &egui::Context) {
+        toggle_fullscreen(&mut self.lock(), ctx);
     }
 
-    /// The camera for `snap` now.
-    pub fn camera(&mut self, snap: &Snapshot) -> Camera {
-        let character = snap.characters.first();
-        let body = |pred: &dyn Fn(&str) -> bool| {
-            character.and_then(|c| c.bodies.iter().find(|b| pred(&b.name)))
-        };
-        let dt = self
-            .last_time_s
-            .map_or(0.0, |t| (snap.sim_time_s - t).max(0.0) as f32);
-        self.last_time_s = Some(snap.sim_time_s);
-        match self.camera_mode {
-            ActorCameraMode::Follow => {
-                if let Some(root) = body(&|_| true) {
-                    self.follow
-                        .update(Mat4::from_translation(root.position), dt);
-                }
-                self.follow.camera()
-            }
-            ActorCameraMode::FirstPerson => {
-                let head = body(&|n| BodyRegion::of(n) == BodyRegion::Head && n.contains("head"))
-                    .or_else(|| body(&|n| BodyRegion::of(n) == BodyRegion::Head));
-                match head {
-                    Some(h) => self
-                        .first_person
-                        .camera(Mat4::from_rotation_translation(h.rotation, h.position)),
-                    None => self.follow.camera(),
-                }
-            }
-        }
-    }
-
-    /// Shows the projection window (created on first call).
+    /// Keeps the projection window open (call every frame of the operator window).
     pub fn show(
-        &mut self,
+        &self,
         ctx: &egui::Context,
         render: Option<&egui_wgpu::RenderState>,
-        snap: &Snapshot,
         options: ViewOptions,
     ) {
-        let camera = self.camera(snap);
-        let builder = ViewportBuilder::default()
-            .with_title("kdcap — actor projection")
-            .with_inner_size([960.0, 540.0]);
-        let mut toggle = false;
-        ctx.show_viewport_immediate(self.viewport_id(), builder, |ui, _class| {
-            if ui.input(|i| i.key_pressed(egui::Key::F11)) {
-                toggle = true;
+        {
+            let mut state = self.lock();
+            state.options = options;
+            if state.render.is_none() {
+                state.render = render.cloned();
             }
+        }
+        let builder = ViewportBuilder::default()
+            .with_title("kdcap - actor projection")
+            .with_inner_size([960.0, 540.0]);
+        let state = Arc::clone(&self.state);
+        ctx.show_viewport_deferred(actor_viewport_id(), builder, move |ui, _class| {
+            let mut state = state.lock().unwrap_or_else(PoisonError::into_inner);
+            let ctx = ui.ctx().clone();
+            if ui.input(|i| i.key_pressed(egui::Key::F11)) {
+                toggle_fullscreen(&mut state, &ctx);
+            }
+            let snap = state.snapshots.latest();
+            let camera = camera(&mut state, &snap);
+            let ActorState {
+                view,
+                render,
+                options,
+                ..
+            } = &mut *state;
             egui::CentralPanel::default()
                 .frame(egui::Frame::NONE)
                 .show(ui, |ui| {
-                    self.view.show_camera(ui, render, snap, options, &camera);
+                    view.show_camera(ui, render.as_ref(), &snap, *options, &camera);
                 });
+            ctx.request_repaint();
         });
-        if toggle {
-            self.toggle_fullscreen(ctx);
-        }
+    }
+}
+
+fn toggle_fullscreen(state: &mut ActorState, ctx: &egui::Context) {
+    state.fullscreen = !state.fullscreen;
+    ctx.send_viewport_cmd_to(
+        actor_viewport_id(),
+        ViewportCommand::Fullscreen(state.fullscreen),
+    );
+}
+
+/// The actor's camera for `snap` now.
+fn camera(state: &mut ActorState, snap: &Snapshot) -> Camera {
+    let character = snap.characters.first();
+    let body = |pred: &dyn Fn(&str) -> bool| {
+        character.and_then(|c| c.bodies.iter().find(|b| pred(&b.name)))
+    };
+    let dt = state
+        .last_time_s
+        .map_or(0.0, |t| (snap.sim_time_s - t).max(0.0) as f32);
+    state.last_time_s = Some(snap.sim_time_s);
+    if let Some(root) = body(&|_| true) {
+        state
+            .follow
+            .update(Mat4::from_translation(root.position), dt);
+    }
+    match state.camera_mode {
+        ActorCameraMode::Follow => state.follow.camera(),
+        ActorCameraMode::FirstPerson => match body(&|n| BodyRegion::of(n) == BodyRegion::Head) {
+            Some(h) => state
+                .first_person
+                .camera(Mat4::from_rotation_translation(h.rotation, h.position)),
+            None => state.follow.camera(),
+        },
     }
 }

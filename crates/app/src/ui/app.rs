@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use egui::{Key, ViewportBuilder, ViewportCommand, ViewportId};
 
-use super::actor::{ActorCameraMode, ActorWindow};
+use super::actor::{ActorCameraMode, ActorWindow, actor_viewport_id};
 use super::panel::OperatorPanel;
 use super::scene_view::ViewOptions;
 use super::shortcuts::{self, Shortcut};
@@ -59,10 +59,10 @@ impl KdcapApp {
     /// A GUI on the running simulation `sim`.
     pub fn new(sim: SimHandle, unattended: Unattended) -> Self {
         Self {
+            actor: ActorWindow::new(sim.snapshots()),
             sim,
             panel: OperatorPanel::default(),
             operator_view: SceneViewport::new("operator view"),
-            actor: ActorWindow::default(),
             view_options: ViewOptions::default(),
             unattended,
             started: Instant::now(),
@@ -97,10 +97,10 @@ impl KdcapApp {
                 Shortcut::FullScreen => self.actor.toggle_fullscreen(ctx),
                 Shortcut::ToggleForces => self.view_options.forces = !self.view_options.forces,
                 Shortcut::ToggleActorCamera => {
-                    self.actor.camera_mode = match self.actor.camera_mode {
+                    self.actor.set_camera_mode(match self.actor.camera_mode() {
                         ActorCameraMode::Follow => ActorCameraMode::FirstPerson,
                         ActorCameraMode::FirstPerson => ActorCameraMode::Follow,
-                    };
+                    });
                 }
                 _ => {}
             }
@@ -119,7 +119,7 @@ impl KdcapApp {
             request_shot(ctx, ViewportId::ROOT, path.clone(), Arc::clone(&self.shots));
             request_shot(
                 ctx,
-                self.actor.viewport_id(),
+                actor_viewport_id(),
                 Unattended::actor_path(path),
                 Arc::clone(&self.shots),
             );
@@ -211,16 +211,10 @@ impl eframe::App for KdcapApp {
                 ui.checkbox(&mut self.view_options.balance, "support polygon + COM");
                 ui.separator();
                 ui.label("actor camera (C):");
-                ui.radio_value(
-                    &mut self.actor.camera_mode,
-                    ActorCameraMode::Follow,
-                    "follow",
-                );
-                ui.radio_value(
-                    &mut self.actor.camera_mode,
-                    ActorCameraMode::FirstPerson,
-                    "first person",
-                );
+                let mut mode = self.actor.camera_mode();
+                ui.radio_value(&mut mode, ActorCameraMode::Follow, "follow");
+                ui.radio_value(&mut mode, ActorCameraMode::FirstPerson, "first person");
+                self.actor.set_camera_mode(mode);
                 if ui.button("actor full screen (F11)").clicked() {
                     self.actor.toggle_fullscreen(&ctx);
                 }
@@ -228,8 +222,7 @@ impl eframe::App for KdcapApp {
             self.operator_view
                 .show_orbit(ui, render.as_ref(), &snap, self.view_options);
         });
-        self.actor
-            .show(&ctx, render.as_ref(), &snap, self.view_options);
+        self.actor.show(&ctx, render.as_ref(), self.view_options);
         if ctx.input(|i| i.key_pressed(Key::Escape)) && self.actor.is_fullscreen() {
             self.actor.toggle_fullscreen(&ctx);
         }

@@ -28,6 +28,8 @@ impl Default for ViewOptions {
 
 /// Metres of arrow per newton of force.
 const ARROW_M_PER_N: f32 = 0.002;
+/// Longest arrow drawn, metres (the feet's servo is 125× the others').
+const ARROW_MAX_M: f32 = 0.4;
 
 fn character_color(index: usize) -> Color {
     const PALETTE: [(u8, u8, u8); 3] = [(214, 140, 62), (80, 140, 210), (120, 180, 90)];
@@ -67,7 +69,7 @@ fn push_character(index: usize, c: &CharacterView, options: ViewOptions, out: &m
         if options.forces && body.force.length_squared() > 1e-6 {
             out.push_arrow(
                 body.position,
-                body.position + body.force * ARROW_M_PER_N,
+                body.position + (body.force * ARROW_M_PER_N).clamp_length_max(ARROW_MAX_M),
                 Color::linear(0.9, 0.8, 0.1),
                 3.0,
                 DepthMode::OnTop,
