@@ -78,6 +78,7 @@ fn encode_submit(c: &mut Criterion) {
     let Ok(mut offscreen) = OffscreenRenderer::new(OffscreenOptions {
         sample_count: 4,
         adapter: AdapterPreference::HighPerformance,
+        ..OffscreenOptions::default()
     }) else {
         eprintln!("skipped: no graphics adapter");
         return;
@@ -135,6 +136,7 @@ fn offscreen_frame(c: &mut Criterion) {
     let Ok(mut offscreen) = OffscreenRenderer::new(OffscreenOptions {
         sample_count: 4,
         adapter: AdapterPreference::HighPerformance,
+        ..OffscreenOptions::default()
     }) else {
         eprintln!("skipped: no graphics adapter");
         return;

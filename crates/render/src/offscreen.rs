@@ -30,6 +30,9 @@ pub struct OffscreenOptions {
     pub sample_count: u32,
     /// Which adapter to use.
     pub adapter: AdapterPreference,
+    /// Graphics APIs to look for adapters on. The default honours env `WGPU_BACKEND`, else
+    /// Vulkan, Metal and DX12.
+    pub backends: wgpu::Backends,
 }
 
 impl Default for OffscreenOptions {
@@ -37,6 +40,7 @@ impl Default for OffscreenOptions {
         Self {
             sample_count: 4,
             adapter: AdapterPreference::HighPerformance,
+            backends: wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY),
         }
     }
 }
@@ -79,9 +83,9 @@ pub struct OffscreenRenderer {
 }
 
 impl OffscreenRenderer {
-    /// Finds an adapter, creates a device and the renderer. Honours `WGPU_BACKEND`.
+    /// Finds an adapter on `options.backends`, creates a device and the renderer.
     pub fn new(options: OffscreenOptions) -> Result<Self, RenderError> {
-        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
+        let backends = options.backends;
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends,
             ..wgpu::InstanceDescriptor::new_without_display_handle()

@@ -235,3 +235,110 @@ fn msaa_smooths_edges() {
         .count();
     assert!(blended > 20, "only {blended} anti-aliased edge pixels");
 }
+
+#[test]
+fn no_adapter_is_an_error_that_says_how_to_get_one() {
+    // No adapter exists on an empty set of backends, whatever the machine has.
+    let Err(err) = kdcap_render::OffscreenRenderer::new(kdcap_render::OffscreenOptions {
+        backends: wgpu::Backends::empty(),
+        ..kdcap_render::OffscreenOptions::default()
+    }) else {
+        panic!("an adapter without backends");
+    };
+    assert!(matches!(err, RenderError::NoAdapter { .. }), "{err}");
+    assert!(
+        err.to_string()
+            .contains("apt-get install mesa-vulkan-drivers"),
+        "{err}"
+    );
+}
+
+/// Renders with a [`kdcap_render::Renderer`] of `format` on `offscreen`'s device, the way the
+/// app does, and reads the texture back.
+fn render_with_format(
+    offscreen: &kdcap_render::OffscreenRenderer,
+    format: wgpu::TextureFormat,
+    list: &DrawList,
+    camera: &Camera,
+    [width, height]: [u32; 2],
+) -> RgbaImage {
+    let (device, queue) = (offscreen.device(), offscreen.queue());
+    let mut renderer = kdcap_render::Renderer::new(device, queue, format, 1);
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: None,
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let row = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: u64::from(row * height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+    renderer
+        .render(&mut encoder, &view, [width, height], list, camera)
+        .expect("render");
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row),
+                rows_per_image: None,
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    queue.submit([encoder.finish()]);
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, |result| result.expect("map"));
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("poll");
+    let mapped = buffer.slice(..).get_mapped_range().expect("mapped");
+    let pixels = mapped
+        .chunks_exact(row as usize)
+        .flat_map(|r| r[..(width * 4) as usize].to_vec())
+        .collect();
+    RgbaImage::from_raw(width, height, pixels).expect("whole rows")
+}
+
+#[test]
+fn non_srgb_targets_like_eframes_get_the_same_picture() {
+    let Some(mut offscreen) = offscreen(1) else {
+        return;
+    };
+    // Opaque only: blending in a non-sRGB target mixes encoded values, which differs by design.
+    let mut list = scenes::standing_character();
+    list.grid = None;
+    let camera = scenes::character_camera();
+    let reference = offscreen.render_to_image(&list, &camera, 96, 96).unwrap();
+    let linear_target = render_with_format(
+        &offscreen,
+        wgpu::TextureFormat::Rgba8Unorm,
+        &list,
+        &camera,
+        [96, 96],
+    );
+    let (mean, max, _) = crate::support::snapshot::difference(&reference, &linear_target);
+    // Without the shader's encoding, mid-tones would be ~70 levels darker.
+    assert!(mean < 1.0 && max <= 8, "mean {mean}, max {max}");
+}

@@ -13,6 +13,7 @@ pub fn offscreen(sample_count: u32) -> Option<OffscreenRenderer> {
     match OffscreenRenderer::new(OffscreenOptions {
         sample_count,
         adapter: AdapterPreference::Software,
+        ..OffscreenOptions::default()
     }) {
         Ok(renderer) => Some(renderer),
         Err(err @ RenderError::NoAdapter { .. }) => {
