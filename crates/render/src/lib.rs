@@ -59,6 +59,7 @@ mod batch;
 mod camera;
 mod draw_list;
 mod error;
+mod frame;
 mod gpu_data;
 mod mesh;
 mod model;
