@@ -77,6 +77,21 @@ impl Camera {
     pub fn clip_from_world(&self, width: u32, height: u32) -> Mat4 {
         self.clip_from_view(width, height) * self.view_from_world()
     }
+
+    /// Where `p_in_world` lands in a `width` × `height` image, in pixels from the top-left
+    /// corner (x right, y down); `None` when it is behind the camera. The result may lie
+    /// outside the image. Useful to check a screenshot shows something where expected.
+    pub fn world_to_pixel(&self, p_in_world: Vec3, width: u32, height: u32) -> Option<glam::Vec2> {
+        let clip = self.clip_from_world(width, height) * p_in_world.extend(1.0);
+        if clip.w <= 0.0 {
+            return None;
+        }
+        let ndc = clip.truncate() / clip.w;
+        Some(glam::Vec2::new(
+            (ndc.x + 1.0) * 0.5 * width as f32,
+            (1.0 - ndc.y) * 0.5 * height as f32,
+        ))
+    }
 }
 
 /// A camera circling a target point, driven by mouse drags and the scroll wheel.
@@ -249,6 +264,22 @@ mod tests {
         let ndc = project(&camera, Vec3::new(0.0, 1.0, 0.0));
         assert!(ndc.x.abs() < 1e-5 && ndc.y.abs() < 1e-5, "{ndc}");
         assert!((0.0..1.0).contains(&ndc.z));
+    }
+
+    #[test]
+    fn world_to_pixel_maps_the_target_to_the_image_centre() {
+        let camera = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO);
+        let centre = camera.world_to_pixel(Vec3::ZERO, 200, 100).unwrap();
+        assert!(
+            (centre - glam::Vec2::new(100.0, 50.0)).length() < 1e-3,
+            "{centre}"
+        );
+        let above = camera.world_to_pixel(Vec3::Y, 200, 100).unwrap();
+        assert!(above.y < 50.0, "up is towards row 0: {above}");
+        assert_eq!(
+            camera.world_to_pixel(Vec3::new(0.0, 0.0, 6.0), 200, 100),
+            None
+        );
     }
 
     #[test]

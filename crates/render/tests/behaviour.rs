@@ -6,14 +6,12 @@ use kdcap_render::{Camera, Color, DepthMode, DrawList, Material, ModelId, Render
 
 use crate::support::{offscreen, scenes};
 
-/// Pixel where `camera` sees `p` in a `width` × `height` image.
+/// Pixel where `camera` sees `p` in `image`.
 fn pixel_of(camera: &Camera, p: Vec3, image: &RgbaImage) -> Rgba<u8> {
-    let ndc = camera
-        .clip_from_world(image.width(), image.height())
-        .project_point3(p);
-    let x = ((ndc.x + 1.0) * 0.5 * image.width() as f32) as u32;
-    let y = ((1.0 - ndc.y) * 0.5 * image.height() as f32) as u32;
-    *image.get_pixel(x, y)
+    let at = camera
+        .world_to_pixel(p, image.width(), image.height())
+        .expect("in front of the camera");
+    *image.get_pixel(at.x as u32, at.y as u32)
 }
 
 fn luminance(p: Rgba<u8>) -> f32 {
