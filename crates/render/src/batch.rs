@@ -56,6 +56,10 @@ impl MeshBatches {
                 tracing::trace!("skipping a primitive with a non-finite transform or material");
                 continue;
             };
+            if primitive.material.opacity <= 0.0 {
+                // Fully transparent: drawing it would only write the ghost depth pre-pass.
+                continue;
+            }
             if primitive.material.is_translucent() {
                 let distance = eye.distance_squared(primitive.world_from_local.w_axis.truncate());
                 self.translucent_by_mesh[mesh].push((distance, instance));
@@ -239,7 +243,7 @@ mod tests {
     }
 
     #[test]
-    fn non_finite_primitives_are_skipped() {
+    fn non_finite_and_invisible_primitives_are_skipped() {
         let mut list = DrawList::default();
         let sphere = Shape::Sphere { radius_m: 0.1 };
         list.push_primitive(
@@ -258,6 +262,11 @@ mod tests {
             },
             Mat4::IDENTITY,
             Material::default(),
+        );
+        list.push_primitive(
+            sphere,
+            Mat4::IDENTITY,
+            Material::default().with_opacity(0.0),
         );
         list.push_primitive(sphere, Mat4::IDENTITY, Material::default());
         let mut batches = MeshBatches::default();

@@ -62,7 +62,7 @@ pub struct Material {
     /// 0 = mirror-like highlight, 1 = fully diffuse.
     pub roughness: f32,
     /// 1 = opaque; below 1 the primitive is drawn in the translucent pass and casts no shadow
-    /// (the ghost of the raw performance).
+    /// (the ghost of the raw performance); at 0 it is not drawn.
     pub opacity: f32,
 }
 

@@ -21,7 +21,7 @@ impl OverlayBatch {
     }
 
     fn push_line(&mut self, start: Vec3, end: Vec3, color: Color, width_px: f32) {
-        if start.is_finite() && end.is_finite() {
+        if start.is_finite() && end.is_finite() && width_px.is_finite() {
             self.lines.push(LineInstance {
                 start: start.to_array(),
                 width_px,
@@ -165,7 +165,7 @@ impl Overlays {
             self.by_depth[slot(arrow.depth)].push_arrow(arrow);
         }
         for marker in &draw_list.markers {
-            if marker.position.is_finite() {
+            if marker.position.is_finite() && marker.size_px.is_finite() {
                 self.by_depth[slot(marker.depth)]
                     .points
                     .push(PointInstance {
@@ -220,6 +220,13 @@ mod tests {
             Vec3::INFINITY,
             Color::WHITE,
             2.0,
+            DepthMode::Tested,
+        );
+        list.push_line(
+            Vec3::ZERO,
+            Vec3::X,
+            Color::WHITE,
+            f32::NAN,
             DepthMode::Tested,
         );
         let mut overlays = Overlays::default();
