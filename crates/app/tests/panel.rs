@@ -1,4 +1,4 @@
-//! The operator panel on the real simulation: egui_kittest drives the widgets, the simulation
+//! The operator panel on the real simulation: `egui_kittest` drives the widgets, the simulation
 //! thread runs `scenes/default.ron` with the stand-in performer, and the assertions read what
 //! the simulation publishes (its controller's settings), not the panel's own state.
 
@@ -20,9 +20,10 @@ struct State {
 
 fn start_sim() -> SimHandle {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
-    let scene = Scene::load(&path).unwrap();
-    let world = World::from_scene(&scene, &RunOptions::default()).unwrap();
-    SimHandle::spawn(SceneSim::new(world, "default"), SimOptions::default()).unwrap()
+    let scene = Scene::load(&path).expect("scenes/default.ron loads");
+    let world = World::from_scene(&scene, &RunOptions::default()).expect("the world builds");
+    SimHandle::spawn(SceneSim::new(world, "default"), SimOptions::default())
+        .expect("the simulation thread starts")
 }
 
 fn harness() -> Harness<'static, State> {

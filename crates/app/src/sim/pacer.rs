@@ -55,6 +55,12 @@ impl Pacer {
         self.steps_since_origin += u64::from(steps);
     }
 
+    /// Wall time at which the last step run was due: the simulated instant it reached, on the
+    /// wall clock.
+    pub fn scheduled_s(&self) -> f64 {
+        self.origin_s + self.steps_since_origin as f64 * self.dt_s
+    }
+
     /// Wall time at which the next step is due.
     pub fn next_due_s(&self) -> f64 {
         self.origin_s + (self.steps_since_origin + 1) as f64 * self.dt_s

@@ -44,7 +44,7 @@ impl std::fmt::Debug for SceneSim {
 struct Detached(Skeleton);
 
 impl LiveSource for Detached {
-    fn name(&self) -> &str {
+    fn name(&self) -> &'static str {
         "detached"
     }
     fn skeleton(&self) -> &Skeleton {

@@ -129,7 +129,8 @@ pub struct Snapshot {
     pub sim_time_s: f64,
     /// Session clock (seconds since the simulation thread started) at publishing.
     pub published_at_s: f64,
-    /// Capture time (session clock) of the newest performance sample the state includes.
+    /// Capture time (session clock) of the newest performance sample the state includes:
+    /// when the performance reached that sample, on the simulation's real-time schedule.
     pub newest_capture_s: Option<f64>,
     /// Characters, in scene order.
     pub characters: Vec<CharacterView>,

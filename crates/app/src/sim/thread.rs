@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -33,7 +33,8 @@ pub trait SimWorld: Send + 'static {
     /// Applies one operator command; the error says why it was refused.
     fn apply(&mut self, command: &SimCommand) -> Result<(), String>;
     /// Writes the world's state into `out` (everything but `out.stats`' timing and latency
-    /// fields, which the thread owns). Reuses `out`'s allocations where it can.
+    /// fields, which the thread owns), with `out.newest_capture_s` in *simulated* time (the
+    /// thread converts it to the session clock). Reuses `out`'s allocations where it can.
     fn fill_snapshot(&self, out: &mut Snapshot);
 }
 
@@ -176,30 +177,30 @@ impl<W: SimWorld> Runner<W> {
                 continue;
             }
             for _ in 0..due {
-                loop {
-                    match self.receiver.try_recv() {
-                        Ok(command) => {
-                            match self.world.apply(&command) {
-                                Ok(()) => commands_applied += 1,
-                                Err(why) => last_error = Some(why),
-                            }
-                            log.push(TimedCommand {
-                                sim_time_s: self.world.sim_time_s(),
-                                step: steps,
-                                command,
-                            });
-                        }
-                        Err(TryRecvError::Empty | TryRecvError::Disconnected) => break,
+                while let Ok(command) = self.receiver.try_recv() {
+                    match self.world.apply(&command) {
+                        Ok(()) => commands_applied += 1,
+                        Err(why) => last_error = Some(why),
                     }
+                    log.push(TimedCommand {
+                        sim_time_s: self.world.sim_time_s(),
+                        step: steps,
+                        command,
+                    });
                 }
                 let timing = self.world.step(self.now_s());
                 steps += 1;
+                pacer.ran(1);
                 // Reuse the snapshot published two steps ago; cloned only if the UI still
                 // holds it.
                 let mut next = spare.take().unwrap_or_default();
                 let snap = Arc::make_mut(&mut next);
                 self.world.fill_snapshot(snap);
                 let now = self.now_s();
+                // The world reports capture times in simulated time; the simulated instant
+                // `t` was due on the session clock at `t + (scheduled - sim_time)`.
+                let sim_to_session = pacer.scheduled_s() - self.world.sim_time_s();
+                snap.newest_capture_s = snap.newest_capture_s.map(|c| c + sim_to_session);
                 if let Some(capture) = snap.newest_capture_s
                     && last_capture != Some(capture)
                 {
@@ -223,7 +224,6 @@ impl<W: SimWorld> Runner<W> {
                 snap.published_at_s = now;
                 spare = Some(self.slot.publish(next));
             }
-            pacer.ran(due);
         }
         log
     }

@@ -177,7 +177,11 @@ fn request_shot(ctx: &egui::Context, viewport: ViewportId, path: PathBuf, shots:
 
 fn save_png(image: &egui::ColorImage, path: &std::path::Path) -> Result<(), String> {
     let [w, h] = image.size;
-    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let bytes: Vec<u8> = image
+        .pixels
+        .iter()
+        .flat_map(egui::Color32::to_array)
+        .collect();
     let buffer = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
         .ok_or_else(|| format!("screenshot of {w}×{h} has the wrong pixel count"))?;
     buffer

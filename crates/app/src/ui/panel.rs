@@ -57,7 +57,7 @@ impl OperatorPanel {
             CollapsingHeader::new("Grasp")
                 .default_open(true)
                 .show(ui, |ui| {
-                    controls::grasps(ui, snap, index, &mut self.grasp, &mut out)
+                    controls::grasps(ui, snap, index, &mut self.grasp, &mut out);
                 });
         }
         CollapsingHeader::new("Objects")
