@@ -36,5 +36,5 @@ pub fn open(scene_path: &Path, options: &RunOptions, gui: &GuiArgs) -> anyhow::R
     let handle =
         SimHandle::spawn(sim, SimOptions::default()).context("starting the simulation thread")?;
     run_gui(handle, &format!("kdcap — {name}"), unattended)
-        .map_err(|e| anyhow::anyhow!("the GUI failed: {e}"))
+        .context("the GUI failed")
 }

@@ -49,6 +49,7 @@ pub struct KdcapApp {
     unattended: Unattended,
     started: Instant,
     shots_requested: bool,
+    closing: bool,
     shots: ShotResult,
     presented: LatencyWindow,
     shown_capture: Option<f64>,
@@ -67,6 +68,7 @@ impl KdcapApp {
             unattended,
             started: Instant::now(),
             shots_requested: false,
+            closing: false,
             shots: Arc::default(),
             presented: LatencyWindow::new(1024),
             shown_capture: None,
@@ -134,7 +136,8 @@ impl KdcapApp {
                     .unwrap_or_else(PoisonError::into_inner)
                     .len()
                     < 2;
-            if !pending {
+            if !pending && !self.closing {
+                self.closing = true;
                 for outcome in self
                     .shots
                     .lock()
@@ -146,9 +149,31 @@ impl KdcapApp {
                         Err(e) => tracing::error!("screenshot failed: {e}"),
                     }
                 }
+                self.log_latency();
                 ctx.send_viewport_cmd_to(ViewportId::ROOT, ViewportCommand::Close);
             }
         }
+    }
+
+    /// Logs the latency figures (info level: `RUST_LOG=kdcap=info`), for BENCHMARKS.md.
+    fn log_latency(&mut self) {
+        let stats = &self.sim.latest().stats;
+        let presented = self.presented.summary();
+        tracing::info!(
+            "latency: capture->state p50 {:.3} ms p99 {:.3} ms; capture->frame p50 {:.3} ms \
+             p99 {:.3} ms over {} frames; {} steps at {:.0} Hz, physics {:.0} us, controller \
+             {:.0} us, fell behind {:.3} s",
+            stats.capture_to_publish_p50_s * 1e3,
+            stats.capture_to_publish_p99_s * 1e3,
+            presented.p50_s * 1e3,
+            presented.p99_s * 1e3,
+            presented.count,
+            stats.steps,
+            stats.rate_hz,
+            stats.physics_us,
+            stats.controller_us,
+            stats.slipped_s,
+        );
     }
 
     /// The screenshots' outcomes so far.
@@ -239,8 +264,20 @@ impl eframe::App for KdcapApp {
     }
 }
 
-/// Opens the GUI on `sim` and blocks until its window closes.
-pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<(), eframe::Error> {
+/// Why the GUI failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GuiError {
+    /// The window or its renderer could not be created or failed.
+    #[error("{0}")]
+    Window(#[from] eframe::Error),
+    /// A requested screenshot could not be taken or written.
+    #[error("screenshot: {0}")]
+    Screenshot(String),
+}
+
+/// Opens the GUI on `sim` and blocks until its window closes; an unattended run fails when a
+/// requested screenshot was not written.
+pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<(), GuiError> {
     let options = eframe::NativeOptions {
         viewport: ViewportBuilder::default()
             .with_title(title)
@@ -248,9 +285,26 @@ pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<()
         renderer: eframe::Renderer::Wgpu,
         ..eframe::NativeOptions::default()
     };
+    let wants_shots = unattended.screenshot.is_some();
+    let shots = ShotResult::default();
+    let app_shots = Arc::clone(&shots);
     eframe::run_native(
         title,
         options,
-        Box::new(move |_cc| Ok(Box::new(KdcapApp::new(sim, unattended)))),
-    )
+        Box::new(move |_cc| {
+            let mut app = KdcapApp::new(sim, unattended);
+            app.shots = app_shots;
+            Ok(Box::new(app))
+        }),
+    )?;
+    let outcomes = shots.lock().unwrap_or_else(PoisonError::into_inner).clone();
+    if let Some(Err(e)) = outcomes.iter().find(|o| o.is_err()) {
+        return Err(GuiError::Screenshot(e.clone()));
+    }
+    if wants_shots && outcomes.len() < 2 {
+        return Err(GuiError::Screenshot(
+            "the window closed before both screenshots were taken".to_owned(),
+        ));
+    }
+    Ok(())
 }

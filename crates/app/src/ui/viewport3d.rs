@@ -139,14 +139,22 @@ impl SceneViewport {
         size: [u32; 2],
         camera: &Camera,
     ) -> Result<egui::TextureId, String> {
-        let gpu = self.gpu.get_or_insert_with(|| Gpu {
-            renderer: Renderer::new(
-                &render.device,
-                &render.queue,
-                FORMAT,
-                supported_sample_count(&render.adapter, FORMAT, 4),
-            ),
-            target: None,
+        let gpu = self.gpu.get_or_insert_with(|| {
+            // A CPU rasterizer (lavapipe) pays for every sample: no MSAA there.
+            let wanted = if render.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+                1
+            } else {
+                4
+            };
+            Gpu {
+                renderer: Renderer::new(
+                    &render.device,
+                    &render.queue,
+                    FORMAT,
+                    supported_sample_count(&render.adapter, FORMAT, wanted),
+                ),
+                target: None,
+            }
         });
         if gpu.target.as_ref().is_none_or(|t| t.size != size) {
             let texture = render.device.create_texture(&wgpu::TextureDescriptor {
