@@ -1,7 +1,7 @@
 //! One simulated character with its source, its KD controller, its targets and its metrics.
 
 use glam::Vec3;
-use kdcap_kd::{KdController, TrackingMetrics};
+use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{LiveSource, Sample, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
@@ -76,6 +76,7 @@ pub struct DrivenCharacter {
     nan_events: u64,
     max_body_speed_m_per_s: f32,
     pelvis_max_height_m: f32,
+    last_outcome: StepOutcome,
 }
 
 impl std::fmt::Debug for DrivenCharacter {
@@ -128,6 +129,7 @@ impl DrivenCharacter {
             nan_events: 0,
             max_body_speed_m_per_s: 0.0,
             pelvis_max_height_m: f32::NEG_INFINITY,
+            last_outcome: StepOutcome::default(),
         }
     }
 
@@ -139,6 +141,11 @@ impl DrivenCharacter {
     /// The target velocities (ṗ̂, q̇̂) of the latest sample.
     pub fn target_velocities(&self) -> &TargetVelocities {
         &self.track.velocities
+    }
+
+    /// What the controller did in the last step (force and torque totals).
+    pub fn last_outcome(&self) -> StepOutcome {
+        self.last_outcome
     }
 
     /// The state read after the last step.
@@ -219,6 +226,7 @@ impl DrivenCharacter {
             &self.track.now,
             &self.track.velocities,
         );
+        self.last_outcome = outcome;
         outcome.non_finite_outputs > 0
     }
 
