@@ -1,0 +1,101 @@
+//! `kdcap run SCENE`: simulate a scene, headless (deterministic, on the simulation clock) or in
+//! the GUI.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use clap::Args;
+use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
+use kdcap_scene::{RunOptions, Scene, run_headless};
+
+/// The options of `kdcap run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The scene file (RON), e.g. scenes/default.ron.
+    pub scene: PathBuf,
+    /// A BVH clip that replaces the source of the next character in scene order (repeatable).
+    #[arg(long = "clip", value_name = "PATH")]
+    pub clips: Vec<PathBuf>,
+    /// Simulated seconds (default: one pass through the longest source).
+    #[arg(long, value_name = "S")]
+    pub seconds: Option<f64>,
+    /// Run without a window, as fast as possible, on the simulation clock alone.
+    #[arg(long)]
+    pub headless: bool,
+    /// Gain overrides for every character, e.g. `kp=0,dp=0` (any of kp, dp, kq, dq).
+    #[arg(long, value_name = "kp=…,dp=…,kq=…,dq=…")]
+    pub set: Option<String>,
+    /// A gain preset for every character: default, balloon, stapler, giant or glider.
+    #[arg(long, value_name = "NAME", value_parser = parse_preset)]
+    pub preset: Option<GainPreset>,
+    /// Physics step in seconds (default: the scene's, 1/480).
+    #[arg(long, value_name = "SECONDS")]
+    pub dt: Option<f64>,
+    /// Servo integration: stable (default) or explicit (the paper's).
+    #[arg(long, value_parser = parse_servo)]
+    pub servo: Option<ServoMode>,
+    /// Damping: relative (default, against the performance's velocity) or absolute (the paper's).
+    #[arg(long, value_parser = parse_damping)]
+    pub damping: Option<DampingMode>,
+    /// Write the report (JSON, fields in docs/report.md) to this file.
+    #[arg(long, value_name = "PATH")]
+    pub report: Option<PathBuf>,
+}
+
+fn parse_preset(s: &str) -> Result<GainPreset, String> {
+    s.parse().map_err(|e: kdcap_kd::KdError| e.to_string())
+}
+
+fn parse_servo(s: &str) -> Result<ServoMode, String> {
+    s.parse().map_err(|e: kdcap_kd::KdError| e.to_string())
+}
+
+fn parse_damping(s: &str) -> Result<DampingMode, String> {
+    s.parse().map_err(|e: kdcap_kd::KdError| e.to_string())
+}
+
+impl RunArgs {
+    /// The scene-independent run options; `--set` is checked here so a bad value fails before
+    /// anything is built.
+    pub fn options(&self) -> anyhow::Result<RunOptions> {
+        if let Some(set) = &self.set {
+            Gains::default()
+                .with_overrides(set)
+                .map_err(|e| anyhow::anyhow!("--set: {e}"))?;
+        }
+        Ok(RunOptions {
+            clips: self.clips.clone(),
+            seconds: self.seconds,
+            preset: self.preset,
+            set: self.set.clone(),
+            dt_s: self.dt,
+            servo: self.servo,
+            damping: self.damping,
+        })
+    }
+}
+
+/// Runs `kdcap run`; without `--headless` the scene opens through `open_gui`.
+pub fn run(
+    args: &RunArgs,
+    open_gui: impl FnOnce(&Path, &RunOptions) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let options = args.options()?;
+    if !args.headless {
+        return open_gui(&args.scene, &options);
+    }
+    let scene = Scene::load(&args.scene)?;
+    let report = run_headless(&scene, &options)?;
+    let json = report.to_json();
+    match &args.report {
+        Some(path) => std::fs::write(path, format!("{json}\n"))
+            .with_context(|| format!("writing the report to {}", path.display()))?,
+        None => {
+            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
+            {
+                println!("{json}");
+            }
+        }
+    }
+    Ok(())
+}
