@@ -13,6 +13,8 @@ use clap::Parser;
 struct Cli {
     #[command(subcommand)]
     command: Option<commands::Command>,
+    #[command(flatten)]
+    gui: kdcap::ui::gui_args::GuiArgs,
 }
 
 fn main() -> ExitCode {
@@ -24,7 +26,7 @@ fn main() -> ExitCode {
         .with_writer(std::io::stderr)
         .init();
     let cli = Cli::parse();
-    match commands::run(cli.command) {
+    match commands::run(cli.command, &cli.gui) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             // One line: input errors already say `FILE:LINE:COL: message` or name the field.

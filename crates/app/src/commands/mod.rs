@@ -1,5 +1,6 @@
 //! The command groups of the `kdcap` CLI.
 
+mod gui;
 mod mocap;
 mod mocap_convert;
 mod mocap_export;
@@ -9,6 +10,7 @@ mod mocap_units;
 mod run;
 
 use clap::Subcommand;
+use kdcap::ui::gui_args::GuiArgs;
 
 /// A top-level command.
 #[derive(Subcommand, Debug)]
@@ -20,13 +22,17 @@ pub enum Command {
     Run(run::RunArgs),
 }
 
-/// Runs `command`; with none, opens the tool on the default scene.
-pub fn run(command: Option<Command>) -> anyhow::Result<()> {
+/// Runs `command`; with none, opens the tool on the default scene (`gui`: the GUI's options).
+pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
     match command {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
-        Some(Command::Run(args)) => run::run(&args, |_, _| {
-            anyhow::bail!("the GUI is not available yet: add --headless")
-        }),
-        None => anyhow::bail!("the GUI is not built yet: give a command (see --help)"),
+        Some(Command::Run(args)) => {
+            run::run(&args, |scene, options| gui::open(scene, options, gui))
+        }
+        None => gui::open(
+            &gui::default_scene_path(),
+            &kdcap_scene::RunOptions::default(),
+            gui,
+        ),
     }
 }
