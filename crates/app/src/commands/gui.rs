@@ -35,6 +35,5 @@ pub fn open(scene_path: &Path, options: &RunOptions, gui: &GuiArgs) -> anyhow::R
     let sim = SceneSim::new(world, &name);
     let handle =
         SimHandle::spawn(sim, SimOptions::default()).context("starting the simulation thread")?;
-    run_gui(handle, &format!("kdcap — {name}"), unattended)
-        .context("the GUI failed")
+    run_gui(handle, &format!("kdcap — {name}"), unattended).context("the GUI failed")
 }
