@@ -236,7 +236,9 @@ fn strike_dir(punch: bool, side: usize, through: Vec3, frame: Frame, body: Propo
 /// Hand goals for `hands` at `point`: one hand on it, or both side by side `half_gap` apart.
 fn spread(hands: Hands, point: Vec3, frame: Frame, half_gap: f32) -> [HandGoal; 2] {
     [0, 1].map(|s| match hands {
-        Hands::Both => HandGoal::World(point + frame.world_from_frame(Vec3::X * side_sign(s) * half_gap)),
+        Hands::Both => {
+            HandGoal::World(point + frame.world_from_frame(Vec3::X * side_sign(s) * half_gap))
+        }
         _ if hands.uses(s) => HandGoal::World(point),
         _ => HandGoal::Hang,
     })
