@@ -159,7 +159,7 @@ pub fn intent(segment: &Segment, body: Proportions, t: f32) -> Intent {
             let mut trunk = toward(held, frame, body);
             // Lean back against the pull in proportion to how far toward the body it draws.
             let toward_body = frame.frame_from_world(*grip - *to).z;
-            trunk.lean_rad -= 0.6 * s * toward_body.clamp(0.0, 0.5);
+            trunk.lean_rad -= 1.5 * s * toward_body.clamp(0.0, 0.4);
             Intent {
                 trunk,
                 hands: spread(Hands::Both, held, frame, 0.12 * scale),

@@ -222,7 +222,7 @@ impl BodySolver {
         // The elbow points down and back, out and forward once the hand is overhead.
         let outward = now.world_from_frame(Vec3::X * side_sign(side));
         let fwd = now.world_from_frame(Vec3::Z);
-        let pole = (outward * 0.4 - Vec3::Y * 0.6 - fwd * 0.6) * (1.0 - raise)
+        let pole = (outward * 0.15 - Vec3::Y * 0.6 - fwd * 0.6) * (1.0 - raise)
             + (outward * 0.7 + fwd * 0.3) * raise;
         let solution = limb.solve(shoulder, hand, pole);
         pose.rotations[joint::SHOULDER[side]] = clavicle_local;
