@@ -11,6 +11,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use kdcap::sim::{GRASP_UNAVAILABLE, SceneSim, SimHandle, SimOptions, Snapshot};
 use kdcap::ui::panel::OperatorPanel;
+use kdcap::ui::shortcuts;
 use kdcap_scene::{RunOptions, Scene, World};
 
 struct State {
@@ -36,7 +37,11 @@ fn harness() -> Harness<'static, State> {
         .build_ui_state(
             |ui, state: &mut State| {
                 let snap = state.sim.latest();
-                for command in state.panel.show(ui, &snap) {
+                let pressed = shortcuts::pressed(ui.ctx());
+                let mut commands = Vec::new();
+                state.panel.shortcuts(&pressed, &snap, &mut commands);
+                commands.extend(state.panel.show(ui, &snap));
+                for command in commands {
                     state.sim.send(command);
                 }
             },
@@ -172,4 +177,26 @@ fn panel_snapshot() {
     let image = harness.render().unwrap();
     assert!(image.width() > 100 && image.height() > 100);
     harness.snapshot("operator_panel");
+}
+
+#[test]
+fn keyboard_shortcuts_reach_the_simulation() {
+    let mut harness = harness();
+    harness.run();
+    let snap = harness.state().sim.latest();
+    assert!(snap.characters[0].kinematic_on);
+    assert!(snap.transport[0].playing);
+    harness.key_press(egui::Key::K);
+    harness.run();
+    wait_for(&harness.state().sim, |s| !s.characters[0].kinematic_on);
+    harness.key_press(egui::Key::Space);
+    harness.run();
+    wait_for(&harness.state().sim, |s| !s.transport[0].playing);
+    // The source clock stands still while paused.
+    let paused_at = harness.state().sim.latest().transport[0].source_time_s;
+    std::thread::sleep(Duration::from_millis(100));
+    assert_eq!(
+        harness.state().sim.latest().transport[0].source_time_s,
+        paused_at
+    );
 }
