@@ -1,0 +1,124 @@
+//! `SceneSim` on the real default scene, stepped directly (no thread, no window): commands
+//! change the controller and the transport drives the performance the character follows.
+
+use std::path::Path;
+
+use glam::Vec3;
+use kdcap::sim::{SceneSim, SimCommand, SimWorld, Snapshot, TransportCommand};
+use kdcap_kd::Gains;
+use kdcap_scene::{RunOptions, Scene, World};
+
+fn default_sim() -> SceneSim {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
+    let scene = Scene::load(&path).expect("scenes/default.ron loads");
+    let world = World::from_scene(&scene, &RunOptions::default()).expect("the world builds");
+    SceneSim::new(world, "default")
+}
+
+fn run_for(sim: &mut SceneSim, seconds: f64) -> Snapshot {
+    let steps = (seconds / sim.dt_s()).round() as usize;
+    for _ in 0..steps {
+        sim.step(0.0);
+    }
+    let mut snap = Snapshot::default();
+    sim.fill_snapshot(&mut snap);
+    snap
+}
+
+fn ghost_distance(a: &Snapshot, b: &Snapshot) -> f32 {
+    let bones = |s: &Snapshot| -> Vec<Vec3> {
+        s.characters[0]
+            .ghost_bones
+            .iter()
+            .flatten()
+            .copied()
+            .collect()
+    };
+    bones(a)
+        .iter()
+        .zip(bones(b))
+        .map(|(p, q)| p.distance(q))
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn transport_pauses_and_resumes_the_performance() {
+    let mut sim = default_sim();
+    // The default performance reaches with the right hand from 4 s on.
+    let before = run_for(&mut sim, 4.5);
+    let later = run_for(&mut sim, 1.0);
+    assert!(
+        ghost_distance(&before, &later) > 0.05,
+        "the performance moves while playing"
+    );
+    sim.apply(&SimCommand::Transport {
+        source: 0,
+        command: TransportCommand::Pause,
+    })
+    .unwrap();
+    let paused = run_for(&mut sim, 0.05);
+    let still = run_for(&mut sim, 1.0);
+    assert!(
+        ghost_distance(&paused, &still) < 1e-6,
+        "paused: the ghost holds"
+    );
+    assert!(!still.transport[0].playing);
+    sim.apply(&SimCommand::Transport {
+        source: 0,
+        command: TransportCommand::Play,
+    })
+    .unwrap();
+    // 5.5 s → 9 s of the performance: the reach ends at 7 s and the arm comes back down.
+    let resumed = run_for(&mut sim, 3.5);
+    assert!(ghost_distance(&still, &resumed) > 0.05, "playing again");
+    assert!(sim.sim_time_s() > 8.0);
+}
+
+#[test]
+fn commands_change_the_controller_and_bad_ones_are_refused() {
+    let mut sim = default_sim();
+    let gains = Gains::preset("glider").unwrap();
+    sim.apply(&SimCommand::SetGains {
+        character: 0,
+        gains,
+    })
+    .unwrap();
+    assert_eq!(sim.world().characters[0].controller.gains, gains);
+    sim.apply(&SimCommand::SetMultiplier {
+        character: 0,
+        body: 2,
+        value: 7.0,
+    })
+    .unwrap();
+    assert_eq!(sim.world().characters[0].controller.multipliers.get(2), 7.0);
+    sim.apply(&SimCommand::ResetMultipliers { character: 0 })
+        .unwrap();
+    assert_eq!(sim.world().characters[0].controller.multipliers.get(2), 1.0);
+    let bad = [
+        SimCommand::SetGains {
+            character: 0,
+            gains: Gains {
+                kp: f32::NAN,
+                ..gains
+            },
+        },
+        SimCommand::SetMultiplier {
+            character: 0,
+            body: 999,
+            value: 1.0,
+        },
+        SimCommand::SetKinematic {
+            character: 5,
+            on: false,
+        },
+        SimCommand::Transport {
+            source: 0,
+            command: TransportCommand::SetSpeed(-2.0),
+        },
+    ];
+    for command in bad {
+        let err = sim.apply(&command).unwrap_err();
+        assert!(!err.is_empty(), "{command:?}");
+    }
+    assert_eq!(sim.world().characters[0].controller.gains, gains);
+}
