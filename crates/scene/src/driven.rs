@@ -7,8 +7,8 @@ use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, T
 
 use crate::CharacterReport;
 
-/// A target body faster than this between two samples means the performance jumped (a loop
-/// restarting, a source reconnecting): the velocity is not used, m/s.
+/// A target pelvis faster than this between two samples means the performance jumped (a loop
+/// restarting, a source reconnecting): the character is re-placed at the new pose, m/s.
 const MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S: f32 = 15.0;
 
 /// How long the pelvis must stay below half its standing height to count as fallen, seconds.
@@ -77,6 +77,7 @@ pub struct DrivenCharacter {
     max_body_speed_m_per_s: f32,
     pelvis_max_height_m: f32,
     last_outcome: StepOutcome,
+    jumped: bool,
 }
 
 impl std::fmt::Debug for DrivenCharacter {
@@ -130,6 +131,7 @@ impl DrivenCharacter {
             max_body_speed_m_per_s: 0.0,
             pelvis_max_height_m: f32::NEG_INFINITY,
             last_outcome: StepOutcome::default(),
+            jumped: false,
         }
     }
 
@@ -193,13 +195,12 @@ impl DrivenCharacter {
                     &track.latest,
                     interval as f32,
                 );
-                let jumped = track
-                    .velocities
-                    .com_m_per_s
-                    .iter()
-                    .any(|v| !v.is_finite() || v.length() > MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S);
+                let jumped = track.velocities.com_m_per_s.first().is_some_and(|v| {
+                    !v.is_finite() || v.length() > MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S
+                });
                 if jumped {
                     track.velocities = TargetVelocities::zero(track.latest.com_m.len());
+                    self.jumped = true;
                 }
             }
         }
@@ -220,6 +221,10 @@ impl DrivenCharacter {
 
     /// Applies the controller for the next step; returns whether anything non-finite was met.
     pub(crate) fn control(&mut self, world: &mut PhysicsWorld) -> bool {
+        if std::mem::take(&mut self.jumped) {
+            // A jump in the performance is no physical event: follow it at once, at rest.
+            self.character.teleport(world, &self.track.now.poses, None);
+        }
         let outcome = self.controller.apply(
             world,
             &self.character,
