@@ -138,6 +138,37 @@ fn resampling_changes_the_frame_count() {
 }
 
 #[test]
+fn streaming_to_nobody_is_not_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let (file, _) = clip_file(dir.path());
+    // A port that was free a moment ago: the receiver may simply not be up yet.
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let to = format!("127.0.0.1:{port}");
+    for format in ["kdcap", "vmc"] {
+        let args = [
+            "mocap",
+            "stream",
+            file.to_str().unwrap(),
+            "--to",
+            &to,
+            "--format",
+            format,
+        ];
+        let out = kdcap(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
 fn bad_arguments_exit_2_with_a_message() {
     let dir = tempfile::tempdir().unwrap();
     let (file, _) = clip_file(dir.path());

@@ -26,6 +26,7 @@ mod clock;
 mod clock_sync;
 mod conditioning;
 mod euler;
+mod net;
 pub mod osc;
 mod playback;
 mod pose;

@@ -1,6 +1,6 @@
 //! The UDP sender of kdcap pose packets.
 
-use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
+use std::net::{ToSocketAddrs, UdpSocket};
 
 use crate::udp::packet::{self, Packet, PacketError};
 use crate::{Pose, Skeleton};
@@ -36,22 +36,13 @@ pub struct UdpSender {
     packet: Packet,
     bytes: Vec<u8>,
     next_sequence: u64,
+    refused: u64,
 }
 
 impl UdpSender {
     /// A sender from an ephemeral local port to `to`, for poses on `skeleton`.
     pub fn connect(to: impl ToSocketAddrs, skeleton: &Skeleton) -> std::io::Result<Self> {
-        let to = to
-            .to_socket_addrs()?
-            .next()
-            .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "no address"))?;
-        let local: SocketAddr = if to.is_ipv4() {
-            (std::net::Ipv4Addr::UNSPECIFIED, 0).into()
-        } else {
-            (std::net::Ipv6Addr::UNSPECIFIED, 0).into()
-        };
-        let socket = UdpSocket::bind(local)?;
-        socket.connect(to)?;
+        let socket = crate::net::connected_socket(to)?;
         Ok(Self {
             socket,
             joints: skeleton.joint_count(),
@@ -62,6 +53,7 @@ impl UdpSender {
             },
             bytes: Vec::with_capacity(packet::MAX_PACKET_LEN),
             next_sequence: 0,
+            refused: 0,
         })
     }
 
@@ -93,13 +85,64 @@ impl UdpSender {
         self.packet.rotations.clear();
         self.packet.rotations.extend_from_slice(&pose.rotations);
         self.packet.encode_into(&mut self.bytes)?;
-        self.socket.send(&self.bytes)?;
+        if !crate::net::send_datagram(&self.socket, &self.bytes)? {
+            self.refused += 1;
+        }
         self.next_sequence = sequence.wrapping_add(1);
         Ok(())
+    }
+
+    /// Sends the system refused because nobody was listening (the stream goes on regardless).
+    pub fn refused_sends(&self) -> u64 {
+        self.refused
     }
 
     /// The encoded bytes of the last pose sent (for tests that replay or corrupt datagrams).
     pub fn last_datagram(&self) -> &[u8] {
         &self.bytes
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::Joint;
+
+    #[test]
+    fn nobody_listening_is_not_an_error() {
+        let skeleton = Skeleton {
+            joints: vec![Joint {
+                name: "Hips".into(),
+                parent: None,
+                offset: Vec3::ZERO,
+                channels: vec![],
+                end_site: None,
+            }],
+        };
+        // A port that was free a moment ago and has no listener now.
+        let port = UdpSocket::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        let mut sender = UdpSender::connect(("127.0.0.1", port), &skeleton).unwrap();
+        let pose = Pose::rest(&skeleton);
+        for k in 0..5_u32 {
+            assert_eq!(sender.send_pose(f64::from(k), &pose).unwrap(), u64::from(k));
+        }
+        // Linux reports the first datagram's ICMP "port unreachable" on the next send.
+        if cfg!(target_os = "linux") {
+            assert!(sender.refused_sends() >= 1, "{}", sender.refused_sends());
+        }
+        let wrong = Pose::rest(&Skeleton { joints: vec![] });
+        assert!(matches!(
+            sender.send_pose(0.0, &wrong),
+            Err(SendError::JointCount {
+                pose: 0,
+                skeleton: 1
+            })
+        ));
     }
 }

@@ -1,6 +1,6 @@
 //! Streaming poses as VMC bundles.
 
-use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
+use std::net::{ToSocketAddrs, UdpSocket};
 
 use crate::osc::{OscArg, TIME_TAG_IMMEDIATELY, begin_bundle, encode_bundle_message};
 use crate::vmc::{BONE_ADDRESS, BoneMap, OK_ADDRESS, ROOT_ADDRESS, TIME_ADDRESS, VmcConfig};
@@ -17,6 +17,7 @@ pub struct VmcSender {
     config: VmcConfig,
     joints: usize,
     bytes: Vec<u8>,
+    refused: u64,
 }
 
 impl VmcSender {
@@ -27,24 +28,20 @@ impl VmcSender {
         config: VmcConfig,
     ) -> std::io::Result<Self> {
         config.validate()?;
-        let to = to
-            .to_socket_addrs()?
-            .next()
-            .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "no address"))?;
-        let local: SocketAddr = if to.is_ipv4() {
-            (std::net::Ipv4Addr::UNSPECIFIED, 0).into()
-        } else {
-            (std::net::Ipv6Addr::UNSPECIFIED, 0).into()
-        };
-        let socket = UdpSocket::bind(local)?;
-        socket.connect(to)?;
+        let socket = crate::net::connected_socket(to)?;
         Ok(Self {
             socket,
             map: BoneMap::for_skeleton(skeleton),
             config,
             joints: skeleton.joint_count(),
             bytes: Vec::new(),
+            refused: 0,
         })
+    }
+
+    /// Sends the system refused because nobody was listening (the stream goes on regardless).
+    pub fn refused_sends(&self) -> u64 {
+        self.refused
     }
 
     /// Sends one frame; `time_s` goes out as `/VMC/Ext/T`.
@@ -78,7 +75,9 @@ impl VmcSender {
             &[OscArg::Float(time_s as f32)],
         );
         encode_bundle_message(&mut self.bytes, OK_ADDRESS, &[OscArg::Int(1)]);
-        self.socket.send(&self.bytes)?;
+        if !crate::net::send_datagram(&self.socket, &self.bytes)? {
+            self.refused += 1;
+        }
         Ok(())
     }
 }

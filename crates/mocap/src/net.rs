@@ -1,0 +1,30 @@
+//! Socket helpers shared by the senders.
+
+use std::io::ErrorKind;
+use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
+
+/// A UDP socket on an ephemeral local port of the right address family, connected to `to`.
+pub(crate) fn connected_socket(to: impl ToSocketAddrs) -> std::io::Result<UdpSocket> {
+    let to = to
+        .to_socket_addrs()?
+        .next()
+        .ok_or_else(|| std::io::Error::new(ErrorKind::InvalidInput, "no address"))?;
+    let local: SocketAddr = if to.is_ipv4() {
+        (std::net::Ipv4Addr::UNSPECIFIED, 0).into()
+    } else {
+        (std::net::Ipv6Addr::UNSPECIFIED, 0).into()
+    };
+    let socket = UdpSocket::bind(local)?;
+    socket.connect(to)?;
+    Ok(socket)
+}
+
+/// Sends one datagram. "Connection refused" (an ICMP port-unreachable for an earlier datagram:
+/// nobody is listening yet) is not an error for a live stream; it returns `Ok(false)`.
+pub(crate) fn send_datagram(socket: &UdpSocket, bytes: &[u8]) -> std::io::Result<bool> {
+    match socket.send(bytes) {
+        Ok(_) => Ok(true),
+        Err(err) if err.kind() == ErrorKind::ConnectionRefused => Ok(false),
+        Err(err) => Err(err),
+    }
+}
