@@ -249,8 +249,17 @@ fn frame_and_bone(
     };
     let child_start = kind.primary_child().and_then(|c| starts.get(&c)).copied();
     let (frame, mut bone) = if let Some(c) = child_start {
+        // The frame joint is where the segment branches to all its children: the deepest
+        // common ancestor of their start joints' parents (CMU's chest: `Chest2`, which carries
+        // both the neck and the collars).
+        let child_parents: Vec<usize> = SegmentKind::ALL
+            .iter()
+            .filter(|k| k.expected_parent() == Some(kind))
+            .filter_map(|k| starts.get(k))
+            .filter_map(|&j| skeleton.joints[j].parent)
+            .collect();
         (
-            skeleton.joints[c].parent.ok_or_else(degenerate)?,
+            deepest_common_ancestor(skeleton, &child_parents).ok_or_else(degenerate)?,
             [world.positions[start], world.positions[c]],
         )
     } else {
@@ -294,6 +303,27 @@ fn frame_and_bone(
         return Err(degenerate());
     }
     Ok((frame, bone))
+}
+
+/// The deepest joint that is an ancestor-or-self of every joint in `joints`.
+fn deepest_common_ancestor(skeleton: &Skeleton, joints: &[usize]) -> Option<usize> {
+    let is_below = |mut j: usize, ancestor: usize| loop {
+        if j == ancestor {
+            return true;
+        }
+        match skeleton.joints[j].parent {
+            Some(p) => j = p,
+            None => return false,
+        }
+    };
+    let mut candidate = joints.first().copied();
+    while let Some(c) = candidate {
+        if joints.iter().all(|&j| is_below(j, c)) {
+            return Some(c);
+        }
+        candidate = skeleton.joints[c].parent;
+    }
+    None
 }
 
 struct CapsuleGeometry {

@@ -22,7 +22,12 @@
 //!   q̂ per joint in the parent frame) and [`TargetVelocities::from_difference`].
 //! - [`Character::outboard_inertia`]: `I_j` about each joint, world frame, f64, one pass.
 //! - Servos: [`Character::apply_cartesian_servo`] and [`Character::apply_joint_servo`], each
-//!   [`ServoForm::Explicit`] or [`ServoForm::Stable`] (Tan, Liu & Turk 2011).
+//!   [`ServoForm::Explicit`] or [`ServoForm::Stable`] (Tan, Liu & Turk 2011; for joints the
+//!   implicit step also bounds the torque by the two bodies' own inertia, see
+//!   [`joint_servo_acceleration`]). The pure formulas are [`servo_acceleration`] and
+//!   [`joint_servo_acceleration`].
+//! - Placement: [`CharacterSpec::lowest_point_y_m`] and [`Targets::translate`] put the feet
+//!   on the floor.
 //! - Kinematic playback: [`Character::set_kinematic`], [`Character::move_kinematic`],
 //!   [`Character::teleport`].
 //!
@@ -30,8 +35,8 @@
 //! parent, so per-joint vectors are indexed like segments with an unused entry 0.
 //!
 //! # Why impulse joints
-//! See ARCHITECTURE.md: rapier's impulse joints cost a fraction of its multibody joints for
-//! the same ragdoll and keep joint separation well below a millimetre at 1/480 s.
+//! See ARCHITECTURE.md: rapier's impulse joints cost about 1/30 of its multibody joints for
+//! the same ragdoll and keep joint separation below 0.05 mm at 1/480 s (measured).
 //!
 //! ```
 //! use glam::Vec3;

@@ -199,7 +199,14 @@ fn cmu_segments_map_to_the_expected_joints_and_merge_the_rest() {
         .iter()
         .map(|j| sk.joints[*j].name.as_str())
         .collect();
-    assert_eq!(names, ["Chest", "Chest2", "lowerneck"]);
+    assert_eq!(names, ["Chest", "Chest2"]);
+    let head = &spec.segments[spec.find(SegmentKind::Head).unwrap()];
+    let names: Vec<&str> = head
+        .driving_joints
+        .iter()
+        .map(|j| sk.joints[*j].name.as_str())
+        .collect();
+    assert_eq!(names, ["lowerneck", "Neck", "Head"]);
     let arm = &spec.segments[spec.find(SegmentKind::LeftUpperArm).unwrap()];
     let names: Vec<&str> = arm
         .driving_joints
@@ -305,4 +312,48 @@ fn bad_parameters_are_rejected() {
         let err = CharacterSpec::from_skeleton(&skeleton, unit, &options).unwrap_err();
         assert!(matches!(err, BuildError::InvalidParameter { .. }), "{err}");
     }
+}
+
+/// Built from the rest pose, the character's joints follow the mocap's through a whole clip,
+/// off only by the merged joints with length (frozen in the rest pose). The root is exact.
+#[test]
+fn rest_built_character_follows_the_mocap_joints_through_a_clip() {
+    let Some(clip) = load("mocap/cmu/131_01.bvh") else {
+        return;
+    };
+    let sk = clip.skeleton();
+    let m = metres_per_unit(sk);
+    let spec = CharacterSpec::from_skeleton(sk, m, &BuildOptions::default()).unwrap();
+    let mut worst = vec![0.0_f32; spec.segment_count()];
+    for frame in (0..clip.frame_count()).step_by(5) {
+        let pose = clip.pose(frame);
+        let fk = pose.forward_kinematics(sk);
+        let targets = spec.targets(&pose);
+        for (s, seg) in spec.segments.iter().enumerate() {
+            let err = targets.poses.origins_m[s].distance(fk.positions[seg.start_joint] * m);
+            worst[s] = worst[s].max(err);
+        }
+    }
+    let report: Vec<String> = spec
+        .segments
+        .iter()
+        .zip(&worst)
+        .map(|(seg, w)| format!("{} {:.1} mm", seg.kind, w * 1e3))
+        .collect();
+    println!("worst joint offset over 131_01: {}", report.join(", "));
+    assert!(worst[0] < 1e-5, "root off by {} m", worst[0]);
+    // Legs hang from the pelvis through LHipJoint/RHipJoint only, which never rotate in CMU
+    // data: hips, knees, ankles and toes are exact up to float rounding.
+    for kind in [
+        SegmentKind::LeftThigh,
+        SegmentKind::RightShin,
+        SegmentKind::LeftFoot,
+        SegmentKind::RightToe,
+    ] {
+        let w = worst[spec.find(kind).unwrap()];
+        assert!(w < 1e-4, "{kind} off by {w} m");
+    }
+    let overall = worst.iter().copied().fold(0.0, f32::max);
+    // Measured: head 30 mm (lowerneck and Chest2 frozen), arms 21 mm (Chest2 frozen).
+    assert!(overall < 0.04, "worst joint offset {overall} m");
 }

@@ -23,7 +23,8 @@ fn multiplier(kind: SegmentKind) -> f32 {
 /// Worst COM tracking error and joint separation over 2 s of standing, metres.
 fn stand(solver_iterations: usize, form: ServoForm) -> (f32, f32) {
     let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-    let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default()).unwrap();
+    let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
+        .expect("stand-in skeleton builds");
     let mut targets = spec.targets(&Pose::rest(&skeleton));
     targets.translate(Vec3::Y * -spec.lowest_point_y_m(&targets.poses));
     let settings = WorldSettings {
