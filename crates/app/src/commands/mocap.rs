@@ -14,6 +14,10 @@ pub enum MocapCommand {
     Convert(super::mocap_convert::ConvertArgs),
     /// Send a BVH file as a live stream (kdcap packets or VMC) at its frame rate.
     Stream(super::mocap_stream::StreamArgs),
+    /// Perform a stand-in performer script (RON) on the built-in skeleton and write it as BVH.
+    Synth(super::mocap_synth::SynthArgs),
+    /// Draw a filmstrip of stick figures of a BVH clip as a PNG.
+    Preview(super::mocap_preview::PreviewArgs),
 }
 
 /// Runs one `mocap` subcommand.
@@ -23,5 +27,7 @@ pub fn run(command: MocapCommand) -> anyhow::Result<()> {
         MocapCommand::Export(args) => super::mocap_export::run(&args),
         MocapCommand::Convert(args) => super::mocap_convert::run(&args),
         MocapCommand::Stream(args) => super::mocap_stream::run(&args),
+        MocapCommand::Synth(args) => super::mocap_synth::run(&args),
+        MocapCommand::Preview(args) => super::mocap_preview::run(&args),
     }
 }

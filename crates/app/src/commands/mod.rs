@@ -5,7 +5,9 @@ mod mocap;
 mod mocap_convert;
 mod mocap_export;
 mod mocap_info;
+mod mocap_preview;
 mod mocap_stream;
+mod mocap_synth;
 mod mocap_units;
 mod run;
 
