@@ -7,12 +7,12 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum ScriptError {
     /// The file could not be read.
-    #[error("{path}: {source}")]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The script's path.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (shown in the message, not chained).
+        error: std::io::Error,
     },
     /// The text is not a valid script (ron's position, 1-based).
     #[error("{line}:{column}: {message}")]
@@ -47,12 +47,19 @@ pub enum ScriptError {
         /// Why it is rejected.
         reason: String,
     },
-    /// A script error in a named file.
-    #[error("{path}:{source}")]
+    /// A script error in a named file: `FILE:LINE:COL: message` or `FILE: entry …`.
+    #[error("{}", in_file(path, error))]
     InFile {
         /// The script's path.
         path: PathBuf,
-        /// The error inside it.
-        source: Box<ScriptError>,
+        /// The error inside it (shown in the message, not chained).
+        error: Box<ScriptError>,
     },
+}
+
+fn in_file(path: &std::path::Path, error: &ScriptError) -> String {
+    match error {
+        ScriptError::Syntax { .. } => format!("{}:{error}", path.display()),
+        _ => format!("{}: {error}", path.display()),
+    }
 }

@@ -38,13 +38,13 @@ impl Performance {
 
     /// Reads, parses and plans a RON script file; errors name the file.
     pub fn from_file(path: &Path, height_m: f32) -> Result<Self, ScriptError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScriptError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| ScriptError::Io {
             path: path.to_owned(),
-            source,
+            error,
         })?;
         Self::from_ron(&text, height_m).map_err(|err| ScriptError::InFile {
             path: path.to_owned(),
-            source: Box::new(err),
+            error: Box::new(err),
         })
     }
 
