@@ -15,6 +15,10 @@
 //! - [`Grasps`]: per hand, [`GraspMode::Soft`] (PD spring, [`Grasps::apply`] each step) or
 //!   [`GraspMode::Hard`] (a rapier fixed joint), refused with a [`GraspRefusal`] when out of
 //!   reach ([`DEFAULT_REACH_M`]); every attempt is kept as a [`GraspRecord`].
+//! - [`ImpactSoftener`]: contact-driven temporal blending — an impulse above
+//!   [`ImpactSettings::threshold_n_s`] on a segment drops the kinematic weight of its limb
+//!   chain to [`ImpactSettings::factor`], easing back over [`ImpactSettings::recovery_s`];
+//!   the controller multiplies its per-body kinematic weight by [`ImpactSoftener::weights`].
 //! - [`convex_hull_into`], [`polygon_area`], [`signed_distance_to_convex`]: the planar
 //!   geometry.
 //!
@@ -33,6 +37,7 @@
 mod balance;
 mod grasp;
 mod hull;
+mod impact;
 mod readout;
 mod registry;
 
@@ -41,5 +46,6 @@ pub use grasp::{
     DEFAULT_REACH_M, GraspMode, GraspRecord, GraspRefusal, GraspSettings, GraspTarget, Grasps,
 };
 pub use hull::{convex_hull_into, polygon_area, signed_distance_to_convex};
+pub use impact::{ImpactSettings, ImpactSoftener};
 pub use readout::{ContactPoint, ContactReadout, DEFAULT_TOUCH_DISTANCE_M};
 pub use registry::{ColliderOwner, ColliderRegistry};
