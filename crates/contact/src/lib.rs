@@ -19,6 +19,9 @@
 //!   [`ImpactSettings::threshold_n_s`] on a segment drops the kinematic weight of its limb
 //!   chain to [`ImpactSettings::factor`], easing back over [`ImpactSettings::recovery_s`];
 //!   the controller multiplies its per-body kinematic weight by [`ImpactSoftener::weights`].
+//! - [`SupportMultipliers`]: optional support-aware multipliers — the high kinematic
+//!   multipliers (125, 25, 5 by default) go to the segments touching something outside the
+//!   character and their inboard chain, ramped, instead of always to the legs.
 //! - [`convex_hull_into`], [`polygon_area`], [`signed_distance_to_convex`]: the planar
 //!   geometry.
 //!
@@ -40,6 +43,7 @@ mod hull;
 mod impact;
 mod readout;
 mod registry;
+mod support_multipliers;
 
 pub use balance::{Balance, BalanceEstimator, SupportSettings, is_support};
 pub use grasp::{
@@ -49,3 +53,4 @@ pub use hull::{convex_hull_into, polygon_area, signed_distance_to_convex};
 pub use impact::{ImpactSettings, ImpactSoftener};
 pub use readout::{ContactPoint, ContactReadout, DEFAULT_TOUCH_DISTANCE_M};
 pub use registry::{ColliderOwner, ColliderRegistry};
+pub use support_multipliers::{SupportMultiplierSettings, SupportMultipliers};

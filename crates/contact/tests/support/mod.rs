@@ -37,6 +37,8 @@ pub struct Rig {
     pub targets: Targets,
     /// Kinematic weight per segment (1: the servo at full strength).
     pub kinematic_weight: Vec<f32>,
+    /// Kinematic multiplier per segment (default the paper's leg table, [`multiplier`]).
+    pub multipliers: Vec<f32>,
     pub joint_gains: PdGains,
     pub kinematic_gains: PdGains,
     inertia: Vec<glam::DMat3>,
@@ -71,6 +73,12 @@ impl Rig {
             skeleton,
             targets,
             kinematic_weight: vec![1.0; n],
+            multipliers: character
+                .spec()
+                .segments
+                .iter()
+                .map(|s| multiplier(s.kind))
+                .collect(),
             joint_gains: PdGains::new(450.0, 10.0),
             kinematic_gains: PdGains::new(160.0, 25.0),
             inertia: Vec::new(),
@@ -95,15 +103,8 @@ impl Rig {
     pub fn servo(&mut self) {
         self.character
             .outboard_inertia(&self.world, &mut self.inertia);
-        let kinds: Vec<SegmentKind> = self
-            .character
-            .spec()
-            .segments
-            .iter()
-            .map(|s| s.kind)
-            .collect();
-        for (s, kind) in kinds.into_iter().enumerate() {
-            let w = self.kinematic_weight[s] * multiplier(kind);
+        for s in 0..self.multipliers.len() {
+            let w = self.kinematic_weight[s] * self.multipliers[s];
             if w > 0.0 {
                 self.character.apply_cartesian_servo(
                     &mut self.world,

@@ -1,0 +1,124 @@
+//! Support-aware multipliers: a hand planted on a wall-like box while the feet lose their
+//! support (the floor gives way and the performance's legs drop) holds the body up with the
+//! option on, where the fixed leg multipliers drag it down with the option off.
+
+mod support;
+
+use glam::Vec3;
+use kdcap_contact::{SupportMultiplierSettings, SupportMultipliers};
+use kdcap_physics::SegmentKind;
+use support::Rig;
+
+struct Outcome {
+    pelvis_end_m: f32,
+    hand_drift_m: f32,
+    hand_multiplier: f32,
+    foot_multiplier: f32,
+    hand_on_wall_at_end: bool,
+}
+
+fn hang_on_the_wall(enabled: bool) -> Outcome {
+    let mut rig = Rig::standing();
+    let hand = rig.segment(SegmentKind::RightHand);
+    let radius = rig.character.spec().segments[hand].radius_m;
+    let palm = rig.com(hand);
+    let half = Vec3::new(0.1, 0.6, 0.6);
+    // The wall's face touches the side of the hand.
+    let wall_centre = palm - Vec3::X * (radius + half.x - 0.002);
+    rig.add_fixed_box("wall", wall_centre, half);
+    let settings = SupportMultiplierSettings {
+        enabled,
+        ..SupportMultiplierSettings::default()
+    };
+    let mut multipliers =
+        SupportMultipliers::new(rig.character.spec(), 0, settings, &rig.multipliers);
+    let dt = rig.world.dt_s();
+    let step = |rig: &mut Rig, m: &mut SupportMultipliers| {
+        if m.settings.enabled {
+            rig.multipliers.copy_from_slice(m.values());
+        }
+        rig.servo();
+        rig.step();
+        m.update(&rig.readout, dt);
+    };
+    for _ in 0..240 {
+        step(&mut rig, &mut multipliers);
+    }
+    assert!(
+        rig.readout.segments[hand].iter().any(|p| p.normal.x > 0.9),
+        "the hand touches the wall"
+    );
+    let planted = rig.com(hand);
+    // The floor gives way and the performance's legs drop 0.3 m.
+    let (_, ground) = rig.world.ground().expect("ground");
+    rig.world.rapier.colliders[ground].set_sensor(true);
+    let legs: Vec<usize> = rig
+        .character
+        .spec()
+        .segments
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| {
+            matches!(
+                s.kind,
+                SegmentKind::LeftThigh
+                    | SegmentKind::LeftShin
+                    | SegmentKind::LeftFoot
+                    | SegmentKind::LeftToe
+                    | SegmentKind::RightThigh
+                    | SegmentKind::RightShin
+                    | SegmentKind::RightFoot
+                    | SegmentKind::RightToe
+            )
+        })
+        .map(|(i, _)| i)
+        .collect();
+    for &s in &legs {
+        rig.targets.com_m[s] -= Vec3::Y * 0.3;
+    }
+    let mut drift = 0.0_f32;
+    for _ in 0..720 {
+        step(&mut rig, &mut multipliers);
+        drift = drift.max(rig.com(hand).distance(planted));
+    }
+    let foot = rig.segment(SegmentKind::LeftFoot);
+    let wall = rig.registry.object_collider("wall").expect("wall");
+    let hand_on_wall_at_end = rig.readout.segments[hand]
+        .iter()
+        .any(|p| p.other_collider == wall);
+    Outcome {
+        hand_on_wall_at_end,
+        pelvis_end_m: rig.com(0).y,
+        hand_drift_m: drift,
+        hand_multiplier: rig.multipliers[hand],
+        foot_multiplier: rig.multipliers[foot],
+    }
+}
+
+#[test]
+fn hand_on_a_wall_holds_the_body_with_support_aware_multipliers() {
+    let on = hang_on_the_wall(true);
+    let off = hang_on_the_wall(false);
+    for (name, r) in [("on", &on), ("off", &off)] {
+        println!(
+            "support-aware {name}: pelvis at {:.3} m, hand drift {:.4} m, hand on the wall at the end {}, hand ×{}, foot ×{}",
+            r.pelvis_end_m,
+            r.hand_drift_m,
+            r.hand_on_wall_at_end,
+            r.hand_multiplier,
+            r.foot_multiplier
+        );
+    }
+    assert_eq!(on.hand_multiplier, 125.0);
+    assert_eq!(on.foot_multiplier, 1.0);
+    assert!(
+        on.pelvis_end_m > off.pelvis_end_m,
+        "pelvis on {} vs off {}",
+        on.pelvis_end_m,
+        off.pelvis_end_m
+    );
+    // Planted: still on the wall, having slid no more than the sag of the whole body's
+    // weight on a 125× hand servo (m·g / (m_hand·kp·125) ≈ 9 cm).
+    assert!(on.hand_on_wall_at_end, "the hand left the wall");
+    assert!(on.hand_drift_m < 0.09, "hand drifted {} m", on.hand_drift_m);
+}
