@@ -1,6 +1,8 @@
 //! `kdcap run … --headless`: the report file, determinism across processes, and exit code 2
 //! with a message naming the field for bad scene files and bad `--set` values.
 
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

@@ -48,9 +48,9 @@ pub fn stable_joint_gains(kq: f32, dq: f32, h: f32, ratio: f32) -> PdGains {
 pub struct StepOutcome {
     /// Servos skipped because their target was not finite.
     pub non_finite_outputs: u32,
-    /// Sum of |u_K| over the bodies, newtons (for plots and the no-step test).
+    /// Sum of the magnitudes of `u_K` over the bodies, newtons (for plots and the no-step test).
     pub kinematic_force_n: f32,
-    /// Sum of |u_D| over the joints, N·m.
+    /// Sum of the magnitudes of `u_D` over the joints, N·m.
     pub dynamic_torque_nm: f32,
 }
 

@@ -5,7 +5,7 @@ use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{LiveSource, Sample, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
-use crate::CharacterReport;
+use crate::{CharacterContacts, CharacterReport};
 
 /// A target pelvis faster than this between two samples means the performance jumped (a loop
 /// restarting, a source reconnecting): the character is re-placed at the new pose, m/s.
@@ -65,6 +65,8 @@ pub struct DrivenCharacter {
     pub controller: KdController,
     /// Position and angle errors against the performance.
     pub metrics: TrackingMetrics,
+    /// Contacts, balance, impact softening, support-aware multipliers and grasps.
+    pub contacts: CharacterContacts,
     source: Box<dyn LiveSource>,
     samples: Vec<Sample>,
     track: TargetTrack,
@@ -117,6 +119,7 @@ impl DrivenCharacter {
         Self {
             name,
             metrics: TrackingMetrics::new(n, n.saturating_sub(1)),
+            contacts: CharacterContacts::new(&character, index, &controller),
             character,
             controller,
             source,

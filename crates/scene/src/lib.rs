@@ -15,6 +15,7 @@
 //! # Ok::<(), kdcap_scene::SceneError>(())
 //! ```
 
+mod contact;
 mod driven;
 mod error;
 mod file;
@@ -23,6 +24,7 @@ mod runner;
 mod sources;
 mod world;
 
+pub use contact::CharacterContacts;
 pub use driven::DrivenCharacter;
 pub use error::SceneError;
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};

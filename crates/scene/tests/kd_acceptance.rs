@@ -2,6 +2,8 @@
 //! and the default scene, balance only with the kinematic servo, stability of every preset,
 //! the push response, the kinematic on/off ramp, and determinism.
 
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -135,7 +137,7 @@ fn every_preset_stays_stable_at_both_steps_on_every_clip() {
         }
     }
     let threads = std::thread::available_parallelism()
-        .map_or(2, |n| n.get())
+        .map_or(2, std::num::NonZero::get)
         .max(1);
     let chunks: Vec<Vec<_>> = (0..threads)
         .map(|t| jobs.iter().skip(t).step_by(threads).cloned().collect())
