@@ -18,6 +18,8 @@ pub enum MocapCommand {
     Synth(super::mocap_synth::SynthArgs),
     /// Draw a filmstrip of stick figures of a BVH clip as a PNG.
     Preview(super::mocap_preview::PreviewArgs),
+    /// The simulated character built from a BVH file's skeleton: segments, masses, joints.
+    Character(super::mocap_character::CharacterArgs),
 }
 
 /// Runs one `mocap` subcommand.
@@ -27,6 +29,7 @@ pub fn run(command: MocapCommand) -> anyhow::Result<()> {
         MocapCommand::Export(args) => super::mocap_export::run(&args),
         MocapCommand::Convert(args) => super::mocap_convert::run(&args),
         MocapCommand::Stream(args) => super::mocap_stream::run(&args),
+        MocapCommand::Character(args) => super::mocap_character::run(&args),
         MocapCommand::Synth(args) => super::mocap_synth::run(&args),
         MocapCommand::Preview(args) => super::mocap_preview::run(&args),
     }

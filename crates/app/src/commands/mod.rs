@@ -2,6 +2,7 @@
 
 mod gui;
 mod mocap;
+mod mocap_character;
 mod mocap_convert;
 mod mocap_export;
 mod mocap_info;
