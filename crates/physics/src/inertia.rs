@@ -16,14 +16,6 @@ pub struct BodyMass {
     pub inertia_kg_m2: DMat3,
 }
 
-/// Running sums of a subtree: mass, first moment and second moment about the world origin.
-#[derive(Debug, Clone, Copy, Default)]
-struct Moments {
-    mass: f64,
-    first: DVec3,
-    second: DMat3,
-}
-
 /// `(|v|² E − v vᵀ)`: the parallel-axis term of a unit point mass at `v`.
 fn point_inertia(v: DVec3) -> DMat3 {
     DMat3::from_diagonal(DVec3::splat(v.length_squared())) - outer(v, v)
@@ -39,6 +31,7 @@ fn outer(a: DVec3, b: DVec3) -> DMat3 {
 /// of the joint between body `i` and its parent. `out[i]` becomes the inertia about
 /// `joint_points_m[i]`, world axes, of body `i` and everything below it (for the root: the whole
 /// tree about its point). `scratch` keeps the subtree sums between calls.
+/// Bodies beyond `joint_points_m.len()` are ignored.
 pub fn outboard_inertia_into(
     bodies: &[BodyMass],
     parents: &[Option<usize>],
@@ -46,32 +39,35 @@ pub fn outboard_inertia_into(
     scratch: &mut Vec<DMat3>,
     out: &mut Vec<DMat3>,
 ) {
-    let n = bodies.len();
-    let mut moments: Vec<Moments> = bodies
-        .iter()
-        .map(|b| Moments {
-            mass: b.mass_kg,
-            first: b.com_m * b.mass_kg,
-            second: b.inertia_kg_m2 + point_inertia(b.com_m) * b.mass_kg,
-        })
-        .collect();
+    let n = bodies.len().min(joint_points_m.len());
+    // `out[i]` accumulates the subtree's second moment about the world origin; `scratch[i]`
+    // its first moment (column x) and mass (column y, x component), so that no buffer is
+    // allocated per call once both have grown to the body count.
+    out.clear();
+    scratch.clear();
+    for b in &bodies[..n] {
+        out.push(b.inertia_kg_m2 + point_inertia(b.com_m) * b.mass_kg);
+        scratch.push(DMat3::from_cols(
+            b.com_m * b.mass_kg,
+            DVec3::new(b.mass_kg, 0.0, 0.0),
+            DVec3::ZERO,
+        ));
+    }
     for i in (1..n).rev() {
         if let Some(p) = parents[i] {
-            let m = moments[i];
-            moments[p].mass += m.mass;
-            moments[p].first += m.first;
-            moments[p].second += m.second;
+            let (second, sums) = (out[i], scratch[i]);
+            out[p] += second;
+            scratch[p].x_axis += sums.x_axis;
+            scratch[p].y_axis.x += sums.y_axis.x;
         }
     }
-    scratch.clear();
-    out.clear();
-    for (m, x) in moments.iter().zip(joint_points_m) {
+    for ((second, sums), x) in out.iter_mut().zip(scratch.iter()).zip(joint_points_m) {
         // Shift the origin-based second moment to the joint:
         // I_x = J + (M|x|² − 2 S·x) E − (M x xᵀ − S xᵀ − x Sᵀ).
-        let x = *x;
-        let diag = m.mass * x.length_squared() - 2.0 * m.first.dot(x);
-        let off = outer(x, x) * m.mass - outer(m.first, x) - outer(x, m.first);
-        out.push(m.second + DMat3::from_diagonal(DVec3::splat(diag)) - off);
+        let (first, mass, x) = (sums.x_axis, sums.y_axis.x, *x);
+        let diag = mass * x.length_squared() - 2.0 * first.dot(x);
+        let off = outer(x, x) * mass - outer(first, x) - outer(x, first);
+        *second += DMat3::from_diagonal(DVec3::splat(diag)) - off;
     }
 }
 

@@ -1,0 +1,200 @@
+//! The benchmark fixtures: one character standing at rest targets, and scene worlds with any
+//! number of performance-driven characters.
+
+use glam::Vec3;
+use kdcap_kd::{ClassMultipliers, Gains, KdController, StepOutcome};
+use kdcap_mocap::{LiveSource, Pose, Sample, Skeleton};
+use kdcap_physics::{
+    BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PhysicsWorld,
+    TargetVelocities, Targets, WorldSettings,
+};
+use kdcap_scene::{RunOptions, Scene, World, open_source};
+
+use crate::BenchError;
+
+/// Steps a fixture takes before it is handed out, so contacts are established (0.5 s).
+const SETTLE_STEPS: usize = 240;
+
+/// Distance between neighbouring characters of a [`SceneFixture`], metres.
+const CHARACTER_SPACING_M: f32 = 1.5;
+
+/// Physics steps per mocap frame at `dt_s` (4 at 120 Hz and 1/480 s).
+pub fn substeps_per_frame(dt_s: f64) -> usize {
+    ((1.0 / crate::MOCAP_RATE_HZ) / dt_s).round().max(1.0) as usize
+}
+
+/// One character (the stand-in skeleton, 18 segments, 1.75 m, 70 kg) standing on the ground
+/// under the KD controller with default gains and multipliers, its targets the rest pose.
+pub struct StandingCharacter {
+    /// The physics world (ground and the character).
+    pub world: PhysicsWorld,
+    character: Character,
+    controller: KdController,
+    targets: Targets,
+    velocities: TargetVelocities,
+    state: CharacterState,
+}
+
+impl StandingCharacter {
+    /// Builds the character standing at x = `x_m` and lets it settle for half a second.
+    pub fn new(x_m: f32) -> Result<Self, BenchError> {
+        let skeleton = kdcap_performer::humanoid_skeleton(1.75);
+        let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
+            .map_err(|e| BenchError::Build(e.to_string()))?;
+        let mut targets = spec.targets(&Pose::rest(&skeleton));
+        let lift = -spec.lowest_point_y_m(&targets.poses);
+        targets.translate(Vec3::new(x_m, lift, 0.0));
+        let mut world = PhysicsWorld::new(&WorldSettings::default());
+        let character = Character::insert(
+            &mut world,
+            spec,
+            &targets.poses,
+            &CharacterOptions::default(),
+        );
+        let controller =
+            KdController::new(&character, Gains::default(), &ClassMultipliers::default());
+        let velocities = TargetVelocities::zero(targets.com_m.len());
+        let mut standing = Self {
+            world,
+            character,
+            controller,
+            targets,
+            velocities,
+            state: CharacterState::default(),
+        };
+        for _ in 0..SETTLE_STEPS {
+            standing.full_step();
+        }
+        Ok(standing)
+    }
+
+    /// The controller step: state read-out, then u_K on every body and u_D on every joint
+    /// (outboard inertia included); the forces wait for the next physics step.
+    pub fn controller_step(&mut self) -> StepOutcome {
+        self.character.read_state(&self.world, &mut self.state);
+        self.controller.apply(
+            &mut self.world,
+            &self.character,
+            &self.targets,
+            &self.velocities,
+        )
+    }
+
+    /// Clears the forces a [`StandingCharacter::controller_step`] applied, for timing the
+    /// controller alone without forces piling up.
+    pub fn clear_forces(&mut self) {
+        for h in self.character.bodies() {
+            self.world.rapier.bodies[*h].reset_forces(false);
+            self.world.rapier.bodies[*h].reset_torques(false);
+        }
+    }
+
+    /// One rapier step of the world (dt 1/480 s).
+    pub fn physics_step(&mut self) {
+        self.world.step();
+    }
+
+    /// Controller, then physics.
+    pub fn full_step(&mut self) {
+        self.controller_step();
+        self.physics_step();
+    }
+
+    /// The character's pelvis height, metres (a check that it still stands).
+    pub fn pelvis_height_m(&mut self) -> f32 {
+        self.character.read_state(&self.world, &mut self.state);
+        self.state.segments.first().map_or(0.0, |s| s.com_m.y)
+    }
+}
+
+/// A live source whose root is moved by a fixed offset (in the source's units), so that
+/// several characters performing the same clip stand side by side.
+pub struct OffsetSource {
+    inner: Box<dyn LiveSource>,
+    offset: Vec3,
+}
+
+impl OffsetSource {
+    /// Wraps `inner`, moving its root joint by `offset` (file units).
+    pub fn new(inner: Box<dyn LiveSource>, offset: Vec3) -> Self {
+        Self { inner, offset }
+    }
+}
+
+impl LiveSource for OffsetSource {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    fn skeleton(&self) -> &Skeleton {
+        self.inner.skeleton()
+    }
+
+    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+        let start = out.len();
+        self.inner.poll(now_s, out);
+        for sample in &mut out[start..] {
+            if let Some(root) = sample.pose.translations.first_mut() {
+                *root += self.offset;
+            }
+        }
+    }
+}
+
+/// A scene world whose first character is copied `n` times, side by side 1.5 m apart, each
+/// driven by its own instance of that character's source.
+pub struct SceneFixture {
+    /// The simulation.
+    pub world: World,
+    nan_met: Vec<bool>,
+}
+
+impl SceneFixture {
+    /// Builds `scene` with `characters` copies of its first character and settles it for half
+    /// a second (the first step moves every copy to its place).
+    pub fn new(scene: &Scene, characters: usize) -> Result<Self, BenchError> {
+        let template = scene.characters.first().ok_or(BenchError::EmptyScene)?;
+        let source = scene
+            .resolved_source(0)
+            .unwrap_or_else(|| template.source.clone());
+        let mut scene = scene.clone();
+        scene.characters = (0..characters.max(1))
+            .map(|i| {
+                let mut c = template.clone();
+                c.name = format!("{}{i}", template.name);
+                c.source = source.clone();
+                c
+            })
+            .collect();
+        let mut world = World::from_scene(&scene, &RunOptions::default())
+            .map_err(|e| BenchError::Build(e.to_string()))?;
+        for (i, c) in world.characters.iter_mut().enumerate().skip(1) {
+            let opened = open_source(&source, template.unit_scale)
+                .map_err(|e| BenchError::Build(e.to_string()))?;
+            let offset_m = Vec3::X * CHARACTER_SPACING_M * i as f32;
+            let offset = offset_m / opened.metres_per_unit;
+            c.replace_source(Box::new(OffsetSource::new(opened.source, offset)));
+        }
+        let mut fixture = Self {
+            nan_met: Vec::with_capacity(characters),
+            world,
+        };
+        for _ in 0..SETTLE_STEPS {
+            fixture.step();
+        }
+        Ok(fixture)
+    }
+
+    /// One step of the whole simulation: sources, target conditioning, KD controller, physics,
+    /// metrics.
+    pub fn step(&mut self) {
+        self.world.step_timed(&mut self.nan_met, &mut || 0.0);
+    }
+
+    /// One 120 Hz mocap frame: all its physics substeps.
+    pub fn frame(&mut self) {
+        for _ in 0..substeps_per_frame(self.world.dt_s()) {
+            self.step();
+        }
+    }
+}
