@@ -35,7 +35,7 @@ fn multiplier(kind: SegmentKind) -> f32 {
 }
 
 impl Standing {
-    fn new(solver_iterations: usize) -> Self {
+    fn new(solver_iterations: usize, joint_damping: f32) -> Self {
         let skeleton = kdcap_performer::humanoid_skeleton(1.75);
         let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
             .expect("stand-in skeleton builds");
@@ -50,7 +50,10 @@ impl Standing {
             &mut world,
             spec,
             &targets.poses,
-            &CharacterOptions::default(),
+            &CharacterOptions {
+                joint_damping_n_m_s_per_rad: joint_damping,
+                ..CharacterOptions::default()
+            },
         );
         Self {
             world,
@@ -107,21 +110,30 @@ impl Standing {
 
 fn standing(c: &mut Criterion) {
     let mut group = c.benchmark_group("character_step");
-    for iterations in [4, 2, 1] {
-        let (tracking, separation) = Standing::new(iterations).accuracy(960);
+    let friction = CharacterOptions::default().joint_damping_n_m_s_per_rad;
+    for (iterations, damping, suffix) in [
+        (4, friction, ""),
+        (4, 0.0, "_no_joint_friction"),
+        (2, friction, ""),
+        (1, friction, ""),
+    ] {
+        let (tracking, separation) = Standing::new(iterations, damping).accuracy(960);
         println!(
-            "solver iterations {iterations}: over 2 s standing, worst COM tracking error \
-             {:.2} mm, worst joint separation {:.4} mm",
+            "solver iterations {iterations}{suffix}: over 2 s standing, worst COM tracking \
+             error {:.2} mm, worst joint separation {:.4} mm",
             tracking * 1e3,
             separation * 1e3
         );
-        let mut standing = Standing::new(iterations);
-        group.bench_function(format!("standing_both_servos_iter{iterations}"), |b| {
-            b.iter(|| {
-                standing.step();
-                black_box(&standing.world);
-            });
-        });
+        let mut standing = Standing::new(iterations, damping);
+        group.bench_function(
+            format!("standing_both_servos_iter{iterations}{suffix}"),
+            |b| {
+                b.iter(|| {
+                    standing.step();
+                    black_box(&standing.world);
+                });
+            },
+        );
     }
     group.finish();
 }
