@@ -235,3 +235,48 @@ impl KdController {
         outcome
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+    use kdcap_physics::servo_acceleration;
+
+    use super::*;
+
+    #[test]
+    fn stable_joint_gains_at_ratio_one_are_the_physics_stable_form() {
+        let (kq, dq, h) = (450.0, 10.0, 1.0 / 480.0);
+        let (e, v) = (Vec3::new(0.2, -0.1, 0.05), Vec3::new(1.0, 0.5, -2.0));
+        let stable = servo_acceleration(ServoForm::Stable, PdGains::new(kq, dq), e, v, h);
+        let as_explicit = servo_acceleration(
+            ServoForm::Explicit,
+            stable_joint_gains(kq, dq, h, 1.0),
+            e,
+            v,
+            h,
+        );
+        assert!((stable - as_explicit).length() < 1e-5 * stable.length());
+    }
+
+    #[test]
+    fn a_heavier_load_softens_the_step_response() {
+        let (kq, dq, h) = (450.0, 10.0, 1.0 / 480.0);
+        let light = stable_joint_gains(kq, dq, h, 1.0);
+        let heavy = stable_joint_gains(kq, dq, h, 100.0);
+        assert!(heavy.stiffness_per_s2 < light.stiffness_per_s2);
+        assert!(heavy.damping_per_s < light.damping_per_s);
+        // The implied per-step response on the lightest body stays below 1 (no overshoot).
+        assert!(100.0 * h * heavy.damping_per_s < 1.0);
+        // Ratios below 1 are treated as 1.
+        assert_eq!(stable_joint_gains(kq, dq, h, 0.1), light);
+    }
+
+    #[test]
+    fn legs_get_the_papers_classes() {
+        assert_eq!(limb_class(SegmentKind::LeftToe), LimbClass::Foot);
+        assert_eq!(limb_class(SegmentKind::RightFoot), LimbClass::Foot);
+        assert_eq!(limb_class(SegmentKind::LeftShin), LimbClass::LowerLeg);
+        assert_eq!(limb_class(SegmentKind::RightThigh), LimbClass::UpperLeg);
+        assert_eq!(limb_class(SegmentKind::Chest), LimbClass::Other);
+    }
+}
