@@ -97,6 +97,7 @@ impl DrivenCharacter {
     /// (see [`lift_onto_floor`]).
     pub(crate) fn new(
         name: String,
+        index: usize,
         character: Character,
         controller: KdController,
         source: Box<dyn LiveSource>,
@@ -228,6 +229,7 @@ impl DrivenCharacter {
             // A jump in the performance is no physical event: follow it at once, at rest.
             self.character.teleport(world, &self.track.now.poses, None);
         }
+        self.contacts.drive(&mut self.controller, world);
         let outcome = self.controller.apply(
             world,
             &self.character,
@@ -310,6 +312,21 @@ impl DrivenCharacter {
             } else {
                 0.0
             },
+            support_area_m2_median: self.contacts.support_area_m2_median(),
+            balance_margin_m_median: self.contacts.balance_margin_m_median(),
+            com_outside_fraction: self.contacts.com_outside_fraction(),
+            impacts: self.contacts.softener.impacts(),
+            grasps: self.contacts.grasps.records().to_vec(),
         }
+    }
+
+    /// Reads contacts and balance after a step (`registry` names the colliders).
+    pub(crate) fn observe_contacts(
+        &mut self,
+        world: &PhysicsWorld,
+        registry: &kdcap_contact::ColliderRegistry,
+    ) {
+        self.contacts
+            .observe(world, registry, &self.character, &self.state);
     }
 }

@@ -50,6 +50,17 @@ pub struct CharacterReport {
     pub max_body_speed_mps: f64,
     /// Highest pelvis centre-of-mass height above the ground over the run, metres.
     pub pelvis_max_height_m: f64,
+    /// Median area of the support polygon over the steps, m².
+    pub support_area_m2_median: f64,
+    /// Median signed balance margin over the steps with support, metres (negative: the COM
+    /// projection outside the support polygon).
+    pub balance_margin_m_median: f64,
+    /// Share of the steps with the COM projection outside the support (or no support).
+    pub com_outside_fraction: f64,
+    /// Impacts above the contact-blending threshold (counted whether or not blending is on).
+    pub impacts: u64,
+    /// Every grasp attempt: hand, object, mode, start and end times, refusal reason.
+    pub grasps: Vec<kdcap_contact::GraspRecord>,
 }
 
 impl Report {
@@ -96,6 +107,18 @@ mod tests {
                 nan_events: 0,
                 max_body_speed_mps: 2.0,
                 pelvis_max_height_m: 1.0,
+                support_area_m2_median: 0.02,
+                balance_margin_m_median: 0.03,
+                com_outside_fraction: 0.0,
+                impacts: 1,
+                grasps: vec![kdcap_contact::GraspRecord {
+                    hand: "right".into(),
+                    object: "box".into(),
+                    mode: kdcap_contact::GraspMode::Soft,
+                    start_s: 0.5,
+                    end_s: Some(1.0),
+                    refused_reason: None,
+                }],
             }],
             sim_seconds: 1.0,
             physics_dt: 1.0 / 480.0,
@@ -133,13 +156,18 @@ mod tests {
         assert_eq!(
             ckeys,
             [
+                "balance_margin_m_median",
+                "com_outside_fraction",
                 "fell",
+                "grasps",
+                "impacts",
                 "joint_rms_rad",
                 "max_body_speed_mps",
                 "name",
                 "nan_events",
                 "pelvis_max_height_m",
                 "root_rms_m",
+                "support_area_m2_median",
                 "tracking_max_m",
                 "tracking_rms_m"
             ]

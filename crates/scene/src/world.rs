@@ -63,6 +63,9 @@ pub struct World {
     pub physics: PhysicsWorld,
     /// The characters, in scene order.
     pub characters: Vec<DrivenCharacter>,
+    /// Who owns each collider (ground, characters' segments, objects): register scene
+    /// objects here to see them named in the contacts and to grasp them.
+    pub registry: kdcap_contact::ColliderRegistry,
     external_forces: Vec<(usize, usize, Vec3)>,
     longest_source_s: f64,
 }
@@ -157,6 +160,7 @@ impl World {
             controller.damping = options.damping.unwrap_or_default();
             characters.push(DrivenCharacter::new(
                 spec.name.clone(),
+                i,
                 character,
                 controller,
                 source,
@@ -164,9 +168,14 @@ impl World {
                 lift,
             ));
         }
+        let mut registry = kdcap_contact::ColliderRegistry::new(&physics);
+        for (i, c) in characters.iter().enumerate() {
+            registry.add_character(i, &c.character);
+        }
         Ok(Self {
             physics,
             characters,
+            registry,
             external_forces: Vec::new(),
             longest_source_s,
         })
@@ -229,6 +238,7 @@ impl World {
         let now = self.time_s();
         for (c, nan) in self.characters.iter_mut().zip(nan_met) {
             c.observe(&mut self.physics, now, *nan);
+            c.observe_contacts(&self.physics, &self.registry);
         }
     }
 
