@@ -68,7 +68,7 @@ impl StandingCharacter {
         Ok(standing)
     }
 
-    /// The controller step: state read-out, then u_K on every body and u_D on every joint
+    /// The controller step: state read-out, then `u_K` on every body and `u_D` on every joint
     /// (outboard inertia included); the forces wait for the next physics step.
     pub fn controller_step(&mut self) -> StepOutcome {
         self.character.read_state(&self.world, &mut self.state);
@@ -162,7 +162,6 @@ impl SceneFixture {
             .map(|i| {
                 let mut c = template.clone();
                 c.name = format!("{}{i}", template.name);
-                c.source = source.clone();
                 c
             })
             .collect();
@@ -173,7 +172,12 @@ impl SceneFixture {
                 .map_err(|e| BenchError::Build(e.to_string()))?;
             let offset_m = Vec3::X * CHARACTER_SPACING_M * i as f32;
             let offset = offset_m / opened.metres_per_unit;
-            c.replace_source(Box::new(OffsetSource::new(opened.source, offset)));
+            let mut source = opened.source;
+            // The world consumed the first sample of the replaced source; do the same, so the
+            // next sample is a frame later and its offset reads as a jump: the copy is moved
+            // to its place at once instead of being pulled there.
+            source.poll(0.0, &mut Vec::new());
+            c.replace_source(Box::new(OffsetSource::new(source, offset)));
         }
         let mut fixture = Self {
             nan_met: Vec::with_capacity(characters),

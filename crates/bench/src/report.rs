@@ -56,7 +56,7 @@ pub struct ScalingPoint {
 /// The figures of `kdcap bench` (JSON field names are stable).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BenchReport {
-    /// Median KD controller step for one standing character (read-out, u_K, u_D), µs.
+    /// Median KD controller step for one standing character (read-out, `u_K`, `u_D`), µs.
     pub controller_step_us: f64,
     /// Median rapier step for one standing character under the controller, µs.
     pub physics_step_us: f64,
