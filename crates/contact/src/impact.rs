@@ -12,7 +12,7 @@ use crate::{ColliderOwner, ContactReadout};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ImpactSettings {
-    /// On or off (default on).
+    /// On or off (default off: the paper's behaviour).
     pub enabled: bool,
     /// Smallest normal impulse on one segment in one step that counts as an impact, N·s
     /// (default 0.5: a 0.5 kg ball at 1 m/s; standing and walking contacts stay below it).
@@ -26,7 +26,7 @@ pub struct ImpactSettings {
 impl Default for ImpactSettings {
     fn default() -> Self {
         Self {
-            enabled: true,
+            enabled: false,
             threshold_n_s: 0.5,
             factor: 0.1,
             recovery_s: 0.4,
