@@ -184,6 +184,8 @@ pub const MAX_WALK_SPEED_M_S: f32 = 1.4;
 /// The fastest hand the performer swings, metres per second (keeps every joint under 5 cm per
 /// frame at 120 Hz).
 pub const MAX_HAND_SPEED_M_S: f32 = 5.0;
+/// The longest performance a script may describe, seconds (one hour).
+pub const MAX_DURATION_S: f32 = 3600.0;
 /// The default cross-fade into an action, seconds.
 pub const DEFAULT_BLEND_S: f32 = 0.6;
 
@@ -256,8 +258,13 @@ impl Script {
         }
         let mut previous_at = f32::NEG_INFINITY;
         for (i, entry) in self.entries.iter().enumerate() {
-            if !entry.at.is_finite() || entry.at < 0.0 {
-                return Err(invalid(i, entry, "at", "must be a finite time >= 0"));
+            if !(entry.at.is_finite() && (0.0..=MAX_DURATION_S).contains(&entry.at)) {
+                return Err(invalid(
+                    i,
+                    entry,
+                    "at",
+                    &format!("must be a time in [0, {MAX_DURATION_S}] s"),
+                ));
             }
             if entry.at <= previous_at {
                 return Err(invalid(

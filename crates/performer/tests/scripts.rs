@@ -75,6 +75,8 @@ fn bad_values_name_the_entry_and_field() {
     let err = error_of("[(at: 0.0, action: End), (at: 1.0, action: End)]");
     assert!(err.contains("entry 1"), "{err}");
     assert!(error_of("[]").contains("no entries"));
+    let err = error_of("[(at: 0.0, action: Idle()), (at: 1.0e9, action: End)]");
+    assert!(err.contains("entry 2") && err.contains("`at`"), "{err}");
 }
 
 #[test]
