@@ -1,5 +1,6 @@
 //! The command groups of the `kdcap` CLI.
 
+mod bench;
 mod gui;
 mod mocap;
 mod mocap_character;
@@ -23,12 +24,15 @@ pub enum Command {
     Mocap(mocap::MocapCommand),
     /// Simulate a scene: headless (deterministic, writes a report) or in the GUI.
     Run(run::RunArgs),
+    /// Benchmark the controller, physics, full step, mocap frame and real-time capacity.
+    Bench(bench::BenchArgs),
 }
 
 /// Runs `command`; with none, opens the tool on the default scene (`gui`: the GUI's options).
 pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
     match command {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
+        Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Run(args)) => {
             run::run(&args, |scene, options| gui::open(scene, options, gui))
         }

@@ -1,0 +1,71 @@
+//! `kdcap bench --json --quick`: the JSON carries every stable field, finite and positive
+//! (no timing is asserted), and the scaling curve covers the real-time capacity.
+
+use std::path::Path;
+use std::process::Command;
+
+#[test]
+fn quick_json_has_every_figure() {
+    let out = Command::new(env!("CARGO_BIN_EXE_kdcap"))
+        .args(["bench", "--json", "--quick"])
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for field in [
+        "controller_step_us",
+        "physics_step_us",
+        "full_step_us",
+        "mocap_frame_us",
+        "physics_dt_s",
+    ] {
+        let v = json[field].as_f64().unwrap_or(f64::NAN);
+        assert!(v.is_finite() && v > 0.0, "{field} = {}", json[field]);
+    }
+    assert_eq!(json["substeps_per_frame"], 4, "120 Hz mocap at dt 1/480");
+    let capacity = json["max_realtime_characters"].as_u64().unwrap();
+    let scaling = json["scaling"].as_array().unwrap();
+    assert!(!scaling.is_empty());
+    for p in scaling {
+        let us = p["step_us"].as_f64().unwrap();
+        assert!(us.is_finite() && us > 0.0, "{p}");
+    }
+    if capacity > 0 {
+        assert!(
+            scaling
+                .iter()
+                .any(|p| p["characters"].as_u64() == Some(capacity)),
+            "the capacity {capacity} was measured"
+        );
+    }
+    assert!(json["machine"]["cores"].as_u64().unwrap() >= 1);
+    assert!(!json["machine"]["cpu_model"].as_str().unwrap().is_empty());
+}
+
+#[test]
+fn table_names_every_figure() {
+    let out = Command::new(env!("CARGO_BIN_EXE_kdcap"))
+        .args(["bench", "--quick"])
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    for name in [
+        "controller_step_us",
+        "full_step_us",
+        "max_realtime_characters",
+        "machine",
+    ] {
+        assert!(text.contains(name), "{name} missing from:\n{text}");
+    }
+}
