@@ -13,13 +13,15 @@ use serde::{Deserialize, Serialize};
 /// which a grasp starts, metres.
 pub const DEFAULT_REACH_M: f32 = 0.05;
 
-/// How a grasp holds the object.
+/// How a grasp holds the object (`"soft"`/`"hard"` in JSON; RON also takes `Soft`/`Hard`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GraspMode {
     /// A PD spring between a hand point and an object point (the object can swing about it).
+    #[serde(alias = "Soft")]
     Soft,
     /// A rapier fixed joint at the relative pose of the moment of grasping.
+    #[serde(alias = "Hard")]
     Hard,
 }
 

@@ -15,6 +15,7 @@
 //! # Ok::<(), kdcap_scene::SceneError>(())
 //! ```
 
+mod commands;
 mod contact;
 mod driven;
 mod error;
@@ -24,11 +25,12 @@ mod runner;
 mod sources;
 mod world;
 
+pub use commands::{Command, CommandList, TimedCommand};
 pub use contact::CharacterContacts;
 pub use driven::DrivenCharacter;
 pub use error::SceneError;
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use report::{CharacterReport, Report, median};
-pub use runner::{run_headless, run_world};
+pub use runner::{run_headless, run_headless_with_commands, run_world, run_world_with_commands};
 pub use sources::{OpenedSource, open_source};
 pub use world::{RunOptions, World};

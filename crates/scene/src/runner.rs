@@ -4,7 +4,7 @@
 use kdcap_mocap::monotonic_now_s;
 
 use crate::report::median;
-use crate::{Report, RunOptions, Scene, SceneError, World};
+use crate::{CommandList, Report, RunOptions, Scene, SceneError, World};
 
 /// Builds `scene` with `options` and runs it headless; see [`run_world`].
 pub fn run_headless(scene: &Scene, options: &RunOptions) -> Result<Report, SceneError> {
@@ -13,8 +13,26 @@ pub fn run_headless(scene: &Scene, options: &RunOptions) -> Result<Report, Scene
     Ok(run_world(&mut world, seconds))
 }
 
+/// [`run_headless`] with timed `commands` (checked against the scene before the run).
+pub fn run_headless_with_commands(
+    scene: &Scene,
+    options: &RunOptions,
+    commands: &CommandList,
+) -> Result<Report, SceneError> {
+    let mut world = World::from_scene(scene, options)?;
+    commands.check(&world)?;
+    let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
+    Ok(run_world_with_commands(&mut world, seconds, commands))
+}
+
 /// Steps `world` for `seconds` of simulated time (rounded to whole steps) and reports.
 pub fn run_world(world: &mut World, seconds: f64) -> Report {
+    run_world_with_commands(world, seconds, &CommandList::default())
+}
+
+/// [`run_world`], applying each of `commands` at the first step boundary at or after its time.
+pub fn run_world_with_commands(world: &mut World, seconds: f64, commands: &CommandList) -> Report {
+    let mut pending = commands.commands.iter().peekable();
     let dt = world.dt_s();
     let steps = (seconds / dt).round().max(0.0) as u64;
     let mut controller_us = Vec::with_capacity(steps as usize);
@@ -23,6 +41,10 @@ pub fn run_world(world: &mut World, seconds: f64) -> Report {
     let mut clock = monotonic_now_s;
     let start = monotonic_now_s();
     for _ in 0..steps {
+        // Half a step of tolerance: a command at t applies at the boundary nearest to t.
+        while let Some(c) = pending.next_if(|c| c.at_s <= world.time_s() + 0.5 * dt) {
+            world.apply_command(c);
+        }
         let (controller_s, physics_s) = world.step_timed(&mut nan_met, &mut clock);
         controller_us.push(controller_s * 1e6);
         physics_us.push(physics_s * 1e6);

@@ -1,0 +1,201 @@
+//! Timestamped commands for a run (`kdcap run --commands FILE`): grasps, kinematic forces
+//! on/off and gain changes, applied at the first step boundary at or after their time.
+//!
+//! ```ron
+//! [
+//!     (at_s: 0.5, character: "actor", command: Grasp(hand: Right, target: "box", mode: Soft)),
+//!     (at_s: 1.5, character: "actor", command: Release(hand: Right)),
+//!     (at_s: 2.0, character: "actor", command: Kinematic(false)),
+//!     (at_s: 2.5, character: "actor", command: Gains("kp=300,dq=20")),
+//! ]
+//! ```
+//!
+//! A grasp target is a registered object's name or `character/segment` (`small/head`).
+
+use std::path::{Path, PathBuf};
+
+use kdcap_contact::{GraspMode, GraspTarget};
+use kdcap_physics::{SegmentKind, Side};
+use serde::{Deserialize, Serialize};
+
+use crate::{SceneError, World};
+
+/// What a command does.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Command {
+    /// Start a grasp (refusals are recorded in the report, they do not stop the run).
+    Grasp {
+        /// Which hand.
+        hand: Side,
+        /// An object's name or `character/segment`.
+        target: String,
+        /// Soft or hard.
+        mode: GraspMode,
+    },
+    /// Release what the hand holds.
+    Release {
+        /// Which hand.
+        hand: Side,
+    },
+    /// Switch the kinematic forces on or off (ramped by the controller).
+    Kinematic(bool),
+    /// Gain overrides `kp=…,dp=…,kq=…,dq=…` on top of the current gains.
+    Gains(String),
+}
+
+/// One timestamped command.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimedCommand {
+    /// Simulated time, seconds.
+    pub at_s: f64,
+    /// The character's name in the scene.
+    pub character: String,
+    /// What to do.
+    pub command: Command,
+}
+
+/// A command file: commands sorted by time (stable for equal times).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CommandList {
+    /// The commands in the order they apply.
+    pub commands: Vec<TimedCommand>,
+    path: PathBuf,
+}
+
+impl CommandList {
+    /// Parses a command file's `text`; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &Path) -> Result<Self, SceneError> {
+        let mut commands: Vec<TimedCommand> =
+            ron::from_str(text).map_err(|e| SceneError::Syntax {
+                path: origin.to_owned(),
+                line: e.position.line,
+                col: e.position.col,
+                message: e.code.to_string(),
+            })?;
+        for (i, c) in commands.iter().enumerate() {
+            if !(c.at_s.is_finite() && c.at_s >= 0.0) {
+                return Err(SceneError::Invalid {
+                    path: origin.to_owned(),
+                    field: format!("[{i}].at_s"),
+                    reason: format!("{} must be a time ≥ 0 s", c.at_s),
+                });
+            }
+        }
+        commands.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
+        Ok(Self {
+            commands,
+            path: origin.to_owned(),
+        })
+    }
+
+    /// Reads and parses the command file at `path`.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Checks every character name, grasp target and gain string against `world`.
+    pub fn check(&self, world: &World) -> Result<(), SceneError> {
+        for (i, c) in self.commands.iter().enumerate() {
+            let invalid = |field: &str, reason: String| SceneError::Invalid {
+                path: self.path.clone(),
+                field: format!("[{i}].{field}"),
+                reason,
+            };
+            let Some(character) = world.character(&c.character) else {
+                return Err(invalid(
+                    "character",
+                    format!("no character `{}` in the scene", c.character),
+                ));
+            };
+            match &c.command {
+                Command::Grasp { target, .. } => {
+                    resolve_target(world, target).map_err(|r| invalid("command.target", r))?;
+                }
+                Command::Gains(set) => {
+                    character
+                        .controller
+                        .gains
+                        .with_overrides(set)
+                        .map_err(|e| invalid("command", e.to_string()))?;
+                }
+                Command::Release { .. } | Command::Kinematic(_) => {}
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The collider called `name`: a registered object, or `character/segment`.
+pub(crate) fn resolve_target(world: &World, name: &str) -> Result<GraspTarget, String> {
+    let collider = if let Some((character, segment)) = name.split_once('/') {
+        let c = world
+            .character(character)
+            .ok_or_else(|| format!("no character `{character}` for target `{name}`"))?;
+        let kind = SegmentKind::from_name(segment)
+            .ok_or_else(|| format!("no segment kind `{segment}` in target `{name}`"))?;
+        let s = c
+            .character
+            .spec()
+            .find(kind)
+            .ok_or_else(|| format!("`{character}` has no `{segment}`"))?;
+        c.character.colliders()[s]
+    } else {
+        world
+            .registry
+            .object_collider(name)
+            .ok_or_else(|| format!("no object `{name}` in the scene"))?
+    };
+    Ok(GraspTarget {
+        name: name.to_owned(),
+        collider,
+    })
+}
+
+impl World {
+    /// Applies `command` to its character now (at a step boundary). Grasp refusals are
+    /// recorded in the character's grasp records; unknown names are skipped (see
+    /// [`CommandList::check`]).
+    pub fn apply_command(&mut self, command: &TimedCommand) {
+        let now = self.time_s();
+        let target = match &command.command {
+            Command::Grasp { target, .. } => resolve_target(self, target).ok(),
+            _ => None,
+        };
+        let Some(c) = self
+            .characters
+            .iter_mut()
+            .find(|c| c.name == command.character)
+        else {
+            return;
+        };
+        match &command.command {
+            Command::Grasp { hand, mode, .. } => {
+                if let Some(target) = target {
+                    // A refusal is kept in the records (and so in the report).
+                    let _ = c.contacts.grasps.start(
+                        &mut self.physics,
+                        &c.character,
+                        *hand,
+                        &target,
+                        *mode,
+                        now,
+                    );
+                }
+            }
+            Command::Release { hand } => {
+                c.contacts.grasps.stop(&mut self.physics, *hand, now);
+            }
+            Command::Kinematic(on) => c.controller.blend.set_kinematic_enabled(*on),
+            Command::Gains(set) => {
+                if let Ok(gains) = c.controller.gains.with_overrides(set) {
+                    c.controller.gains = gains;
+                }
+            }
+        }
+    }
+}
