@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use clap::Args;
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
-use kdcap_scene::{RunOptions, Scene, run_headless};
+use kdcap_scene::{CommandList, RunOptions, Scene, run_headless, run_headless_with_commands};
 
 /// The options of `kdcap run`.
 #[derive(Args, Debug)]
@@ -40,6 +40,10 @@ pub struct RunArgs {
     /// Write the report (JSON, fields in docs/report.md) to this file.
     #[arg(long, value_name = "PATH")]
     pub report: Option<PathBuf>,
+    /// Timed commands (RON list of grasp/release per hand, kinematic on/off, gain changes),
+    /// applied at step boundaries; headless only.
+    #[arg(long, value_name = "FILE")]
+    pub commands: Option<PathBuf>,
 }
 
 fn parse_preset(s: &str) -> Result<GainPreset, String> {
@@ -82,10 +86,16 @@ pub fn run(
 ) -> anyhow::Result<()> {
     let options = args.options()?;
     if !args.headless {
+        if args.commands.is_some() {
+            anyhow::bail!("--commands needs --headless (in the GUI the operator panel commands)");
+        }
         return open_gui(&args.scene, &options);
     }
     let scene = Scene::load(&args.scene)?;
-    let report = run_headless(&scene, &options)?;
+    let report = match &args.commands {
+        Some(path) => run_headless_with_commands(&scene, &options, &CommandList::load(path)?)?,
+        None => run_headless(&scene, &options)?,
+    };
     let json = report.to_json();
     match &args.report {
         Some(path) => std::fs::write(path, format!("{json}\n"))
