@@ -6,7 +6,7 @@ use kdcap_mocap::{Pose, WorldPose};
 use crate::CharacterSpec;
 
 /// World pose of every segment's body frame (origin at the segment's joint).
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct SegmentPoses {
     /// Body-frame origin per segment (its joint with the parent), world, metres.
     pub origins_m: Vec<Vec3>,
@@ -15,7 +15,7 @@ pub struct SegmentPoses {
 }
 
 /// Servo targets for one mocap pose.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct Targets {
     /// Segment poses by forward kinematics of the mocap pose on the character.
     pub poses: SegmentPoses,
@@ -24,6 +24,38 @@ pub struct Targets {
     /// Target relative rotation per joint (q̂): segment `j`'s rotation relative to its parent,
     /// in the parent's body frame; identity at index 0 (the root has no joint).
     pub joint_rotations: Vec<Quat>,
+}
+
+// Clone by hand: `clone_from` reuses the vectors (the derived one reallocates them), so
+// copying targets every physics step allocates nothing once warm.
+impl Clone for SegmentPoses {
+    fn clone(&self) -> Self {
+        Self {
+            origins_m: self.origins_m.clone(),
+            rotations: self.rotations.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.origins_m.clone_from(&source.origins_m);
+        self.rotations.clone_from(&source.rotations);
+    }
+}
+
+impl Clone for Targets {
+    fn clone(&self) -> Self {
+        Self {
+            poses: self.poses.clone(),
+            com_m: self.com_m.clone(),
+            joint_rotations: self.joint_rotations.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.poses.clone_from(&source.poses);
+        self.com_m.clone_from(&source.com_m);
+        self.joint_rotations.clone_from(&source.joint_rotations);
+    }
 }
 
 /// Target velocities, by finite difference of two [`Targets`].
