@@ -31,6 +31,9 @@ pub use driven::DrivenCharacter;
 pub use error::SceneError;
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use report::{CharacterReport, Report, median};
-pub use runner::{run_headless, run_headless_with_commands, run_world, run_world_with_commands};
+pub use runner::{
+    run_headless, run_headless_keeping_world, run_headless_with_commands, run_world,
+    run_world_with_commands,
+};
 pub use sources::{OpenedSource, open_source};
 pub use world::{RunOptions, World};

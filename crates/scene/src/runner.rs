@@ -19,10 +19,21 @@ pub fn run_headless_with_commands(
     options: &RunOptions,
     commands: &CommandList,
 ) -> Result<Report, SceneError> {
+    run_headless_keeping_world(scene, options, commands).map(|(_, report)| report)
+}
+
+/// [`run_headless_with_commands`], also handing back the world as the run left it (for a
+/// screenshot of the final frame, say).
+pub fn run_headless_keeping_world(
+    scene: &Scene,
+    options: &RunOptions,
+    commands: &CommandList,
+) -> Result<(World, Report), SceneError> {
     let mut world = World::from_scene(scene, options)?;
     commands.check(&world)?;
     let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
-    Ok(run_world_with_commands(&mut world, seconds, commands))
+    let report = run_world_with_commands(&mut world, seconds, commands);
+    Ok((world, report))
 }
 
 /// Steps `world` for `seconds` of simulated time (rounded to whole steps) and reports.

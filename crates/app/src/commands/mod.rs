@@ -34,7 +34,10 @@ pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Run(args)) => {
-            run::run(&args, |scene, options| gui::open(scene, options, gui))
+            let headless_shot = args.headless.then_some(gui.screenshot.as_deref()).flatten();
+            run::run(&args, headless_shot, |scene, options| {
+                gui::open(scene, options, gui)
+            })
         }
         None => gui::open(
             &gui::default_scene_path(),

@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 use clap::Args;
+use kdcap::sim::{Snapshot, fill_world_view};
+use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
-use kdcap_scene::{CommandList, RunOptions, Scene, run_headless, run_headless_with_commands};
+use kdcap_scene::{CommandList, RunOptions, Scene, run_headless_keeping_world};
 
 /// The options of `kdcap run`.
 #[derive(Args, Debug)]
@@ -44,6 +46,12 @@ pub struct RunArgs {
     /// applied at step boundaries; headless only.
     #[arg(long, value_name = "FILE")]
     pub commands: Option<PathBuf>,
+    /// Size of the headless `--screenshot` of the final frame, WIDTHxHEIGHT.
+    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = screenshot::parse_size)]
+    pub size: (u32, u32),
+    /// Camera of the headless `--screenshot`.
+    #[arg(long, value_enum, default_value_t)]
+    pub camera: ShotCamera,
 }
 
 fn parse_preset(s: &str) -> Result<GainPreset, String> {
@@ -79,9 +87,11 @@ impl RunArgs {
     }
 }
 
-/// Runs `kdcap run`; without `--headless` the scene opens through `open_gui`.
+/// Runs `kdcap run`; without `--headless` the scene opens through `open_gui`. Headless,
+/// `screenshot` (the global `--screenshot`) receives the final frame.
 pub fn run(
     args: &RunArgs,
+    screenshot: Option<&Path>,
     open_gui: impl FnOnce(&Path, &RunOptions) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
     let options = args.options()?;
@@ -92,10 +102,18 @@ pub fn run(
         return open_gui(&args.scene, &options);
     }
     let scene = Scene::load(&args.scene)?;
-    let report = match &args.commands {
-        Some(path) => run_headless_with_commands(&scene, &options, &CommandList::load(path)?)?,
-        None => run_headless(&scene, &options)?,
+    let commands = match &args.commands {
+        Some(path) => CommandList::load(path)?,
+        None => CommandList::default(),
     };
+    let (world, report) = run_headless_keeping_world(&scene, &options, &commands)?;
+    if let Some(path) = screenshot {
+        let mut snap = Snapshot::default();
+        fill_world_view(&world, &mut snap);
+        let (width, height) = args.size;
+        let camera = screenshot::camera_for(&snap, args.camera);
+        screenshot::write_png(&snap, &camera, width, height, path)?;
+    }
     let json = report.to_json();
     match &args.report {
         Some(path) => std::fs::write(path, format!("{json}\n"))

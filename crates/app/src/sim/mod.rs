@@ -12,7 +12,7 @@ mod transport;
 pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
-pub use scene_world::{GRASP_UNAVAILABLE, RECORD_UNAVAILABLE, SceneSim};
+pub use scene_world::{GRASP_UNAVAILABLE, RECORD_UNAVAILABLE, SceneSim, fill_world_view};
 pub use snapshot::{
     BodyView, CharacterView, ObjectView, SimStats, Snapshot, SnapshotSlot, TransportView,
 };

@@ -182,15 +182,9 @@ impl SimWorld for SceneSim {
 
     fn fill_snapshot(&self, out: &mut Snapshot) {
         out.scene.clone_from(&self.scene_name);
-        out.sim_time_s = self.world.time_s();
         out.grasp_unavailable = Some(GRASP_UNAVAILABLE.to_owned());
         out.record_unavailable = Some(RECORD_UNAVAILABLE.to_owned());
-        out.objects.clear();
-        out.characters
-            .resize_with(self.world.characters.len(), CharacterView::default);
-        for (c, view) in self.world.characters.iter().zip(&mut out.characters) {
-            fill_character(c, view);
-        }
+        fill_world_view(&self.world, out);
         out.transport.clear();
         let mut newest: Option<f64> = None;
         for state in &self.transports {
@@ -202,6 +196,19 @@ impl SimWorld for SceneSim {
         }
         out.newest_capture_s = newest;
         out.stats.rejected.clear();
+    }
+}
+
+/// Fills the parts of `out` that show `world` itself — simulated time, characters, objects —
+/// leaving the scene name, transport and statistics alone. The GUI's snapshots and headless
+/// screenshots both come through here.
+pub fn fill_world_view(world: &World, out: &mut Snapshot) {
+    out.sim_time_s = world.time_s();
+    out.objects.clear();
+    out.characters
+        .resize_with(world.characters.len(), CharacterView::default);
+    for (c, view) in world.characters.iter().zip(&mut out.characters) {
+        fill_character(c, view);
     }
 }
 

@@ -10,6 +10,7 @@ pub mod gui_args;
 pub mod panel;
 pub mod plots;
 pub mod scene_view;
+pub mod screenshot;
 pub mod shortcuts;
 pub mod status;
 pub mod viewport3d;
