@@ -46,7 +46,7 @@ pub struct RunArgs {
     /// applied at step boundaries; headless only.
     #[arg(long, value_name = "FILE")]
     pub commands: Option<PathBuf>,
-    /// Size of the headless `--screenshot` of the final frame, WIDTHxHEIGHT.
+    /// Size of the headless `--screenshot` of the final frame, `WIDTHxHEIGHT`.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = screenshot::parse_size)]
     pub size: (u32, u32),
     /// Camera of the headless `--screenshot`.
