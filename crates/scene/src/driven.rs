@@ -33,6 +33,15 @@ struct TargetTrack {
     have_latest: bool,
     velocities: TargetVelocities,
     now: Targets,
+    /// The velocities that go with `now`: the joints' as sampled, the COM targets' those of
+    /// the continuous path `now` follows (see `TargetTrack::bridge`).
+    now_velocities: TargetVelocities,
+    /// Where each COM target stood when the latest sample arrived, m, and when (the time of
+    /// the step that computed it), s.
+    bridge_start_m: Vec<Vec3>,
+    bridge_start_s: f64,
+    /// The time `now` is for, s.
+    now_time_s: f64,
     fk_scratch: WorldPose,
     /// Added to every target position: lifts the performance so that the capsules' soles, not
     /// the mocap joints, stand on the floor.
@@ -40,6 +49,41 @@ struct TargetTrack {
 }
 
 impl TargetTrack {
+    /// Starts the path from where the COM targets are now to the latest sample's trajectory
+    /// one frame ahead (`latest + v·T`), so the targets never jump when a sample arrives and
+    /// their velocity is the path's own. Jumps matter: the feet's servo is heavily damped
+    /// (125 × dp against 125 × kp), so a target velocity that disagrees with the target's
+    /// motion leaves a position error of about dp/kp times the disagreement — 3 cm at a
+    /// swing foot's heel strike when the targets stepped at every 120 Hz sample.
+    fn bridge(&mut self) {
+        self.bridge_start_m.clone_from(&self.now.com_m);
+        self.bridge_start_s = self.now_time_s.min(self.latest_time_s);
+        let frame = self.frame_interval_s as f32;
+        let t = (self.latest_time_s + self.frame_interval_s - self.bridge_start_s) as f32;
+        self.now_velocities
+            .com_m_per_s
+            .clone_from(&self.velocities.com_m_per_s);
+        self.now_velocities
+            .joint_angular_velocity_rad_per_s
+            .clone_from(&self.velocities.joint_angular_velocity_rad_per_s);
+        self.now_velocities
+            .segment_angular_velocity_rad_per_s
+            .clone_from(&self.velocities.segment_angular_velocity_rad_per_s);
+        if t <= 0.0 || self.bridge_start_m.len() != self.latest.com_m.len() {
+            self.bridge_start_m.clone_from(&self.latest.com_m);
+            return;
+        }
+        for ((v, start), (latest, sampled_v)) in self
+            .now_velocities
+            .com_m_per_s
+            .iter_mut()
+            .zip(&self.bridge_start_m)
+            .zip(self.latest.com_m.iter().zip(&self.velocities.com_m_per_s))
+        {
+            *v = (*latest + *sampled_v * frame - *start) / t;
+        }
+    }
+
     fn set_from_pose(&mut self, spec: &kdcap_physics::CharacterSpec, pose: &kdcap_mocap::Pose) {
         spec.targets_into(pose, &mut self.fk_scratch, &mut self.latest);
         if self.lift_m != Vec3::ZERO {
@@ -116,6 +160,10 @@ impl DrivenCharacter {
         track.latest_time_s = first.capture_time_s;
         track.have_latest = true;
         track.velocities = TargetVelocities::zero(n);
+        track.now_velocities = TargetVelocities::zero(n);
+        track.bridge_start_m.clone_from(&track.latest.com_m);
+        track.bridge_start_s = first.capture_time_s;
+        track.now_time_s = first.capture_time_s;
         let standing = track.latest.com_m.first().map_or(1.0, |p| p.y - ground_y_m);
         Self {
             name,
@@ -204,21 +252,27 @@ impl DrivenCharacter {
                 });
                 if jumped {
                     track.velocities = TargetVelocities::zero(track.latest.com_m.len());
+                    track.now.com_m.clone_from(&track.latest.com_m);
+                    track.now_time_s = track.latest_time_s;
                     self.jumped = true;
                 }
             }
+            track.bridge();
         }
-        // Carry the positions forward from the latest sample to `now_s` (at most one frame),
-        // so the targets move smoothly between samples instead of in 120 Hz steps.
-        let ahead = (now_s - track.latest_time_s).clamp(0.0, track.frame_interval_s) as f32;
+        // Carry the COM targets along the bridge from where they stood when the latest sample
+        // arrived (at most one frame), so they move smoothly instead of in 120 Hz steps.
+        let bridge_end_s = track.latest_time_s + track.frame_interval_s;
+        let ahead = (now_s.min(bridge_end_s) - track.bridge_start_s).max(0.0) as f32;
         track.now.clone_from(&track.latest);
-        for (p, v) in track
+        track.now_time_s = now_s;
+        for ((p, start), v) in track
             .now
             .com_m
             .iter_mut()
-            .zip(&track.velocities.com_m_per_s)
+            .zip(&track.bridge_start_m)
+            .zip(&track.now_velocities.com_m_per_s)
         {
-            *p += *v * ahead;
+            *p = *start + *v * ahead;
         }
         bad_sample
     }
@@ -234,7 +288,7 @@ impl DrivenCharacter {
             world,
             &self.character,
             &self.track.now,
-            &self.track.velocities,
+            &self.track.now_velocities,
         );
         self.last_outcome = outcome;
         outcome.non_finite_outputs > 0

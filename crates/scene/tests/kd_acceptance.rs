@@ -123,9 +123,6 @@ fn the_dynamic_servo_alone_does_not_balance() {
 }
 
 #[test]
-#[ignore = "costly (about 45 s on 2 cores) and not met for one of 40 runs: balloon gains \
-            (kp = 0) on scaled_131_02 at 1/480 s whip the light toe segment to 22.2 m/s; run \
-            with --ignored"]
 fn every_preset_stays_stable_at_both_steps_on_every_clip() {
     let clips = cmu_clips();
     let mut jobs = Vec::new();
@@ -218,9 +215,6 @@ fn walk_errors(push: Option<(f64, Vec3)>, until_s: f64) -> Vec<(f64, f32, f32)> 
 }
 
 #[test]
-#[ignore = "not met yet: the stand-in's walk alone takes a foot 3.2 cm off its target at heel \
-            strike (push: chest 6.5 cm, back within 2× in 1.5 s — those parts pass); run with \
-            --ignored"]
 fn a_push_moves_the_chest_and_leaves_the_feet_planted() {
     let (at, window) = (3.5, 1.5);
     let until = at + 0.1 + window;
