@@ -1,4 +1,4 @@
-//! Socket helpers shared by the senders.
+//! Socket helpers shared by the senders and the receivers.
 
 use std::io::ErrorKind;
 use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
@@ -26,5 +26,23 @@ pub(crate) fn send_datagram(socket: &UdpSocket, bytes: &[u8]) -> std::io::Result
         Ok(_) => Ok(true),
         Err(err) if err.kind() == ErrorKind::ConnectionRefused => Ok(false),
         Err(err) => Err(err),
+    }
+}
+
+/// Receives one datagram into `buffer` from a non-blocking `socket`: its length, or `None`
+/// when there is nothing more to read now (or the socket failed, which is logged for the
+/// source called `name`). An ICMP "port unreachable" from an earlier send shows up as a reset
+/// on some systems; it says nothing about the next datagram and is skipped.
+pub(crate) fn receive_datagram(socket: &UdpSocket, buffer: &mut [u8], name: &str) -> Option<usize> {
+    loop {
+        match socket.recv_from(buffer) {
+            Ok((len, _from)) => return Some(len),
+            Err(err) if err.kind() == ErrorKind::WouldBlock => return None,
+            Err(err) if err.kind() == ErrorKind::ConnectionReset => {}
+            Err(err) => {
+                tracing::warn!(source = %name, %err, "UDP receive failed");
+                return None;
+            }
+        }
     }
 }

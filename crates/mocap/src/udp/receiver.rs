@@ -1,6 +1,5 @@
 //! The non-blocking UDP receiver of kdcap pose packets.
 
-use std::io::ErrorKind;
 use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 
 use crate::clock_sync::{ClockMapper, ClockSync};
@@ -105,17 +104,12 @@ impl LiveSource for UdpReceiver {
 
     fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
         for _ in 0..MAX_DATAGRAMS_PER_POLL {
-            match self.socket.recv_from(&mut self.buffer) {
-                Ok((len, _from)) => self.handle_datagram(len, now_s, out),
-                Err(err) if err.kind() == ErrorKind::WouldBlock => break,
-                // ICMP "port unreachable" from an earlier send shows up here on some systems;
-                // it says nothing about the next datagram.
-                Err(err) if err.kind() == ErrorKind::ConnectionReset => {}
-                Err(err) => {
-                    tracing::warn!(source = %self.name, %err, "UDP receive failed");
-                    break;
-                }
-            }
+            let Some(len) =
+                crate::net::receive_datagram(&self.socket, &mut self.buffer, &self.name)
+            else {
+                break;
+            };
+            self.handle_datagram(len, now_s, out);
         }
     }
 

@@ -1,6 +1,5 @@
 //! The non-blocking VMC receiver.
 
-use std::io::ErrorKind;
 use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 
 use glam::{Quat, Vec3};
@@ -200,15 +199,12 @@ impl LiveSource for VmcReceiver {
 
     fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
         for _ in 0..MAX_DATAGRAMS_PER_POLL {
-            match self.socket.recv_from(&mut self.buffer) {
-                Ok((len, _from)) => self.handle_datagram(len, now_s, out),
-                Err(err) if err.kind() == ErrorKind::WouldBlock => break,
-                Err(err) if err.kind() == ErrorKind::ConnectionReset => {}
-                Err(err) => {
-                    tracing::warn!(source = %self.name, %err, "UDP receive failed");
-                    break;
-                }
-            }
+            let Some(len) =
+                crate::net::receive_datagram(&self.socket, &mut self.buffer, &self.name)
+            else {
+                break;
+            };
+            self.handle_datagram(len, now_s, out);
         }
     }
 
