@@ -161,9 +161,21 @@ impl World {
     /// recorded in the character's grasp records; unknown names are skipped (see
     /// [`CommandList::check`]).
     pub fn apply_command(&mut self, command: &TimedCommand) {
+        // A refusal is kept in the records (and so in the report); the run goes on.
+        let _ = self.try_command(command);
+    }
+
+    /// The grasp target called `name`: a registered object, or `character/segment`.
+    pub fn grasp_target(&self, name: &str) -> Result<GraspTarget, String> {
+        resolve_target(self, name)
+    }
+
+    /// [`World::apply_command`], saying why the command was refused or skipped (the GUI
+    /// shows it): an unknown name, a grasp refusal, a bad gain string.
+    pub fn try_command(&mut self, command: &TimedCommand) -> Result<(), String> {
         let now = self.time_s();
         let target = match &command.command {
-            Command::Grasp { target, .. } => resolve_target(self, target).ok(),
+            Command::Grasp { target, .. } => Some(resolve_target(self, target)),
             _ => None,
         };
         let Some(c) = self
@@ -171,31 +183,28 @@ impl World {
             .iter_mut()
             .find(|c| c.name == command.character)
         else {
-            return;
+            return Err(format!("no character `{}` in the scene", command.character));
         };
         match &command.command {
             Command::Grasp { hand, mode, .. } => {
-                if let Some(target) = target {
-                    // A refusal is kept in the records (and so in the report).
-                    let _ = c.contacts.grasps.start(
-                        &mut self.physics,
-                        &c.character,
-                        *hand,
-                        &target,
-                        *mode,
-                        now,
-                    );
-                }
+                let target = target.unwrap_or_else(|| Err("no grasp target".to_owned()))?;
+                c.contacts
+                    .grasps
+                    .start(&mut self.physics, &c.character, *hand, &target, *mode, now)
+                    .map_err(|refusal| refusal.to_string())?;
             }
             Command::Release { hand } => {
                 c.contacts.grasps.stop(&mut self.physics, *hand, now);
             }
             Command::Kinematic(on) => c.controller.blend.set_kinematic_enabled(*on),
             Command::Gains(set) => {
-                if let Ok(gains) = c.controller.gains.with_overrides(set) {
-                    c.controller.gains = gains;
-                }
+                c.controller.gains = c
+                    .controller
+                    .gains
+                    .with_overrides(set)
+                    .map_err(|e| e.to_string())?;
             }
         }
+        Ok(())
     }
 }
