@@ -5,7 +5,8 @@ use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{LiveSource, Sample, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
-use crate::{CharacterContacts, CharacterReport};
+use crate::source_health::SourceHealth;
+use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
 
 /// A target pelvis faster than this between two samples means the performance jumped (a loop
 /// restarting, a source reconnecting): the character is re-placed at the new pose, m/s.
@@ -112,7 +113,9 @@ pub struct DrivenCharacter {
     /// Contacts, balance, impact softening, support-aware multipliers and grasps.
     pub contacts: CharacterContacts,
     source: Box<dyn LiveSource>,
+    /// Every sample the latest poll delivered (see [`DrivenCharacter::last_poll`]).
     samples: Vec<Sample>,
+    last_poll_s: f64,
     track: TargetTrack,
     state: CharacterState,
     ground_y_m: f32,
@@ -124,6 +127,9 @@ pub struct DrivenCharacter {
     pelvis_max_height_m: f32,
     last_outcome: StepOutcome,
     jumped: bool,
+    /// Notices divergence and resets the character (see [`Watchdog`]).
+    pub watchdog: Watchdog,
+    health: SourceHealth,
 }
 
 impl std::fmt::Debug for DrivenCharacter {
@@ -137,15 +143,15 @@ impl std::fmt::Debug for DrivenCharacter {
 
 impl DrivenCharacter {
     /// Wraps an inserted `character` driven by `source`; `first` is the sample the character
-    /// was posed from (its targets become the first targets). `lift_m` raises every target
-    /// (see [`lift_onto_floor`]).
+    /// was posed from (its targets become the first targets), `initial_poll` everything the
+    /// source's poll at time 0 delivered. `lift_m` raises every target (see [`lift_onto_floor`]).
     pub(crate) fn new(
         name: String,
         index: usize,
         character: Character,
         controller: KdController,
         source: Box<dyn LiveSource>,
-        first: &Sample,
+        (first, initial_poll): (&Sample, Vec<Sample>),
         lift_m: Vec3,
     ) -> Self {
         let ground_y_m = 0.0;
@@ -172,7 +178,8 @@ impl DrivenCharacter {
             character,
             controller,
             source,
-            samples: Vec::new(),
+            samples: initial_poll,
+            last_poll_s: 0.0,
             track,
             state: CharacterState::default(),
             ground_y_m,
@@ -184,6 +191,8 @@ impl DrivenCharacter {
             pelvis_max_height_m: f32::NEG_INFINITY,
             last_outcome: StepOutcome::default(),
             jumped: false,
+            watchdog: Watchdog::new(WatchdogSettings::default()),
+            health: SourceHealth::new(first.capture_time_s),
         }
     }
 
@@ -218,12 +227,22 @@ impl DrivenCharacter {
         std::mem::replace(&mut self.source, source)
     }
 
+    /// The latest poll of the source: its time (seconds on the simulation clock) and every
+    /// sample it delivered, bad ones included, as delivered. After [`crate::World::step`] it
+    /// is that step's poll; right after [`crate::World::from_scene`] the poll at time 0 that
+    /// posed the character. Takes record these to replay a run exactly.
+    pub fn last_poll(&self) -> (f64, &[Sample]) {
+        (self.last_poll_s, &self.samples)
+    }
+
     /// Polls the source at `now_s` and updates the targets for that instant.
     pub(crate) fn update_targets(&mut self, now_s: f64) -> bool {
         self.samples.clear();
+        self.last_poll_s = now_s;
         self.source.poll(now_s, &mut self.samples);
         let joints = self.source.skeleton().joint_count();
         let mut bad_sample = false;
+        let mut good = 0;
         let spec = self.character.spec();
         let track = &mut self.track;
         for sample in &self.samples {
@@ -234,8 +253,11 @@ impl DrivenCharacter {
                 || !sample.capture_time_s.is_finite()
             {
                 bad_sample = true;
+                self.health
+                    .note_refused(pose.rotations.len() == joints && pose.translations.len() == joints);
                 continue;
             }
+            good += 1;
             std::mem::swap(&mut track.previous, &mut track.latest);
             track.set_from_pose(spec, pose);
             let interval = sample.capture_time_s - track.latest_time_s;
@@ -259,6 +281,7 @@ impl DrivenCharacter {
             }
             track.bridge();
         }
+        self.health.note_poll(now_s, good);
         // Carry the COM targets along the bridge from where they stood when the latest sample
         // arrived (at most one frame), so they move smoothly instead of in 120 Hz steps.
         let bridge_end_s = track.latest_time_s + track.frame_interval_s;
@@ -298,16 +321,15 @@ impl DrivenCharacter {
     /// is reset to the targets at rest (and counted).
     pub(crate) fn observe(&mut self, world: &mut PhysicsWorld, now_s: f64, nan_met: bool) {
         self.character.read_state(world, &mut self.state);
-        let finite = self.state.segments.iter().all(|s| {
-            s.com_m.is_finite()
-                && s.com_velocity_m_per_s.is_finite()
-                && s.rotation.is_finite()
-                && s.angular_velocity_rad_per_s.is_finite()
-        });
-        if !finite {
-            self.nan_events += 1;
-            self.character.teleport(world, &self.track.now.poses, None);
-            self.character.read_state(world, &mut self.state);
+        let dt_s = f64::from(world.dt_s());
+        if let Some(divergence) = self
+            .watchdog
+            .check(self.character.spec(), &self.state, dt_s)
+        {
+            if divergence == Divergence::NonFinite {
+                self.nan_events += 1;
+            }
+            self.reset_to_performance(world, now_s, divergence);
             return;
         }
         if nan_met {
@@ -337,6 +359,34 @@ impl DrivenCharacter {
         } else {
             self.below_since_s = None;
         }
+    }
+
+    /// Puts the character at rest on the current performance pose and eases the kinematic
+    /// servo back in (the watchdog's recovery).
+    fn reset_to_performance(&mut self, world: &mut PhysicsWorld, now_s: f64, why: Divergence) {
+        self.character.teleport(world, &self.track.now.poses, None);
+        self.character.read_state(world, &mut self.state);
+        self.controller
+            .blend
+            .restart_kinematic_from(self.watchdog.settings.restart_weight);
+        self.watchdog.record_reset(&self.name, now_s, why);
+    }
+
+    /// Whether the live source has given no good sample for more than
+    /// [`STALE_AFTER_S`](crate::STALE_AFTER_S) (the character holds the last good pose).
+    pub fn is_source_stale(&self) -> bool {
+        self.health.is_stale()
+    }
+
+    /// Seconds the source has been stale so far.
+    pub fn stale_seconds(&self) -> f64 {
+        self.health.stale_seconds()
+    }
+
+    /// Samples rejected so far, per reason (the source's decoding and conditioning, and the
+    /// character's own checks).
+    pub fn samples_rejected(&self) -> crate::SampleRejections {
+        self.health.rejections(self.source.as_ref())
     }
 
     /// The pelvis height above the ground the fall test compares against (at the start), m.
@@ -371,6 +421,9 @@ impl DrivenCharacter {
             com_outside_fraction: self.contacts.com_outside_fraction(),
             impacts: self.contacts.softener.impacts(),
             grasps: self.contacts.grasps.records().to_vec(),
+            watchdog_resets: self.watchdog.resets(),
+            stale_seconds: self.stale_seconds(),
+            samples_rejected: self.samples_rejected(),
         }
     }
 

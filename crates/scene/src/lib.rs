@@ -22,7 +22,9 @@ mod error;
 mod file;
 mod report;
 mod runner;
+mod source_health;
 mod sources;
+mod watchdog;
 mod world;
 
 pub use commands::{Command, CommandList, TimedCommand};
@@ -32,8 +34,10 @@ pub use error::SceneError;
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use report::{CharacterReport, Report, median};
 pub use runner::{
-    run_headless, run_headless_keeping_world, run_headless_with_commands, run_world,
-    run_world_with_commands,
+    RunObserver, run_headless, run_headless_keeping_world, run_headless_with_commands, run_world,
+    run_world_observed, run_world_with_commands,
 };
+pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source};
-pub use world::{RunOptions, World};
+pub use watchdog::{Divergence, Watchdog, WatchdogSettings, kinetic_energy_j};
+pub use world::{RunOptions, World, open_scene_sources};

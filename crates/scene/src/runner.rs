@@ -4,7 +4,7 @@
 use kdcap_mocap::monotonic_now_s;
 
 use crate::report::median;
-use crate::{CommandList, Report, RunOptions, Scene, SceneError, World};
+use crate::{CommandList, Report, RunOptions, Scene, SceneError, TimedCommand, World};
 
 /// Builds `scene` with `options` and runs it headless; see [`run_world`].
 pub fn run_headless(scene: &Scene, options: &RunOptions) -> Result<Report, SceneError> {
@@ -43,6 +43,33 @@ pub fn run_world(world: &mut World, seconds: f64) -> Report {
 
 /// [`run_world`], applying each of `commands` at the first step boundary at or after its time.
 pub fn run_world_with_commands(world: &mut World, seconds: f64, commands: &CommandList) -> Report {
+    run_world_observed(world, seconds, commands, &mut ())
+}
+
+/// Sees a run as it happens (a take recorder): every command as it is applied and the world
+/// after every step. Both default to doing nothing.
+pub trait RunObserver {
+    /// `command` was just applied to `world`, at the step boundary at `world.time_s()`.
+    fn command_applied(&mut self, world: &World, command: &TimedCommand) {
+        let _ = (world, command);
+    }
+
+    /// `world` has just taken a step ([`crate::DrivenCharacter::last_poll`] is that step's).
+    fn stepped(&mut self, world: &World) {
+        let _ = world;
+    }
+}
+
+/// The observer that observes nothing.
+impl RunObserver for () {}
+
+/// [`run_world_with_commands`], telling `observer` of every applied command and every step.
+pub fn run_world_observed(
+    world: &mut World,
+    seconds: f64,
+    commands: &CommandList,
+    observer: &mut dyn RunObserver,
+) -> Report {
     let mut pending = commands.commands.iter().peekable();
     let dt = world.dt_s();
     let steps = (seconds / dt).round().max(0.0) as u64;
@@ -55,10 +82,12 @@ pub fn run_world_with_commands(world: &mut World, seconds: f64, commands: &Comma
         // Half a step of tolerance: a command at t applies at the boundary nearest to t.
         while let Some(c) = pending.next_if(|c| c.at_s <= world.time_s() + 0.5 * dt) {
             world.apply_command(c);
+            observer.command_applied(world, c);
         }
         let (controller_s, physics_s) = world.step_timed(&mut nan_met, &mut clock);
         controller_us.push(controller_s * 1e6);
         physics_us.push(physics_s * 1e6);
+        observer.stepped(world);
     }
     let wall_seconds = monotonic_now_s() - start;
     let sim_seconds = steps as f64 * dt;

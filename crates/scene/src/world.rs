@@ -12,7 +12,7 @@ use kdcap_physics::{
 };
 
 use crate::driven::lift_onto_floor;
-use crate::sources::open_source;
+use crate::sources::{OpenedSource, open_source};
 use crate::{DrivenCharacter, Scene, SceneError, SourceSpec};
 
 /// Changes to a scene for one run (the `kdcap run` options).
@@ -83,13 +83,24 @@ impl World {
     /// Builds the scene with `options`: opens every source, builds every character on its
     /// source's skeleton, posed at the source's first sample.
     pub fn from_scene(scene: &Scene, options: &RunOptions) -> Result<Self, SceneError> {
+        let sources = open_scene_sources(scene, options)?;
+        Self::from_scene_with_sources(scene, options, sources)
+    }
+
+    /// [`World::from_scene`] with the characters' sources given, one per character in scene
+    /// order (a take's recorded samples, say); `options.clips` is not read.
+    pub fn from_scene_with_sources(
+        scene: &Scene,
+        options: &RunOptions,
+        sources: Vec<OpenedSource>,
+    ) -> Result<Self, SceneError> {
         options.check()?;
-        if options.clips.len() > scene.characters.len() {
+        if sources.len() != scene.characters.len() {
             return Err(SceneError::BadOption {
-                field: "--clip".into(),
+                field: "sources".into(),
                 reason: format!(
-                    "{} clips given, the scene has {} characters",
-                    options.clips.len(),
+                    "{} sources given, the scene has {} characters",
+                    sources.len(),
                     scene.characters.len()
                 ),
             });
@@ -102,14 +113,7 @@ impl World {
         });
         let mut characters = Vec::with_capacity(scene.characters.len());
         let mut longest_source_s: f64 = 0.0;
-        for (i, spec) in scene.characters.iter().enumerate() {
-            let source_spec = match options.clips.get(i) {
-                Some(clip) => SourceSpec::Clip(clip.clone()),
-                None => scene
-                    .resolved_source(i)
-                    .unwrap_or_else(|| spec.source.clone()),
-            };
-            let opened = open_source(&source_spec, spec.unit_scale)?;
+        for (i, (spec, opened)) in scene.characters.iter().zip(sources).enumerate() {
             longest_source_s = longest_source_s.max(opened.duration_s);
             let fail = |reason: String| SceneError::Character {
                 character: spec.name.clone(),
@@ -126,12 +130,13 @@ impl World {
             )
             .map_err(|e| fail(e.to_string()))?;
             let mut source = opened.source;
-            let mut first: Vec<Sample> = Vec::new();
-            source.poll(0.0, &mut first);
-            let first = first
-                .into_iter()
+            let mut initial_poll: Vec<Sample> = Vec::new();
+            source.poll(0.0, &mut initial_poll);
+            let first = initial_poll
+                .iter()
                 .rev()
                 .find(|s| s.pose.is_finite())
+                .cloned()
                 .ok_or_else(|| fail("its source gave no pose at time 0".into()))?;
             let mut layout = body.targets(&first.pose).poses;
             let mut gains = options
@@ -164,7 +169,7 @@ impl World {
                 character,
                 controller,
                 source,
-                &first,
+                (&first, initial_poll),
                 lift,
             ));
         }
@@ -268,4 +273,33 @@ impl World {
     pub fn state_hash(&self) -> String {
         format!("{:016x}", self.physics.state_hash())
     }
+}
+
+/// Opens the source of every character of `scene`, in scene order: `options.clips` in order,
+/// then the scene's own sources.
+pub fn open_scene_sources(
+    scene: &Scene,
+    options: &RunOptions,
+) -> Result<Vec<OpenedSource>, SceneError> {
+    if options.clips.len() > scene.characters.len() {
+        return Err(SceneError::BadOption {
+            field: "--clip".into(),
+            reason: format!(
+                "{} clips given, the scene has {} characters",
+                options.clips.len(),
+                scene.characters.len()
+            ),
+        });
+    }
+    let mut sources = Vec::with_capacity(scene.characters.len());
+    for (i, spec) in scene.characters.iter().enumerate() {
+        let source_spec = match options.clips.get(i) {
+            Some(clip) => SourceSpec::Clip(clip.clone()),
+            None => scene
+                .resolved_source(i)
+                .unwrap_or_else(|| spec.source.clone()),
+        };
+        sources.push(open_source(&source_spec, spec.unit_scale)?);
+    }
+    Ok(sources)
 }
