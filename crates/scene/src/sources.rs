@@ -1,6 +1,8 @@
 //! Opening a character's live source from its [`SourceSpec`].
 
-use kdcap_mocap::{ClipPlayback, LiveSource, UnitScale, read_bvh_file};
+use kdcap_mocap::{
+    ClipPlayback, Conditioned, ConditioningConfig, LiveSource, UnitScale, read_bvh_file,
+};
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance, Performer};
 
 use crate::{SceneError, SourceSpec};
@@ -16,7 +18,19 @@ pub struct OpenedSource {
     pub duration_s: f64,
 }
 
-/// Opens `spec` (paths already resolved); `unit_scale` overrides a clip's detected scale.
+/// How a scene's file sources are conditioned: every check that counts rejected samples, but
+/// no filter (the targets stay the performance as recorded) and no angular-speed limit (a
+/// loop's wrap is a real jump, which the world answers by re-placing the character).
+pub(crate) fn file_source_conditioning() -> ConditioningConfig {
+    ConditioningConfig {
+        max_angular_speed_rad_per_s: f32::INFINITY,
+        filter: None,
+        ..ConditioningConfig::default()
+    }
+}
+
+/// Opens `spec` (paths already resolved), conditioned with [`file_source_conditioning`];
+/// `unit_scale` overrides a clip's detected scale.
 pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedSource, SceneError> {
     match spec {
         SourceSpec::Performance(path) => {
@@ -31,7 +45,10 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
                 |n| n.to_string_lossy().into_owned(),
             );
             Ok(OpenedSource {
-                source: Box::new(Performer::new(name, performance, DEFAULT_RATE_HZ)),
+                source: Box::new(Conditioned::new(
+                    Performer::new(name, performance, DEFAULT_RATE_HZ),
+                    file_source_conditioning(),
+                )),
                 metres_per_unit: unit_scale.unwrap_or(1.0),
                 duration_s,
             })
@@ -50,7 +67,10 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
             // One pass ends on the last frame; the next poll would wrap to the first.
             let duration_s = clip.frame_time_s() * clip.frame_count().saturating_sub(1) as f64;
             Ok(OpenedSource {
-                source: Box::new(ClipPlayback::new(name, clip, 0.0, true)),
+                source: Box::new(Conditioned::new(
+                    ClipPlayback::new(name, clip, 0.0, true),
+                    file_source_conditioning(),
+                )),
                 metres_per_unit,
                 duration_s,
             })
