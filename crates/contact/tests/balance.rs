@@ -100,9 +100,6 @@ fn standing_still_support_polygon_matches_the_feet() {
 }
 
 #[test]
-#[ignore = "the stand-in's foot capsules run from the ankle to the toes, without a heel: its COM \
-            stands ~0.10 m behind the foot's front end, the nearest contact, held up by the foot servos (kdcap-physics \
-            builder geometry, not contact code)"]
 fn standing_still_com_projection_is_inside_with_a_positive_margin() {
     let (rig, _, margins, _) = stand_still();
     let min_margin = margins.iter().copied().fold(f32::INFINITY, f32::min);
@@ -113,56 +110,63 @@ fn standing_still_com_projection_is_inside_with_a_positive_margin() {
 
 #[test]
 fn pushed_until_it_topples_the_margin_turns_negative_before_the_fall() {
-    // Leaning forward onto the balls of the feet (the body tilted 10° at the hips, the feet
-    // kept flat) puts the COM over the toe contacts: this stand-in's feet have no heel.
+    // Upright on its feet (heel to toe) with the KD servos, then a stiff statue under the
+    // joint servo alone (the kinematic forces that hold it up switched off), pushed forward
+    // on the chest for 0.4 s. (The statue cannot stand for long on the joint servo alone:
+    // unpushed, it sinks and tips over backward after about 1.2 s; the push topples it forward
+    // sooner.)
     let mut rig = Rig::standing();
-    let lean = glam::Quat::from_rotation_x(10_f32.to_radians());
-    let pose = support::pose_with(
-        &rig.skeleton,
-        &[
-            ("Hips", lean),
-            ("LeftFoot", lean.inverse()),
-            ("RightFoot", lean.inverse()),
-        ],
-    );
-    rig.set_pose(&pose);
-    let lowest = rig.character.spec().lowest_point_y_m(&rig.targets.poses);
-    rig.targets.translate(Vec3::Y * -lowest);
-    rig.character
-        .teleport(&mut rig.world, &rig.targets.poses, None);
     rig.run(0.5);
     let settled = rig.balance.margin_m.expect("feet support");
     println!(
-        "leaning stance: margin {settled} m, polygon {:?}, COM {}",
+        "upright: margin {settled} m, polygon {:?}, COM {}",
         rig.balance.support_polygon, rig.balance.com_m
     );
-    assert!(settled > 0.0, "leaning stance margin {settled} m");
-    let standing_pelvis = rig.com(0).y;
-    // Only the joint servo: a stiff statue that the kinematic forces do not hold up.
+    assert!(settled > 0.02, "upright margin {settled} m");
+    let standing_pelvis = rig.com(0);
     rig.kinematic_weight.iter_mut().for_each(|w| *w = 0.0);
     let chest = rig.segment(SegmentKind::Chest);
     let dt = rig.world.dt_s();
-    let mut first_negative_s = None;
+    let mut first_outside = None;
     let mut fell_s = None;
     let mut t = 0.0_f32;
     while t < 4.0 && fell_s.is_none() {
         rig.servo();
         if t < 0.4 {
             let body = rig.character.bodies()[chest];
-            rig.world.rapier.bodies[body].add_force(Vec3::X * 120.0, true);
+            rig.world.rapier.bodies[body].add_force(Vec3::Z * 120.0, true);
         }
         rig.step();
         t += dt;
-        if first_negative_s.is_none() && rig.balance.com_outside() {
-            first_negative_s = Some(t);
-            println!("margin {:?} at {t} s", rig.balance.margin_m);
+        if first_outside.is_none() && rig.balance.com_outside() {
+            let front = rig
+                .balance
+                .support_polygon
+                .iter()
+                .map(|p| p.y)
+                .fold(f32::NEG_INFINITY, f32::max);
+            println!(
+                "margin {:?} at {t} s, COM z {} (front edge {front})",
+                rig.balance.margin_m, rig.balance.com_ground_m.y
+            );
+            first_outside = Some((t, rig.balance.com_ground_m.y - front));
         }
-        if rig.com(0).y < 0.5 * standing_pelvis {
+        if rig.com(0).y < 0.5 * standing_pelvis.y {
             fell_s = Some(t);
         }
     }
-    println!("outside at {first_negative_s:?} s, fell at {fell_s:?} s");
+    println!("outside at {first_outside:?}, fell at {fell_s:?} s");
     let fell = fell_s.expect("the push topples it");
-    let outside = first_negative_s.expect("the margin turned negative");
+    let (outside, beyond_front) = first_outside.expect("the margin turned negative");
     assert!(outside < fell, "outside at {outside} s, fell at {fell} s");
+    // Out over the toes, and down in the direction of the push.
+    assert!(
+        beyond_front > 0.0,
+        "COM {beyond_front} m beyond the front edge"
+    );
+    assert!(
+        rig.com(0).z - standing_pelvis.z > 0.3,
+        "fell toward {}",
+        rig.com(0)
+    );
 }

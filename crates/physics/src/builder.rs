@@ -75,11 +75,16 @@ pub(crate) fn build(
 
     let mut frame_joints = Vec::with_capacity(kinds.len());
     let mut bones = Vec::with_capacity(kinds.len());
+    let mut soles = Vec::with_capacity(kinds.len());
     for (s, &kind) in kinds.iter().enumerate() {
         let (frame, bone) =
             frame_and_bone(skeleton, &world, kind, s, &starts, &owner, metres_per_unit)?;
         frame_joints.push(frame);
-        bones.push(bone);
+        let sole = matches!(kind, SegmentKind::LeftFoot | SegmentKind::RightFoot)
+            .then(|| heel_to_toe_axis(kind, bone, height_m, with_toes))
+            .flatten();
+        soles.push(sole.is_some());
+        bones.push(sole.unwrap_or(bone));
     }
 
     let total_mass_kg = options.total_mass_kg * f64::from(options.scale).powi(3);
@@ -101,7 +106,7 @@ pub(crate) fn build(
             None => Vec3::ZERO,
         };
         let mass_kg = kind.de_leva_mass_fraction(with_toes) * total_mass_kg;
-        let geometry = capsule(kind, bone, length_m, height_m);
+        let geometry = capsule(kind, bone, length_m, height_m, soles[s]);
         segments.push(SegmentSpec {
             kind,
             parent: parents[s],
@@ -326,6 +331,45 @@ fn deepest_common_ancestor(skeleton: &Skeleton, joints: &[usize]) -> Option<usiz
     None
 }
 
+/// The capsule axis of a foot from heel to toe, world: both ends are the centres of its
+/// rounded ends, so that its whole length rests on a floor under a flat foot.
+///
+/// `bone` runs from the ankle to the foot's far point (the toe joint, or without toes the
+/// farthest point riding on the foot). Skeletons have no heel joint: the heel lies straight
+/// behind the ankle's projection onto the sole, as far back as the ankle stands above the
+/// far point (anthropometric tables give the ankle height and the ankle-to-heel distance as
+/// nearly the same fraction of the standing height, 0.039 and 0.038). The axis runs at the
+/// height where the foot's underside is level with the toe capsule's (or, without toes, with
+/// the far point), and its rounded ends stop at the heel and at the far point. `None` where
+/// the foot is not roughly horizontal in the reference pose (its far point not ahead of and
+/// below the ankle): such a foot keeps a capsule along its bone.
+fn heel_to_toe_axis(
+    kind: SegmentKind,
+    bone: [Vec3; 2],
+    height_m: f32,
+    with_toes: bool,
+) -> Option<[Vec3; 2]> {
+    let [ankle, far] = bone;
+    let radius = kind.radius_fraction_of_height() * height_m;
+    let toe_radius = if with_toes {
+        SegmentKind::LeftToe.radius_fraction_of_height() * height_m
+    } else {
+        radius
+    };
+    let ahead = Vec3::new(far.x - ankle.x, 0.0, far.z - ankle.z);
+    let reach = ahead.length();
+    let ankle_height = ankle.y - far.y;
+    if !(ankle_height > 0.0 && reach > ankle_height * 0.5) {
+        return None;
+    }
+    let forward = ahead / reach;
+    let axis_y = far.y - toe_radius + radius;
+    let heel = Vec3::new(ankle.x, axis_y, ankle.z) - forward * ankle_height.min(reach);
+    let front = Vec3::new(far.x, axis_y, far.z);
+    let axis = [heel + forward * radius, front - forward * radius];
+    ((axis[1] - axis[0]).dot(forward) > MIN_LENGTH_M * 10.0).then_some(axis)
+}
+
 struct CapsuleGeometry {
     radius_m: f32,
     half_height_m: f32,
@@ -333,14 +377,21 @@ struct CapsuleGeometry {
 }
 
 /// The capsule of a segment: limbs and head span their bone exactly (rounded ends at the
-/// joints); trunk capsules have their cylinder along the whole bone.
-fn capsule(kind: SegmentKind, bone: [Vec3; 2], length_m: f32, height_m: f32) -> CapsuleGeometry {
+/// joints); trunk capsules, and feet along their heel-to-toe axis (`sole`), have their
+/// cylinder along the whole bone.
+fn capsule(
+    kind: SegmentKind,
+    bone: [Vec3; 2],
+    length_m: f32,
+    height_m: f32,
+    sole: bool,
+) -> CapsuleGeometry {
     let table_radius = kind.radius_fraction_of_height() * height_m;
     let is_trunk = matches!(
         kind,
         SegmentKind::Pelvis | SegmentKind::Abdomen | SegmentKind::Chest
     );
-    let (radius_m, half_height_m) = if is_trunk {
+    let (radius_m, half_height_m) = if is_trunk || sole {
         (table_radius, length_m * 0.5)
     } else {
         let r = table_radius.min(length_m * 0.5);

@@ -128,6 +128,8 @@ pub struct SegmentSpec {
     /// Centre of mass in the body frame, metres.
     pub com_in_body_m: Vec3,
     /// The bone's two ends in the body frame, metres (the capsule's axis runs along them).
+    /// A foot's "bone" is its heel-to-toe axis, level under the ankle in the reference pose
+    /// (the heel estimated behind the ankle; see the builder), not the ankle-to-toe bone.
     pub bone_in_body_m: [Vec3; 2],
     /// Bone length, metres.
     pub length_m: f32,
