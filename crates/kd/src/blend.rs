@@ -132,6 +132,16 @@ impl TemporalBlend {
         self.kinematic.value()
     }
 
+    /// Restarts the kinematic weight from `value` (clamped to [0, 1], never above where the
+    /// switch is heading) and ramps it back to the switch's goal: servos easing back in after a
+    /// reset. The operator's on/off choice is kept.
+    pub fn restart_kinematic_from(&mut self, value: f32) {
+        let goal = self.kinematic.goal();
+        let mut ramp = Ramp::new(value.min(goal), self.kinematic.duration_s());
+        ramp.set_goal(goal);
+        self.kinematic = ramp;
+    }
+
     /// Sets the ramp time of the kinematic switch, seconds.
     pub fn set_ramp_s(&mut self, ramp_s: f32) {
         self.kinematic.set_duration(ramp_s);
@@ -212,6 +222,21 @@ mod tests {
         assert_eq!(r.value(), 0.0);
         r.set_goal(f32::NAN);
         assert_eq!(r.value(), 0.0);
+    }
+
+    #[test]
+    fn restart_ramps_back_to_the_switch_goal() {
+        let mut b = TemporalBlend::new(1, 0.25);
+        b.restart_kinematic_from(0.2);
+        assert!((b.kinematic() - 0.2).abs() < 1e-6);
+        assert!(b.kinematic_enabled());
+        b.advance(0.25);
+        assert_eq!(b.kinematic(), 1.0);
+        b.set_kinematic_enabled(false);
+        b.advance(0.25);
+        b.restart_kinematic_from(0.5);
+        assert_eq!(b.kinematic(), 0.0);
+        assert!(!b.kinematic_enabled());
     }
 
     #[test]

@@ -50,4 +50,10 @@ pub trait LiveSource: Send {
     fn source_counters(&self) -> SourceCounters {
         SourceCounters::default()
     }
+
+    /// What conditioning judged, for a [`Conditioned`](crate::Conditioned) source (wrappers
+    /// pass it on); `None` for sources that are not conditioned.
+    fn condition_counters(&self) -> Option<crate::ConditionCounters> {
+        None
+    }
 }

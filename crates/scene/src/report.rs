@@ -61,6 +61,15 @@ pub struct CharacterReport {
     pub impacts: u64,
     /// Every grasp attempt: hand, object, mode, start and end times, refusal reason.
     pub grasps: Vec<kdcap_contact::GraspRecord>,
+    /// Times the simulation watchdog found the character diverged and reset it.
+    #[serde(default)]
+    pub watchdog_resets: u64,
+    /// Seconds the live source gave no good sample for longer than 0.1 s.
+    #[serde(default)]
+    pub stale_seconds: f64,
+    /// Samples or datagrams rejected before they could drive the character, per reason.
+    #[serde(default)]
+    pub samples_rejected: crate::SampleRejections,
 }
 
 impl Report {
@@ -119,6 +128,9 @@ mod tests {
                     end_s: Some(1.0),
                     refused_reason: None,
                 }],
+                watchdog_resets: 0,
+                stale_seconds: 0.0,
+                samples_rejected: crate::SampleRejections::default(),
             }],
             sim_seconds: 1.0,
             physics_dt: 1.0 / 480.0,
@@ -167,9 +179,12 @@ mod tests {
                 "nan_events",
                 "pelvis_max_height_m",
                 "root_rms_m",
+                "samples_rejected",
+                "stale_seconds",
                 "support_area_m2_median",
                 "tracking_max_m",
-                "tracking_rms_m"
+                "tracking_rms_m",
+                "watchdog_resets"
             ]
         );
         // The documentation lists every field.

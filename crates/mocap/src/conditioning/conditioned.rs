@@ -88,4 +88,8 @@ impl<S: LiveSource> LiveSource for Conditioned<S> {
     fn source_counters(&self) -> SourceCounters {
         self.source.source_counters()
     }
+
+    fn condition_counters(&self) -> Option<ConditionCounters> {
+        Some(self.counters())
+    }
 }

@@ -1,0 +1,155 @@
+//! How a character's live source is doing: whether it is stale (no good sample for a while),
+//! for how long it has been stale in all, and what was rejected, per reason.
+
+use kdcap_mocap::{ConditionCounters, LiveSource};
+use serde::{Deserialize, Serialize};
+
+/// A source with no good sample for longer than this is stale, seconds (12 frames at 120 Hz).
+pub const STALE_AFTER_S: f64 = 0.1;
+
+/// Samples (or datagrams) thrown out before they could drive the character, per reason.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SampleRejections {
+    /// Datagrams or messages that could not be decoded (network sources).
+    pub malformed: u64,
+    /// Data for another skeleton: a skeleton id or joint count that differs from the one the
+    /// character was built on (the old skeleton is kept).
+    pub wrong_skeleton: u64,
+    /// Poses without one translation and one rotation per joint.
+    pub wrong_joint_set: u64,
+    /// NaN or infinite values in a pose or its capture time.
+    pub non_finite: u64,
+    /// A rotation that is not a unit quaternion.
+    pub non_unit_quaternion: u64,
+    /// A sequence number already accepted.
+    pub duplicate: u64,
+    /// A sequence number older than the newest accepted.
+    pub out_of_order: u64,
+    /// A capture time outside the freshness window (late, or a sender clock that jumped).
+    pub stale: u64,
+    /// A joint turning faster than the plausible limit.
+    pub angular_speed: u64,
+}
+
+impl SampleRejections {
+    /// The sum over every reason.
+    pub fn total(&self) -> u64 {
+        self.malformed
+            + self.wrong_skeleton
+            + self.wrong_joint_set
+            + self.non_finite
+            + self.non_unit_quaternion
+            + self.duplicate
+            + self.out_of_order
+            + self.stale
+            + self.angular_speed
+    }
+
+    fn add_conditioning(&mut self, c: &ConditionCounters) {
+        self.wrong_joint_set += c.wrong_joint_set;
+        self.non_finite += c.non_finite;
+        self.non_unit_quaternion += c.non_unit_quaternion;
+        self.duplicate += c.duplicate;
+        self.out_of_order += c.out_of_order;
+        self.stale += c.stale;
+        self.angular_speed += c.angular_speed;
+    }
+}
+
+/// The health of one character's source, updated at every poll.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SourceHealth {
+    last_good_s: Option<f64>,
+    last_poll_s: Option<f64>,
+    stale_s: f64,
+    /// Rejected by the character itself (checks that run whatever the source).
+    own: SampleRejections,
+}
+
+impl SourceHealth {
+    /// Starts with a good sample at `at_s`.
+    pub(crate) fn new(at_s: f64) -> Self {
+        Self {
+            last_good_s: Some(at_s),
+            ..Self::default()
+        }
+    }
+
+    /// Records a poll at `now_s` that brought `good` usable samples.
+    pub(crate) fn note_poll(&mut self, now_s: f64, good: usize) {
+        if let Some(last) = self.last_poll_s
+            && self.is_stale_at(last)
+        {
+            self.stale_s += (now_s - last).max(0.0);
+        }
+        if good > 0 {
+            self.last_good_s = Some(now_s);
+        }
+        self.last_poll_s = Some(now_s);
+    }
+
+    /// Counts a sample the character refused: non-finite values or the wrong joint set.
+    pub(crate) fn note_refused(&mut self, non_finite: bool) {
+        if non_finite {
+            self.own.non_finite += 1;
+        } else {
+            self.own.wrong_joint_set += 1;
+        }
+    }
+
+    fn is_stale_at(&self, t: f64) -> bool {
+        self.last_good_s.is_none_or(|good| t - good > STALE_AFTER_S)
+    }
+
+    /// Whether the source is stale as of the latest poll.
+    pub(crate) fn is_stale(&self) -> bool {
+        self.last_poll_s.is_some_and(|t| self.is_stale_at(t))
+    }
+
+    /// Seconds spent stale so far.
+    pub(crate) fn stale_seconds(&self) -> f64 {
+        self.stale_s
+    }
+
+    /// Every rejection so far: `source`'s (decoding, conditioning) and the character's own.
+    pub(crate) fn rejections(&self, source: &dyn LiveSource) -> SampleRejections {
+        let mut all = SampleRejections::default();
+        let s = source.source_counters();
+        all.malformed += s.malformed;
+        all.wrong_skeleton += s.wrong_skeleton;
+        if let Some(c) = source.condition_counters() {
+            all.add_conditioning(&c);
+        }
+        all.wrong_joint_set += self.own.wrong_joint_set;
+        all.non_finite += self.own.non_finite;
+        all
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stale_time_counts_only_polls_past_the_threshold() {
+        let mut h = SourceHealth::new(0.0);
+        let dt = 0.01;
+        for k in 1..=100 {
+            // Good samples until 0.3 s, then nothing until 0.8 s, then good again.
+            let t = f64::from(k) * dt;
+            let good = usize::from(!(0.3..0.8).contains(&t));
+            h.note_poll(t, good);
+            if (0.45..0.75).contains(&t) {
+                assert!(h.is_stale(), "{t}");
+            }
+        }
+        assert!(!h.is_stale());
+        // Stale from 0.3 + 0.1 to 0.8 s.
+        assert!(
+            (h.stale_seconds() - 0.4).abs() < 0.015,
+            "{}",
+            h.stale_seconds()
+        );
+    }
+}
