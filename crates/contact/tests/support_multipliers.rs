@@ -21,11 +21,18 @@ fn hang_on_the_wall(enabled: bool) -> Outcome {
     let mut rig = Rig::standing();
     let hand = rig.segment(SegmentKind::RightHand);
     let radius = rig.character.spec().segments[hand].radius_m;
-    let palm = rig.com(hand);
-    let half = Vec3::new(0.1, 0.6, 0.6);
-    // The wall's face touches the side of the hand.
-    let wall_centre = palm - Vec3::X * (radius + half.x - 0.002);
-    rig.add_fixed_box("wall", wall_centre, half);
+    // A wall in front of the hand (the arm held out sideways), its face along the hand from
+    // the wrist outward, touching the hand's front side: the palm is planted along its length,
+    // not balanced on its fingertip (a point the hand would pivot about).
+    let wrist = rig.character.poses(&rig.world).origins_m[hand];
+    let seg = &rig.character.spec().segments[hand];
+    let rotation = rig.character.poses(&rig.world).rotations[hand] * seg.capsule_in_body;
+    let along = (rotation * Vec3::Y).reject_from(Vec3::Z).normalize();
+    let half = Vec3::new(0.1, 0.35, 0.6);
+    let wall_centre = wrist + along * half.y + Vec3::Z * (radius + half.x - 0.002);
+    let wall_rotation =
+        glam::Quat::from_mat3(&glam::Mat3::from_cols(Vec3::Z, along, Vec3::Z.cross(along)));
+    rig.add_fixed_box("wall", wall_centre, wall_rotation, half);
     let settings = SupportMultiplierSettings {
         enabled,
         ..SupportMultiplierSettings::default()
@@ -45,7 +52,7 @@ fn hang_on_the_wall(enabled: bool) -> Outcome {
         step(&mut rig, &mut multipliers);
     }
     assert!(
-        rig.readout.segments[hand].iter().any(|p| p.normal.x > 0.9),
+        rig.readout.segments[hand].iter().any(|p| p.normal.z < -0.9),
         "the hand touches the wall"
     );
     let planted = rig.com(hand);
@@ -117,8 +124,7 @@ fn hand_on_a_wall_holds_the_body_with_support_aware_multipliers() {
         on.pelvis_end_m,
         off.pelvis_end_m
     );
-    // Planted: still on the wall, having slid no more than the sag of the whole body's
-    // weight on a 125× hand servo (m·g / (m_hand·kp·125) ≈ 9 cm).
+    // Planted: still on the wall, within 5 cm of where it was planted.
     assert!(on.hand_on_wall_at_end, "the hand left the wall");
-    assert!(on.hand_drift_m < 0.09, "hand drifted {} m", on.hand_drift_m);
+    assert!(on.hand_drift_m < 0.05, "hand drifted {} m", on.hand_drift_m);
 }

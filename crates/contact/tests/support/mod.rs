@@ -176,17 +176,18 @@ impl Rig {
         (body, collider)
     }
 
-    /// A fixed box (a wall, a table), registered as `name`.
+    /// A fixed box (a wall, a table) turned by `rotation`, registered as `name`.
     pub fn add_fixed_box(
         &mut self,
         name: &str,
         centre_m: Vec3,
+        rotation: Quat,
         half_extents_m: Vec3,
     ) -> ColliderHandle {
         let rapier = &mut self.world.rapier;
-        let body = rapier
-            .bodies
-            .insert(RigidBodyBuilder::fixed().translation(centre_m));
+        let body = rapier.bodies.insert(
+            RigidBodyBuilder::fixed().pose(rapier3d::prelude::Pose::from_parts(centre_m, rotation)),
+        );
         let collider = rapier.colliders.insert_with_parent(
             ColliderBuilder::cuboid(half_extents_m.x, half_extents_m.y, half_extents_m.z),
             body,
