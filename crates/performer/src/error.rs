@@ -47,6 +47,14 @@ pub enum ScriptError {
         /// Why it is rejected.
         reason: String,
     },
+    /// No built-in script has this name.
+    #[error("no built-in stand-in script `{name}` (known: {known})")]
+    UnknownBuiltin {
+        /// The name asked for.
+        name: String,
+        /// The known names, comma-separated.
+        known: String,
+    },
     /// A script error in a named file: `FILE:LINE:COL: message` or `FILE: entry …`.
     #[error("{}", in_file(path, error))]
     InFile {

@@ -7,7 +7,8 @@
 //! [`Performer`] replays it as a [`kdcap_mocap::LiveSource`]. Feet are placed ahead of time
 //! (planted feet never slide), the pelvis follows the support, two-bone IK places arms and
 //! legs, and consecutive actions are cross-faded with smoothstep weights. [`preview`] draws
-//! stick-figure filmstrips of any clip on the CPU.
+//! stick-figure filmstrips of any clip on the CPU. The scripts of `assets/performances/` are
+//! built in: [`Performance::builtin`] by name, [`builtin_names`] lists them.
 //!
 //! Layer 1: depends on `kdcap-mocap` (skeleton, pose, live-source trait), `glam`, `ron`/`serde`
 //! and `image`; never on physics, rendering or UI.
@@ -25,6 +26,7 @@
 mod actions;
 mod blend;
 mod body;
+mod builtin;
 mod error;
 mod feet;
 mod ik;
@@ -37,6 +39,7 @@ mod script;
 mod skeleton;
 mod strike;
 
+pub use builtin::{builtin_names, builtin_script};
 pub use error::ScriptError;
 pub use performance::Performance;
 pub use performer::{DEFAULT_RATE_HZ, Performer};

@@ -36,6 +36,19 @@ pub enum SceneError {
         /// Why it was rejected.
         reason: String,
     },
+    /// A value rejected at a known line: an asset path outside the scene's folder, an unknown
+    /// stand-in script (`FILE:LINE: characters[0].source: …`).
+    #[error("{}: {field}: {reason}", at_line(path, *line))]
+    Field {
+        /// The file.
+        path: PathBuf,
+        /// The line of the value, from 1, when it could be found.
+        line: Option<usize>,
+        /// The field, as a path into the file's structure.
+        field: String,
+        /// Why it was rejected.
+        reason: String,
+    },
     /// A character's source could not be opened (missing file, bad BVH, bad script).
     #[error("{}: {reason}", path.display())]
     Source {
@@ -60,4 +73,11 @@ pub enum SceneError {
         /// Why it was rejected.
         reason: String,
     },
+}
+
+fn at_line(path: &std::path::Path, line: Option<usize>) -> String {
+    match line {
+        Some(line) => format!("{}:{line}", path.display()),
+        None => path.display().to_string(),
+    }
 }

@@ -6,26 +6,29 @@
 //!     characters: [
 //!         (
 //!             name: "actor",
-//!             source: Performance("../assets/performances/default.ron"),
+//!             source: StandIn("default"),   // or Performance("my_script.ron"), Clip("take.bvh")
 //!             preset: "default",
 //!             gains: (kq: 500),          // optional, on top of the preset
 //!             multipliers: (feet: 125),  // optional, on top of the paper's table
 //!             mass_kg: 70.0,
 //!             scale: 1.0,
+//!             root: (yaw_deg: 180, offset_m: (0, 0, 2)), // optional: yaw, offset, time shift, mirror
 //!         ),
 //!     ],
 //! )
 //! ```
 //!
-//! Paths are relative to the scene file's folder. Every struct denies unknown fields; errors say
-//! `FILE:LINE:COL: …` (syntax, unknown or missing fields) or name the field (`characters[0].mass_kg`).
+//! Paths are relative to the scene file's folder and must stay inside it (see [`crate::paths`]).
+//! Every struct denies unknown fields; errors say `FILE:LINE:COL: …` (syntax, unknown or missing
+//! fields) or name the field (`characters[0].mass_kg`).
 
 use std::path::{Path, PathBuf};
 
 use kdcap_kd::{ClassMultipliers, GainPreset, Gains};
 use serde::{Deserialize, Serialize};
 
-use crate::SceneError;
+use crate::paths::PathRule;
+use crate::{RootModifiers, SceneError};
 
 /// The default physics step, seconds.
 pub const DEFAULT_PHYSICS_DT_S: f64 = 1.0 / 480.0;
@@ -68,6 +71,8 @@ impl Default for Ground {
 /// Where a character's performance comes from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum SourceSpec {
+    /// A built-in stand-in script by name (`assets/performances/<name>.ron`, compiled in).
+    StandIn(String),
     /// A stand-in performer script (RON), path relative to the scene folder.
     Performance(PathBuf),
     /// A BVH clip replayed as a live source on the simulation clock, looping.
@@ -81,6 +86,7 @@ impl SourceSpec {
         match self {
             Self::Performance(p) => Self::Performance(base.join(p)),
             Self::Clip(p) => Self::Clip(base.join(p)),
+            Self::StandIn(name) => Self::StandIn(name.clone()),
         }
     }
 }
@@ -137,6 +143,10 @@ pub struct CharacterSpec {
     /// Metres per file unit of a clip source; detected from the skeleton when absent.
     #[serde(default)]
     pub unit_scale: Option<f32>,
+    /// Yaw, offset, time shift and mirror applied to the source's samples (kept when
+    /// `--clip` replaces the source).
+    #[serde(default, skip_serializing_if = "RootModifiers::is_identity")]
+    pub root: RootModifiers,
 }
 
 fn default_preset() -> String {
@@ -161,18 +171,35 @@ impl CharacterSpec {
 }
 
 impl Scene {
-    /// Reads and checks a scene file; relative paths resolve against its folder.
+    /// Reads and checks a scene file; relative paths resolve against its folder and must stay
+    /// inside it.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
+        Self::load_with(path, PathRule::default())
+    }
+
+    /// [`Scene::load`] with the path rule `rule` (`kdcap run --allow-outside-paths`).
+    pub fn load_with(path: &Path, rule: PathRule) -> Result<Self, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
             path: path.to_owned(),
             source,
         })?;
         let base = path.parent().map(Path::to_owned).unwrap_or_default();
-        Self::parse(&text, path, &base)
+        Self::parse_with(&text, path, &base, rule)
     }
 
-    /// Parses scene text; `origin` names it in errors, `base_dir` resolves relative paths.
+    /// Parses scene text; `origin` names it in errors, `base_dir` resolves relative paths
+    /// (which must stay inside it).
     pub fn parse(text: &str, origin: &Path, base_dir: &Path) -> Result<Self, SceneError> {
+        Self::parse_with(text, origin, base_dir, PathRule::default())
+    }
+
+    /// [`Scene::parse`] with the path rule `rule`.
+    pub fn parse_with(
+        text: &str,
+        origin: &Path,
+        base_dir: &Path,
+        rule: PathRule,
+    ) -> Result<Self, SceneError> {
         let options = ron::Options::default()
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
         let mut scene: Self = options.from_str(text).map_err(|e| SceneError::Syntax {
@@ -189,6 +216,7 @@ impl Scene {
                 field,
                 reason,
             })?;
+        scene.check_paths(text, origin, rule)?;
         Ok(scene)
     }
 
@@ -234,6 +262,9 @@ impl Scene {
             }
             if let Err(e) = c.multipliers.validate() {
                 return Err((at("multipliers"), e.to_string()));
+            }
+            if let Err(reason) = c.root.validate() {
+                return Err((at("root"), reason));
             }
         }
         Ok(())

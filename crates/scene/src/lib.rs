@@ -20,7 +20,9 @@ mod contact;
 mod driven;
 mod error;
 mod file;
+pub mod paths;
 mod report;
+mod root_modifiers;
 mod runner;
 mod source_health;
 mod sources;
@@ -32,12 +34,14 @@ pub use contact::CharacterContacts;
 pub use driven::DrivenCharacter;
 pub use error::SceneError;
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
+pub use paths::PathRule;
 pub use report::{CharacterReport, Report, median};
+pub use root_modifiers::{ModifiedSource, RootModifiers};
 pub use runner::{
     RunObserver, run_headless, run_headless_keeping_world, run_headless_with_commands, run_world,
     run_world_observed, run_world_with_commands,
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source};
-pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
+pub use watchdog::{Divergence, Watchdog, WatchdogSettings, kinetic_energy_j};
 pub use world::{RunOptions, World, open_scene_sources};

@@ -33,26 +33,18 @@ pub(crate) fn file_source_conditioning() -> ConditioningConfig {
 /// `unit_scale` overrides a clip's detected scale.
 pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedSource, SceneError> {
     match spec {
-        SourceSpec::Performance(path) => {
-            let performance =
-                Performance::from_file(path, DEFAULT_HEIGHT_M).map_err(|e| SceneError::Source {
-                    path: path.clone(),
-                    reason: e.to_string(),
-                })?;
-            let duration_s = performance.duration_s();
-            let name = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            );
-            Ok(OpenedSource {
-                source: Box::new(Conditioned::new(
-                    Performer::new(name, performance, DEFAULT_RATE_HZ),
-                    file_source_conditioning(),
-                )),
-                metres_per_unit: unit_scale.unwrap_or(1.0),
-                duration_s,
-            })
-        }
+        SourceSpec::StandIn(name) => performer_source(
+            spec,
+            Performance::builtin(name, DEFAULT_HEIGHT_M),
+            format!("{name}.ron"),
+            unit_scale,
+        ),
+        SourceSpec::Performance(path) => performer_source(
+            spec,
+            Performance::from_file(path, DEFAULT_HEIGHT_M),
+            file_name(path),
+            unit_scale,
+        ),
         SourceSpec::Clip(path) => {
             let clip = read_bvh_file(path).map_err(|e| SceneError::Source {
                 path: path.clone(),
@@ -60,10 +52,7 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
             })?;
             let metres_per_unit = unit_scale
                 .unwrap_or_else(|| UnitScale::detect(clip.skeleton()).metres_per_unit as f32);
-            let name = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            );
+            let name = file_name(path);
             // One pass ends on the last frame; the next poll would wrap to the first.
             let duration_s = clip.frame_time_s() * clip.frame_count().saturating_sub(1) as f64;
             Ok(OpenedSource {
@@ -76,4 +65,41 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
             })
         }
     }
+}
+
+/// The path a source's errors name: its file, or `StandIn("name")`.
+fn spec_path(spec: &SourceSpec) -> std::path::PathBuf {
+    match spec {
+        SourceSpec::Performance(path) | SourceSpec::Clip(path) => path.clone(),
+        SourceSpec::StandIn(name) => format!("StandIn(\"{name}\")").into(),
+    }
+}
+
+fn file_name(path: &std::path::Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
+/// The stand-in performer playing `performance` (planned from `spec`), conditioned.
+fn performer_source(
+    spec: &SourceSpec,
+    performance: Result<Performance, kdcap_performer::ScriptError>,
+    name: String,
+    unit_scale: Option<f32>,
+) -> Result<OpenedSource, SceneError> {
+    let performance = performance.map_err(|e| SceneError::Source {
+        path: spec_path(spec),
+        reason: e.to_string(),
+    })?;
+    let duration_s = performance.duration_s();
+    Ok(OpenedSource {
+        source: Box::new(Conditioned::new(
+            Performer::new(name, performance, DEFAULT_RATE_HZ),
+            file_source_conditioning(),
+        )),
+        metres_per_unit: unit_scale.unwrap_or(1.0),
+        duration_s,
+    })
 }

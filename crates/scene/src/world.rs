@@ -32,6 +32,9 @@ pub struct RunOptions {
     pub servo: Option<ServoMode>,
     /// Damping mode for every character.
     pub damping: Option<DampingMode>,
+    /// Which asset paths the scene file may name (read where the scene is loaded:
+    /// `kdcap run --allow-outside-paths`).
+    pub path_rule: crate::PathRule,
 }
 
 impl RunOptions {
@@ -276,7 +279,7 @@ impl World {
 }
 
 /// Opens the source of every character of `scene`, in scene order: `options.clips` in order,
-/// then the scene's own sources.
+/// then the scene's own sources; each with its character's root modifiers applied.
 pub fn open_scene_sources(
     scene: &Scene,
     options: &RunOptions,
@@ -299,7 +302,10 @@ pub fn open_scene_sources(
                 .resolved_source(i)
                 .unwrap_or_else(|| spec.source.clone()),
         };
-        sources.push(open_source(&source_spec, spec.unit_scale)?);
+        let mut opened = open_source(&source_spec, spec.unit_scale)?;
+        opened.source = spec.root.wrap(opened.source, opened.metres_per_unit);
+        opened.duration_s += spec.root.time_shift_s.max(0.0);
+        sources.push(opened);
     }
     Ok(sources)
 }

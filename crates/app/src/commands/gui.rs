@@ -27,7 +27,7 @@ pub fn default_scene_path() -> PathBuf {
 /// Opens the GUI on `scene_path` with `options`; returns when the window closes.
 pub fn open(scene_path: &Path, options: &RunOptions, gui: &GuiArgs) -> anyhow::Result<()> {
     let unattended = gui.unattended().map_err(anyhow::Error::msg)?;
-    let scene = Scene::load(scene_path)?;
+    let scene = Scene::load_with(scene_path, options.path_rule)?;
     let world = World::from_scene(&scene, options)?;
     let name = scene_path
         .file_stem()

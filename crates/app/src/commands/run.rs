@@ -8,7 +8,7 @@ use clap::Args;
 use kdcap::sim::{Snapshot, fill_world_view};
 use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
-use kdcap_scene::{CommandList, RunOptions, Scene, run_headless_keeping_world};
+use kdcap_scene::{CommandList, PathRule, RunOptions, Scene, run_headless_keeping_world};
 
 /// The options of `kdcap run`.
 #[derive(Args, Debug)]
@@ -39,6 +39,9 @@ pub struct RunArgs {
     /// Damping: relative (default, against the performance's velocity) or absolute (the paper's).
     #[arg(long, value_parser = parse_damping)]
     pub damping: Option<DampingMode>,
+    /// Let the scene name assets outside its folder (absolute paths, `..` above it).
+    #[arg(long)]
+    pub allow_outside_paths: bool,
     /// Write the report (JSON, fields in docs/report.md) to this file.
     #[arg(long, value_name = "PATH")]
     pub report: Option<PathBuf>,
@@ -83,6 +86,11 @@ impl RunArgs {
             dt_s: self.dt,
             servo: self.servo,
             damping: self.damping,
+            path_rule: if self.allow_outside_paths {
+                PathRule::AllowOutside
+            } else {
+                PathRule::InsideSceneFolder
+            },
         })
     }
 }
@@ -101,7 +109,7 @@ pub fn run(
         }
         return open_gui(&args.scene, &options);
     }
-    let scene = Scene::load(&args.scene)?;
+    let scene = Scene::load_with(&args.scene, options.path_rule)?;
     let commands = match &args.commands {
         Some(path) => CommandList::load(path)?,
         None => CommandList::default(),
