@@ -253,8 +253,9 @@ impl DrivenCharacter {
                 || !sample.capture_time_s.is_finite()
             {
                 bad_sample = true;
-                self.health
-                    .note_refused(pose.rotations.len() == joints && pose.translations.len() == joints);
+                self.health.note_refused(
+                    pose.rotations.len() == joints && pose.translations.len() == joints,
+                );
                 continue;
             }
             good += 1;
@@ -321,11 +322,7 @@ impl DrivenCharacter {
     /// is reset to the targets at rest (and counted).
     pub(crate) fn observe(&mut self, world: &mut PhysicsWorld, now_s: f64, nan_met: bool) {
         self.character.read_state(world, &mut self.state);
-        let dt_s = f64::from(world.dt_s());
-        if let Some(divergence) = self
-            .watchdog
-            .check(self.character.spec(), &self.state, dt_s)
-        {
+        if let Some(divergence) = self.watchdog.check(&self.character, world, &self.state) {
             if divergence == Divergence::NonFinite {
                 self.nan_events += 1;
             }
@@ -364,7 +361,7 @@ impl DrivenCharacter {
     /// Puts the character at rest on the current performance pose and eases the kinematic
     /// servo back in (the watchdog's recovery).
     fn reset_to_performance(&mut self, world: &mut PhysicsWorld, now_s: f64, why: Divergence) {
-        self.character.teleport(world, &self.track.now.poses, None);
+        crate::watchdog::reset_at_rest(&self.character, world, &self.track.now.poses);
         self.character.read_state(world, &mut self.state);
         self.controller
             .blend

@@ -43,5 +43,5 @@ pub use runner::{
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source};
-pub use watchdog::{Divergence, Watchdog, WatchdogSettings, kinetic_energy_j};
+pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
 pub use world::{RunOptions, World, open_scene_sources};

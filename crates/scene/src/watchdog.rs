@@ -7,11 +7,13 @@
 //! let mut dog = Watchdog::new(WatchdogSettings::default());
 //! assert_eq!(dog.resets(), 0);
 //! dog.record_reset("actor", 1.5, Divergence::NonFinite);
+//! dog.record_reset("actor", 1.502, Divergence::NonFinite); // the same event
 //! assert_eq!(dog.resets(), 1);
+//! dog.record_reset("actor", 3.0, Divergence::NonFinite);
+//! assert_eq!(dog.resets(), 2);
 //! ```
 
-use glam::DVec3;
-use kdcap_physics::{CharacterSpec, CharacterState};
+use kdcap_physics::{Character, CharacterState, PhysicsWorld};
 
 /// When the watchdog calls a character's simulation diverged, and how it recovers.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +36,10 @@ pub struct WatchdogSettings {
     /// The kinematic servo's weight right after a reset; it ramps back to the operator's
     /// setting over the controller's blend ramp time.
     pub restart_weight: f32,
+    /// A divergence this soon after a reset belongs to the same event: the character is reset
+    /// again but the event is not counted again (the solver can carry the diverged step's
+    /// after-effects for a step or two), seconds.
+    pub same_event_s: f64,
 }
 
 impl Default for WatchdogSettings {
@@ -46,6 +52,7 @@ impl Default for WatchdogSettings {
             energy_floor_speed_m_per_s: 3.0,
             baseline_time_constant_s: 2.0,
             restart_weight: 0.25,
+            same_event_s: 0.1,
         }
     }
 }
@@ -122,23 +129,24 @@ impl Watchdog {
         }
     }
 
-    /// Resets so far.
+    /// Divergence events so far (each reset the character; see
+    /// [`WatchdogSettings::same_event_s`]).
     pub fn resets(&self) -> u64 {
         self.resets
     }
 
-    /// The time (simulated, s) and cause of the latest reset.
+    /// The time (simulated, s) of the latest reset and the cause of its event.
     pub fn last_reset(&self) -> Option<(f64, Divergence)> {
         self.last_reset
     }
 
-    /// Judges the state read after a step of `dt_s` seconds: the divergence, or `None` (and
-    /// the energy baseline moves toward the present energy).
+    /// Judges `character`'s state read after a step (`state`, and its bodies in `world`): the
+    /// divergence, or `None` (and the energy baseline moves toward the present energy).
     pub fn check(
         &mut self,
-        spec: &CharacterSpec,
+        character: &Character,
+        world: &PhysicsWorld,
         state: &CharacterState,
-        dt_s: f64,
     ) -> Option<Divergence> {
         let finite = state.segments.iter().all(|s| {
             s.com_m.is_finite()
@@ -169,8 +177,8 @@ impl Watchdog {
                 });
             }
         }
-        let energy_j = kinetic_energy_j(spec, state);
-        let total_mass: f64 = spec.segments.iter().map(|s| s.mass_kg).sum();
+        let energy_j = character.kinetic_energy_j(world);
+        let total_mass: f64 = character.spec().segments.iter().map(|s| s.mass_kg).sum();
         let floor_j = 0.5 * total_mass * limits.energy_floor_speed_m_per_s.powi(2);
         let baseline_j = self.baseline_j.unwrap_or(energy_j).max(floor_j);
         if energy_j > limits.energy_blowup_ratio * baseline_j {
@@ -179,17 +187,29 @@ impl Watchdog {
                 baseline_j,
             });
         }
-        let alpha = (dt_s / limits.baseline_time_constant_s).clamp(0.0, 1.0);
+        let alpha = (f64::from(world.dt_s()) / limits.baseline_time_constant_s).clamp(0.0, 1.0);
         let old = self.baseline_j.unwrap_or(energy_j);
         self.baseline_j = Some(old + (energy_j - old) * alpha);
         None
     }
 
-    /// Counts a reset of the character `name` at simulated time `at_s` for `divergence`, logs
-    /// it and forgets the energy baseline (the reset put the character at rest).
+    /// Counts a reset of the character `name` at simulated time `at_s` for `divergence` (unless
+    /// it continues the latest event), logs it and forgets the energy baseline (the reset put
+    /// the character at rest).
     pub fn record_reset(&mut self, name: &str, at_s: f64, divergence: Divergence) {
-        self.resets += 1;
         self.baseline_j = None;
+        if let Some((last_s, _)) = self.last_reset
+            && (at_s - last_s).abs() <= self.settings.same_event_s
+        {
+            tracing::debug!(
+                character = name,
+                at_s,
+                "still diverging ({divergence}): reset again"
+            );
+            self.last_reset = Some((at_s, divergence));
+            return;
+        }
+        self.resets += 1;
         self.last_reset = Some((at_s, divergence));
         tracing::warn!(
             character = name,
@@ -200,17 +220,28 @@ impl Watchdog {
     }
 }
 
-/// Kinetic energy of a character's bodies (translation of each centre of mass and rotation
-/// about it), joules.
-pub fn kinetic_energy_j(spec: &CharacterSpec, state: &CharacterState) -> f64 {
-    spec.segments
-        .iter()
-        .zip(&state.segments)
-        .map(|(seg, s)| {
-            let v = s.com_velocity_m_per_s.as_dvec3();
-            let w_body: DVec3 = (s.rotation.inverse() * s.angular_velocity_rad_per_s).as_dvec3();
-            let rotational = w_body.dot(seg.inertia_in_body_kg_m2() * w_body);
-            0.5 * (seg.mass_kg * v.length_squared() + rotational)
-        })
-        .sum()
+/// Puts `character` at rest on `poses`, raised out of the floor if a capsule would sink into it
+/// (the solver would throw it out), and forgets the joints' accumulated impulses (the solver
+/// would otherwise warm-start the next step with the impulses of the diverged one).
+pub(crate) fn reset_at_rest(
+    character: &Character,
+    world: &mut PhysicsWorld,
+    poses: &kdcap_physics::SegmentPoses,
+) {
+    character.teleport(world, poses, None);
+    let lift = crate::driven::lift_onto_floor(character.lowest_point_y_m(world));
+    if lift != glam::Vec3::ZERO {
+        let mut raised = poses.clone();
+        for o in &mut raised.origins_m {
+            *o += lift;
+        }
+        character.teleport(world, &raised, None);
+    }
+    for segment in 0..character.bodies().len() {
+        if let Some(handle) = character.joint(segment)
+            && let Some(joint) = world.rapier.impulse_joints.get_mut(handle, true)
+        {
+            joint.impulses = Default::default();
+        }
+    }
 }
