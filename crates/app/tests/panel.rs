@@ -2,6 +2,8 @@
 //! thread runs `scenes/default.ron` with the stand-in performer, and the assertions read what
 //! the simulation publishes (its controller's settings), not the panel's own state.
 
+#![expect(clippy::unwrap_used, reason = "tests panic on broken fixtures")]
+
 use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -9,9 +11,12 @@ use std::time::{Duration, Instant};
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
-use kdcap::sim::{GRASP_UNAVAILABLE, SceneSim, SimHandle, SimOptions, Snapshot};
+use glam::Vec3;
+use kdcap::sim::{GraspKind, SceneSim, SimHandle, SimOptions, Snapshot};
 use kdcap::ui::panel::OperatorPanel;
 use kdcap::ui::shortcuts;
+use kdcap_physics::SegmentKind;
+use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
 use kdcap_scene::{RunOptions, Scene, World};
 
 struct State {
@@ -19,17 +24,46 @@ struct State {
     panel: OperatorPanel,
 }
 
-fn start_sim() -> SimHandle {
+fn default_world() -> World {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
     let scene = Scene::load(&path).expect("scenes/default.ron loads");
-    let world = World::from_scene(&scene, &RunOptions::default()).expect("the world builds");
+    World::from_scene(&scene, &RunOptions::default()).expect("the world builds")
+}
+
+fn start_sim(world: World) -> SimHandle {
     SimHandle::spawn(SceneSim::new(world, "default"), SimOptions::default())
         .expect("the simulation thread starts")
 }
 
+/// The default scene with two fixed boxes registered as objects: `near` around the actor's
+/// right hand (a sensor, so it does not push the hand), `far` two metres in front of it.
+fn world_with_boxes() -> World {
+    let mut world = default_world();
+    let actor = &world.characters[0];
+    let hand = actor.character.spec().find(SegmentKind::RightHand).unwrap();
+    let palm = world.physics.rapier.bodies[actor.character.bodies()[hand]].center_of_mass();
+    for (name, centre) in [("near", palm), ("far", palm + Vec3::new(0.0, 0.0, 2.0))] {
+        let rapier = &mut world.physics.rapier;
+        let body = rapier
+            .bodies
+            .insert(RigidBodyBuilder::fixed().translation(centre));
+        let collider = rapier.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(0.12, 0.12, 0.12).sensor(true),
+            body,
+            &mut rapier.bodies,
+        );
+        world.registry.add_object(name, collider);
+    }
+    world
+}
+
 fn harness() -> Harness<'static, State> {
+    harness_on(default_world())
+}
+
+fn harness_on(world: World) -> Harness<'static, State> {
     let state = State {
-        sim: start_sim(),
+        sim: start_sim(world),
         panel: OperatorPanel::default(),
     };
     Harness::builder()
@@ -139,20 +173,75 @@ fn editing_a_multiplier_changes_that_segments_multiplier_in_the_simulation() {
 }
 
 #[test]
-fn grasp_buttons_are_disabled_with_the_reason_shown() {
-    let mut harness = harness();
+fn grasp_button_is_disabled_with_its_reason_when_out_of_reach() {
+    let mut harness = harness_on(world_with_boxes());
+    harness.state_mut().panel.grasp[0].target = Some("far".to_owned());
     harness.run();
-    for name in ["left", "right"] {
-        let label = format!("Start grasp ({name})");
-        let button = harness.get_by_label(&label);
-        assert!(button.accesskit_node().is_disabled(), "{name} start");
-        harness.get_by_label(&format!("Grasp {name}: {GRASP_UNAVAILABLE}"));
-    }
-    // Clicking a disabled button sends nothing.
+    let snap = wait_for(&harness.state().sim, |s| s.stats.steps > 0);
+    let far = snap.characters[0]
+        .grasp_targets
+        .iter()
+        .find(|t| t.name == "far")
+        .unwrap();
+    let gap = far.distance_m[0].unwrap();
+    assert!(
+        gap > snap.characters[0].grasp_reach_m,
+        "far is {gap} m away"
+    );
+    let button = harness.get_by_label("Start grasp (left)");
+    assert!(button.accesskit_node().is_disabled());
+    // The reason is the contact crate's refusal, shown next to the button.
+    harness.get_by_label_contains("Grasp left: the left hand is");
+    harness.get_by_label_contains("from far, beyond the reach of 0.050 m");
+    // Neither clicking the disabled button nor the shortcut sends anything.
     harness.get_by_label("Start grasp (left)").click();
+    harness.key_press(egui::Key::G);
     harness.run();
     std::thread::sleep(Duration::from_millis(50));
-    assert_eq!(harness.state().sim.latest().stats.last_command_error, None);
+    let snap = harness.state().sim.latest();
+    assert_eq!(snap.stats.commands_applied, 0);
+    assert_eq!(snap.stats.last_command_error, None);
+    assert!(snap.characters[0].hands[0].holding.is_none());
+    // Stop is disabled while the hand holds nothing.
+    assert!(
+        harness
+            .get_by_label("Stop grasp (left)")
+            .accesskit_node()
+            .is_disabled()
+    );
+}
+
+#[test]
+fn grasp_button_in_reach_starts_a_grasp_in_the_simulation_and_stop_releases_it() {
+    let mut harness = harness_on(world_with_boxes());
+    harness.run();
+    wait_for(&harness.state().sim, |s| s.stats.steps > 0);
+    harness.run();
+    // The right hand's target is "nearest": the box around it.
+    let button = harness.get_by_label("Start grasp (right)");
+    assert!(!button.accesskit_node().is_disabled());
+    button.click();
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| {
+        s.characters[0].hands[1].holding.is_some()
+    });
+    let hand = &snap.characters[0].hands[1];
+    assert_eq!(hand.holding, Some(("near".to_owned(), GraspKind::Soft)));
+    let [at_hand, at_box] = hand.anchors.unwrap();
+    assert!(
+        at_hand.distance(at_box) < 0.05,
+        "grasp anchors {at_hand} {at_box}"
+    );
+    assert!(snap.characters[0].hands[0].holding.is_none());
+    harness.run();
+    harness.get_by_label_contains("The right hand holds near (soft)");
+    // Started: the start button now says the hand is busy; H releases.
+    harness.key_press(egui::Key::H);
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| {
+        s.characters[0].hands[1].holding.is_none()
+    });
+    assert_eq!(snap.stats.last_command_error, None);
 }
 
 #[test]

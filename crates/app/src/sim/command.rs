@@ -1,6 +1,8 @@
 //! Commands from the UI to the simulation, and their log in simulation time.
 
+use kdcap_contact::GraspMode;
 use kdcap_kd::{DampingMode, Gains, ServoMode};
+use kdcap_physics::Side;
 
 /// A hand, for grasps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -11,6 +13,35 @@ pub enum Hand {
     Right,
 }
 
+impl Hand {
+    /// Both hands, left first (the order of `CharacterView::hands`).
+    pub const BOTH: [Self; 2] = [Self::Left, Self::Right];
+
+    /// 0 for the left hand, 1 for the right.
+    pub fn index(self) -> usize {
+        match self {
+            Self::Left => 0,
+            Self::Right => 1,
+        }
+    }
+
+    /// `"left"` or `"right"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Left => "left",
+            Self::Right => "right",
+        }
+    }
+
+    /// The side of the body, as the physics and contact crates name it.
+    pub fn side(self) -> Side {
+        match self {
+            Self::Left => Side::Left,
+            Self::Right => Side::Right,
+        }
+    }
+}
+
 /// A grasp's strength: soft (a spring) or hard (a fixed joint).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum GraspKind {
@@ -19,6 +50,24 @@ pub enum GraspKind {
     Soft,
     /// A rigid joint between hand and object.
     Hard,
+}
+
+impl GraspKind {
+    /// The contact crate's grasp mode.
+    pub fn mode(self) -> GraspMode {
+        match self {
+            Self::Soft => GraspMode::Soft,
+            Self::Hard => GraspMode::Hard,
+        }
+    }
+
+    /// The kind of a contact crate grasp mode.
+    pub fn of(mode: GraspMode) -> Self {
+        match mode {
+            GraspMode::Soft => Self::Soft,
+            GraspMode::Hard => Self::Hard,
+        }
+    }
 }
 
 /// What to do with a performance source's transport.
@@ -90,7 +139,8 @@ pub enum SimCommand {
         /// What to do.
         command: TransportCommand,
     },
-    /// Start a grasp with one hand on an object.
+    /// Start a grasp with one hand (the scene's `Grasp` command: refused, with the reason,
+    /// when out of reach).
     GraspStart {
         /// Character index.
         character: usize,
@@ -98,8 +148,8 @@ pub enum SimCommand {
         hand: Hand,
         /// Soft or hard.
         kind: GraspKind,
-        /// Object index.
-        object: usize,
+        /// An object's name or `character/segment`.
+        target: String,
     },
     /// Release a hand's grasp.
     GraspStop {

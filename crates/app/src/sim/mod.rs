@@ -8,13 +8,16 @@ mod scene_world;
 mod snapshot;
 mod thread;
 mod transport;
+mod world_view;
 
 pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
-pub use scene_world::{GRASP_UNAVAILABLE, RECORD_UNAVAILABLE, SceneSim, fill_world_view};
+pub use scene_world::{RECORD_UNAVAILABLE, SceneSim};
 pub use snapshot::{
-    BodyView, CharacterView, ObjectView, SimStats, Snapshot, SnapshotSlot, TransportView,
+    BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectView, SimStats,
+    Snapshot, SnapshotSlot, TransportView,
 };
 pub use thread::{SimHandle, SimOptions, SimWorld, StepTiming};
 pub use transport::{TransportSource, TransportState};
+pub use world_view::fill_world_view;

@@ -4,20 +4,16 @@
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
-use glam::Vec3;
 use kdcap_kd::{ClassMultipliers, LimbClass, Multipliers, limb_class};
 use kdcap_mocap::{LiveSource, Sample, Skeleton};
-use kdcap_physics::SegmentState;
-use kdcap_scene::World;
+use kdcap_scene::{Command, TimedCommand, World};
 
 use super::command::SimCommand;
-use super::snapshot::{BodyView, CharacterView, Snapshot};
+use super::snapshot::Snapshot;
 use super::thread::{SimWorld, StepTiming};
 use super::transport::{TransportSource, TransportState};
+use super::world_view::fill_world_view;
 
-/// Why the grasp controls are off in this build.
-pub const GRASP_UNAVAILABLE: &str =
-    "grasping is not in this build yet (it comes with the contact crate)";
 /// Why the record controls are off in this build.
 pub const RECORD_UNAVAILABLE: &str =
     "takes are not in this build yet (they come with the scenes and takes crate)";
@@ -99,6 +95,20 @@ impl SceneSim {
     }
 }
 
+impl SceneSim {
+    /// Applies a scene command to character `index` now, through the scene's own command
+    /// path (as `kdcap run --commands` does); the error says why it was refused.
+    fn scene_command(&mut self, index: usize, command: Command) -> Result<(), String> {
+        let character = self.character_mut(index)?.name.clone();
+        let command = TimedCommand {
+            at_s: self.world.time_s(),
+            character,
+            command,
+        };
+        self.world.try_command(&command)
+    }
+}
+
 impl SimWorld for SceneSim {
     fn dt_s(&self) -> f64 {
         self.world.dt_s()
@@ -173,8 +183,21 @@ impl SimWorld for SceneSim {
                     .unwrap_or_else(PoisonError::into_inner)
                     .apply(command)?;
             }
-            SimCommand::GraspStart { .. } | SimCommand::GraspStop { .. } => {
-                return Err(GRASP_UNAVAILABLE.to_owned());
+            SimCommand::GraspStart {
+                character,
+                hand,
+                kind,
+                ref target,
+            } => {
+                let command = Command::Grasp {
+                    hand: hand.side(),
+                    target: target.clone(),
+                    mode: kind.mode(),
+                };
+                self.scene_command(character, command)?;
+            }
+            SimCommand::GraspStop { character, hand } => {
+                self.scene_command(character, Command::Release { hand: hand.side() })?;
             }
         }
         Ok(())
@@ -182,7 +205,6 @@ impl SimWorld for SceneSim {
 
     fn fill_snapshot(&self, out: &mut Snapshot) {
         out.scene.clone_from(&self.scene_name);
-        out.grasp_unavailable = Some(GRASP_UNAVAILABLE.to_owned());
         out.record_unavailable = Some(RECORD_UNAVAILABLE.to_owned());
         fill_world_view(&self.world, out);
         out.transport.clear();
@@ -195,89 +217,5 @@ impl SimWorld for SceneSim {
             }
         }
         out.newest_capture_s = newest;
-        out.stats.rejected.clear();
     }
-}
-
-/// Fills the parts of `out` that show `world` itself — simulated time, characters, objects —
-/// leaving the scene name, transport and statistics alone. The GUI's snapshots and headless
-/// screenshots both come through here.
-pub fn fill_world_view(world: &World, out: &mut Snapshot) {
-    out.sim_time_s = world.time_s();
-    out.objects.clear();
-    out.characters
-        .resize_with(world.characters.len(), CharacterView::default);
-    for (c, view) in world.characters.iter().zip(&mut out.characters) {
-        fill_character(c, view);
-    }
-}
-
-fn fill_character(c: &kdcap_scene::DrivenCharacter, view: &mut CharacterView) {
-    let spec = c.character.spec();
-    let state = c.state();
-    let targets = c.targets();
-    let controller = &c.controller;
-    view.name.clone_from(&c.name);
-    view.gains = controller.gains;
-    view.kinematic_on = controller.blend.kinematic_enabled();
-    view.kinematic_weight = controller.blend.kinematic();
-    view.damping = controller.damping;
-    view.servo = controller.servo;
-    view.com = None;
-    view.support_polygon = None;
-    view.bodies.clear();
-    view.ghost_bones.clear();
-    let mut squared_error = 0.0_f32;
-    let mut total_mass = 0.0_f64;
-    let mut com = Vec3::ZERO;
-    for (i, segment) in spec.segments.iter().enumerate() {
-        // Before the first step the state is not read yet: show the targets' pose.
-        let target_pose = targets
-            .poses
-            .origins_m
-            .get(i)
-            .zip(targets.poses.rotations.get(i))
-            .map(|(&origin_m, &rotation)| SegmentState {
-                com_m: origin_m + rotation * segment.com_in_body_m,
-                origin_m,
-                rotation,
-                ..SegmentState::default()
-            });
-        let Some(s) = state.segments.get(i).copied().or(target_pose) else {
-            continue;
-        };
-        let target = targets.com_m.get(i).copied().unwrap_or(s.com_m);
-        let (fk, _) = controller.multipliers.factors(i);
-        // The kinematic servo's stiffness pull toward the target (its damping term left out).
-        let pull = (target - s.com_m)
-            * (controller.gains.kp
-                * fk
-                * controller.blend.kinematic_weight(i)
-                * segment.mass_kg as f32);
-        squared_error += (target - s.com_m).length_squared();
-        total_mass += segment.mass_kg;
-        com += s.com_m * segment.mass_kg as f32;
-        view.bodies.push(BodyView {
-            name: segment.kind.name().to_owned(),
-            class: limb_class(segment.kind),
-            position: s.com_m,
-            rotation: s.rotation,
-            bone: segment.bone_in_body_m.map(|p| s.origin_m + s.rotation * p),
-            radius: segment.radius_m,
-            multiplier: controller.multipliers.get(i),
-            force: pull,
-        });
-        if let (Some(origin), Some(rotation)) = (
-            targets.poses.origins_m.get(i),
-            targets.poses.rotations.get(i),
-        ) {
-            view.ghost_bones
-                .push(segment.bone_in_body_m.map(|p| *origin + *rotation * p));
-        }
-    }
-    if total_mass > 0.0 {
-        view.com = Some(com / total_mass as f32);
-    }
-    let n = view.bodies.len().max(1) as f32;
-    view.tracking_error_m = (squared_error / n).sqrt();
 }

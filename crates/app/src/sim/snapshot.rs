@@ -11,6 +11,9 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::{Quat, Vec3};
 use kdcap_kd::{DampingMode, Gains, LimbClass, ServoMode};
+use kdcap_scene::SampleRejections;
+
+use super::command::GraspKind;
 
 /// One rigid body of a character, as drawn.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +51,36 @@ pub struct ObjectView {
     pub half_extents: Vec3,
 }
 
+/// One contact point of a character and the force on it there.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactView {
+    /// Where, world metres.
+    pub point: Vec3,
+    /// The normal force of the last step on the character, newtons.
+    pub force: Vec3,
+}
+
+/// One hand's grasp.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HandView {
+    /// Whether the character has this hand.
+    pub exists: bool,
+    /// What the hand holds (the target's name) and how.
+    pub holding: Option<(String, GraspKind)>,
+    /// The grasp's hand point and target point, world metres.
+    pub anchors: Option<[Vec3; 2]>,
+}
+
+/// Something the hands can grasp.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct GraspTargetView {
+    /// Its name in grasp commands: an object's name or `character/segment`.
+    pub name: String,
+    /// Gap between the left, then the right, hand's surface and the target's, metres, as the
+    /// contact crate's reach check measures it (`None`: no such hand).
+    pub distance_m: [Option<f32>; 2],
+}
+
 /// One character's state and controller settings.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CharacterView {
@@ -58,10 +91,25 @@ pub struct CharacterView {
     /// The raw performance on the character's segments (the ghost): each segment's bone end
     /// points as the performance places them, world metres.
     pub ghost_bones: Vec<[Vec3; 2]>,
-    /// Whole-body centre of mass, when the simulation reports it.
+    /// Whole-body centre of mass, world metres (the contact crate's balance estimate).
     pub com: Option<Vec3>,
-    /// Support polygon on the ground (convex, counter-clockwise), when contacts report it.
-    pub support_polygon: Option<Vec<Vec3>>,
+    /// Support polygon on the ground (convex, counter-clockwise, at the supporting contacts'
+    /// mean height); fewer than 3 corners when the support is a line, a point or nothing.
+    pub support_polygon: Vec<Vec3>,
+    /// Signed distance from the COM's ground projection to the support polygon's edge,
+    /// metres (positive inside); `None` without support.
+    pub balance_margin_m: Option<f32>,
+    /// Whether the COM projection lies inside the support polygon (`false` without one).
+    pub com_inside: bool,
+    /// Contact points of the last step and the normal force on the character there.
+    pub contacts: Vec<ContactView>,
+    /// The left hand's grasp, then the right hand's.
+    pub hands: [HandView; 2],
+    /// Largest gap between a hand's and a target's surfaces at which a grasp starts, metres.
+    pub grasp_reach_m: f32,
+    /// What the hands can grasp (the scene's objects, other characters' segments) and how far
+    /// each is from each hand.
+    pub grasp_targets: Vec<GraspTargetView>,
     /// The controller's gains now.
     pub gains: Gains,
     /// Whether kinematic forces are switched on (the ramp's goal).
@@ -74,6 +122,10 @@ pub struct CharacterView {
     pub servo: ServoMode,
     /// RMS position error of the bodies against the performance now, metres.
     pub tracking_error_m: f32,
+    /// Samples of this character's source rejected so far, per reason.
+    pub samples_rejected: SampleRejections,
+    /// Whether the source has given no good sample for a while (the pose is held).
+    pub source_stale: bool,
 }
 
 /// The performance source's transport, as the simulation runs it.
@@ -112,8 +164,6 @@ pub struct SimStats {
     pub capture_to_publish_p50_s: f64,
     /// Sample capture → state published, 99th percentile, seconds.
     pub capture_to_publish_p99_s: f64,
-    /// Rejected samples per reason, since the start.
-    pub rejected: Vec<(String, u64)>,
     /// Commands applied since the start.
     pub commands_applied: u64,
     /// The last command the simulation refused, and why.
@@ -138,8 +188,6 @@ pub struct Snapshot {
     pub objects: Vec<ObjectView>,
     /// Performance sources' transport.
     pub transport: Vec<TransportView>,
-    /// Why grasping cannot be used, when it cannot (`None` once the build supports it).
-    pub grasp_unavailable: Option<String>,
     /// Why takes cannot be recorded, when they cannot.
     pub record_unavailable: Option<String>,
     /// Timings and counters.

@@ -10,7 +10,7 @@
 
 use std::sync::{Arc, Mutex, PoisonError};
 
-use kdcap_mocap::{LiveSource, Sample, Skeleton};
+use kdcap_mocap::{ConditionCounters, LiveSource, Sample, Skeleton, SourceCounters};
 
 use super::command::TransportCommand;
 use super::snapshot::TransportView;
@@ -177,6 +177,14 @@ impl LiveSource for TransportSource {
 
     fn skeleton(&self) -> &Skeleton {
         self.inner.skeleton()
+    }
+
+    fn source_counters(&self) -> SourceCounters {
+        self.inner.source_counters()
+    }
+
+    fn condition_counters(&self) -> Option<ConditionCounters> {
+        self.inner.condition_counters()
     }
 
     fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {

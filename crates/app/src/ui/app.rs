@@ -236,7 +236,8 @@ impl eframe::App for KdcapApp {
         egui::CentralPanel::default().show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.checkbox(&mut self.view_options.ghost, "ghost");
-                ui.checkbox(&mut self.view_options.forces, "forces (F)");
+                ui.checkbox(&mut self.view_options.forces, "contact forces (F)");
+                ui.checkbox(&mut self.view_options.servo_forces, "servo pulls");
                 ui.checkbox(&mut self.view_options.balance, "support polygon + COM");
                 ui.separator();
                 ui.label("actor camera (C):");

@@ -3,19 +3,19 @@
 use egui::Ui;
 use kdcap_kd::{DampingMode, ServoMode};
 
-use super::body_map::BodyRegion;
-use crate::sim::{CharacterView, GraspKind, Hand, SimCommand, Snapshot, TransportCommand};
+use kdcap_contact::GraspRefusal;
 
-/// Farthest a hand may be from an object's surface for a grasp to start, metres.
-pub const GRASP_REACH_M: f32 = 0.15;
+use crate::sim::{
+    CharacterView, GraspKind, GraspTargetView, Hand, SimCommand, Snapshot, TransportCommand,
+};
 
-/// UI-side choices of the grasp rows (which object, soft or hard), per hand.
+/// UI-side choices of the grasp rows (what to grasp, soft or hard), per hand.
 #[derive(Debug, Clone, Default)]
 pub struct GraspChoice {
     /// Soft or hard.
     pub kind: GraspKind,
-    /// Target object index.
-    pub object: usize,
+    /// The target's name; `None`: whatever is nearest the hand.
+    pub target: Option<String>,
 }
 
 /// Kinematic forces on/off, damping mode and servo mode of one character.
@@ -55,39 +55,94 @@ pub fn modes(ui: &mut Ui, index: usize, character: &CharacterView, out: &mut Vec
     });
 }
 
-/// Why `hand` of `character` cannot grasp `object` now, or `None` when it can.
+/// The target `choice` names for `hand` now: the chosen one, or the one nearest the hand.
+pub fn chosen_target<'a>(
+    character: &'a CharacterView,
+    hand: Hand,
+    choice: &GraspChoice,
+) -> Option<&'a GraspTargetView> {
+    let targets = &character.grasp_targets;
+    match &choice.target {
+        Some(name) => targets.iter().find(|t| &t.name == name),
+        None => targets
+            .iter()
+            .filter_map(|t| t.distance_m[hand.index()].map(|d| (d, t)))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, t)| t),
+    }
+}
+
+/// Why `hand` of character `character` cannot start a grasp of `choice`'s target now, or
+/// `None` when it can. The reasons are the contact crate's refusals, from the distances the
+/// simulation measured with the same reach check the grasp itself runs.
 pub fn grasp_blocker(
     snap: &Snapshot,
     character: usize,
     hand: Hand,
-    object: usize,
+    choice: &GraspChoice,
 ) -> Option<String> {
-    if let Some(why) = &snap.grasp_unavailable {
-        return Some(why.clone());
+    let Some(c) = snap.characters.get(character) else {
+        return Some("the scene has no character".to_owned());
+    };
+    let h = &c.hands[hand.index()];
+    if !h.exists {
+        return Some(GraspRefusal::NoHand(hand.name()).to_string());
     }
-    let Some(target) = snap.objects.get(object) else {
-        return Some("this scene has no object to grasp".to_owned());
+    if let Some((held, _)) = &h.holding {
+        return Some(
+            GraspRefusal::Busy {
+                hand: hand.name(),
+                object: held.clone(),
+            }
+            .to_string(),
+        );
+    }
+    let Some(target) = chosen_target(c, hand, choice) else {
+        return Some(match &choice.target {
+            Some(name) => format!("{name} is not in the scene"),
+            None => "there is nothing to grasp in this scene".to_owned(),
+        });
     };
-    let region = match hand {
-        Hand::Left => BodyRegion::LeftArm,
-        Hand::Right => BodyRegion::RightArm,
-    };
-    let hand_body = snap.characters.get(character)?.bodies.iter().find(|b| {
-        BodyRegion::of(&b.name) == region && b.name.to_ascii_lowercase().contains("hand")
-    });
-    let Some(hand_body) = hand_body else {
-        return Some("the character has no hand segment".to_owned());
-    };
-    let gap = (hand_body.position - target.position).length() - target.half_extents.max_element();
-    (gap > GRASP_REACH_M).then(|| {
-        format!(
-            "{} is out of reach ({gap:.2} m away, reach {GRASP_REACH_M:.2} m)",
-            target.name
-        )
+    match target.distance_m[hand.index()] {
+        None => Some(GraspRefusal::NoTarget(target.name.clone()).to_string()),
+        Some(distance_m) if distance_m > c.grasp_reach_m => Some(
+            GraspRefusal::OutOfReach {
+                hand: hand.name(),
+                object: target.name.clone(),
+                distance_m,
+                reach_m: c.grasp_reach_m,
+            }
+            .to_string(),
+        ),
+        Some(_) => None,
+    }
+}
+
+/// The command the `hand` grasp shortcut or button issues now: release what the hand holds,
+/// else start a grasp of the chosen target when nothing blocks it.
+pub fn grasp_toggle(
+    snap: &Snapshot,
+    character: usize,
+    hand: Hand,
+    choice: &GraspChoice,
+) -> Option<SimCommand> {
+    let c = snap.characters.get(character)?;
+    if c.hands[hand.index()].holding.is_some() {
+        return Some(SimCommand::GraspStop { character, hand });
+    }
+    if grasp_blocker(snap, character, hand, choice).is_some() {
+        return None;
+    }
+    Some(SimCommand::GraspStart {
+        character,
+        hand,
+        kind: choice.kind,
+        target: chosen_target(c, hand, choice)?.name.clone(),
     })
 }
 
-/// Grasp rows for both hands.
+/// Grasp rows for both hands: soft/hard, target (nearest or a named one, with its distance),
+/// start (disabled with the reason when it cannot start) and stop.
 pub fn grasps(
     ui: &mut Ui,
     snap: &Snapshot,
@@ -95,61 +150,80 @@ pub fn grasps(
     choices: &mut [GraspChoice; 2],
     out: &mut Vec<SimCommand>,
 ) {
-    for (hand, choice) in [Hand::Left, Hand::Right]
-        .into_iter()
-        .zip(choices.iter_mut())
-    {
-        let (name, key) = match hand {
-            Hand::Left => ("left", "G"),
-            Hand::Right => ("right", "H"),
+    let Some(c) = snap.characters.get(character) else {
+        return;
+    };
+    ui.label(format!(
+        "Reach: {:.0} mm between the hand's and the target's surfaces.",
+        c.grasp_reach_m * 1e3
+    ));
+    for (hand, choice) in Hand::BOTH.into_iter().zip(choices.iter_mut()) {
+        let name = hand.name();
+        let key = match hand {
+            Hand::Left => "G",
+            Hand::Right => "H",
+        };
+        let distance = |t: &GraspTargetView| {
+            t.distance_m[hand.index()].map_or_else(String::new, |d| format!(" ({d:.2} m)"))
         };
         ui.horizontal(|ui| {
             ui.label(format!("{name} hand ({key}):"));
             ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
             ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
-            if !snap.objects.is_empty() {
-                let selected = snap
-                    .objects
-                    .get(choice.object)
-                    .map_or("—", |o| o.name.as_str());
-                egui::ComboBox::from_id_salt(("grasp target", name))
-                    .selected_text(selected)
-                    .show_ui(ui, |ui| {
-                        for (i, object) in snap.objects.iter().enumerate() {
-                            ui.selectable_value(&mut choice.object, i, &object.name);
-                        }
-                    });
-            }
+            let selected = match (&choice.target, chosen_target(c, hand, choice)) {
+                (None, Some(t)) => format!("nearest: {}{}", t.name, distance(t)),
+                (None, None) => "nearest".to_owned(),
+                (Some(_), Some(t)) => format!("{}{}", t.name, distance(t)),
+                (Some(n), None) => n.clone(),
+            };
+            let label = ui.label("target");
+            egui::ComboBox::from_id_salt(("grasp target", name))
+                .selected_text(selected)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut choice.target, None, "nearest");
+                    for t in &c.grasp_targets {
+                        let label = format!("{}{}", t.name, distance(t));
+                        ui.selectable_value(&mut choice.target, Some(t.name.clone()), label);
+                    }
+                })
+                .response
+                .labelled_by(label.id);
         });
-        let blocker = grasp_blocker(snap, character, hand, choice.object);
+        let blocker = grasp_blocker(snap, character, hand, choice);
+        let holding = &c.hands[hand.index()].holding;
         ui.horizontal(|ui| {
             let start = ui.add_enabled(
                 blocker.is_none(),
                 egui::Button::new(format!("Start grasp ({name})")),
             );
-            if start.clicked() {
-                out.push(SimCommand::GraspStart {
-                    character,
-                    hand,
-                    kind: choice.kind,
-                    object: choice.object,
-                });
+            if start.clicked()
+                && let Some(command) = grasp_toggle(snap, character, hand, choice)
+            {
+                out.push(command);
             }
             if let Some(why) = &blocker {
                 start.on_disabled_hover_text(why);
             }
-            if ui
-                .add_enabled(
-                    snap.grasp_unavailable.is_none(),
-                    egui::Button::new(format!("Stop grasp ({name})")),
-                )
-                .clicked()
-            {
+            let stop = ui.add_enabled(
+                holding.is_some(),
+                egui::Button::new(format!("Stop grasp ({name})")),
+            );
+            if stop.clicked() {
                 out.push(SimCommand::GraspStop { character, hand });
             }
         });
-        if let Some(why) = blocker {
-            ui.colored_label(ui.visuals().warn_fg_color, format!("Grasp {name}: {why}"));
+        match (holding, blocker) {
+            (Some((target, kind)), _) => {
+                let kind = match kind {
+                    GraspKind::Soft => "soft",
+                    GraspKind::Hard => "hard",
+                };
+                ui.label(format!("The {name} hand holds {target} ({kind})."));
+            }
+            (None, Some(why)) => {
+                ui.colored_label(ui.visuals().warn_fg_color, format!("Grasp {name}: {why}"));
+            }
+            (None, None) => {}
         }
     }
 }

@@ -125,14 +125,7 @@ impl OperatorPanel {
                     } else {
                         (Hand::Right, &self.grasp[1])
                     };
-                    if controls::grasp_blocker(snap, character, hand, choice.object).is_none() {
-                        out.push(SimCommand::GraspStart {
-                            character,
-                            hand,
-                            kind: choice.kind,
-                            object: choice.object,
-                        });
-                    }
+                    out.extend(controls::grasp_toggle(snap, character, hand, choice));
                 }
                 Shortcut::ToggleHelp => self.show_help = !self.show_help,
                 other => rest.push(other),

@@ -7,12 +7,18 @@ use crate::sim::{CharacterView, Snapshot};
 
 /// What to include in a view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "independent view toggles, each a checkbox"
+)]
 pub struct ViewOptions {
     /// The raw performance as a translucent stick figure.
     pub ghost: bool,
-    /// Kinematic-servo force arrows.
+    /// Contact force arrows (the normal force at each contact point, from the read-out).
     pub forces: bool,
-    /// Support polygon and centre of mass.
+    /// Kinematic-servo pull arrows (per body, toward its target).
+    pub servo_forces: bool,
+    /// Support polygon and centre of mass (green inside, red outside).
     pub balance: bool,
 }
 
@@ -21,6 +27,7 @@ impl Default for ViewOptions {
         Self {
             ghost: true,
             forces: true,
+            servo_forces: false,
             balance: true,
         }
     }
@@ -66,7 +73,7 @@ fn push_character(index: usize, c: &CharacterView, options: ViewOptions, out: &m
     let material = Material::from_color(character_color(index));
     for body in &c.bodies {
         out.push_capsule_between(body.bone[0], body.bone[1], body.radius, material);
-        if options.forces && body.force.length_squared() > 1e-6 {
+        if options.servo_forces && body.force.length_squared() > 1e-6 {
             out.push_arrow(
                 body.position,
                 body.position + (body.force * ARROW_M_PER_N).clamp_length_max(ARROW_MAX_M),
@@ -76,73 +83,78 @@ fn push_character(index: usize, c: &CharacterView, options: ViewOptions, out: &m
             );
         }
     }
+    if options.forces {
+        for contact in &c.contacts {
+            if contact.force.length_squared() > 1e-6 {
+                let arrow = (contact.force * ARROW_M_PER_N).clamp_length_max(ARROW_MAX_M);
+                out.push_arrow(
+                    contact.point,
+                    contact.point + arrow,
+                    Color::linear(0.1, 0.8, 0.9),
+                    2.0,
+                    DepthMode::OnTop,
+                );
+            }
+        }
+    }
     if options.ghost {
         let ghost = Color::linear(0.2, 0.6, 1.0).with_alpha(0.7);
         for &[a, b] in &c.ghost_bones {
             out.push_line(a, b, ghost, 3.0, DepthMode::OnTop);
         }
     }
-    if options.balance
-        && let (Some(com), Some(polygon)) = (c.com, &c.support_polygon)
-    {
-        let ground = Vec3::new(com.x, polygon.first().map_or(0.0, |p| p.y) + 0.005, com.z);
-        let inside = point_in_polygon_xz(ground, polygon);
-        let color = if inside {
-            Color::linear(0.1, 0.8, 0.2)
-        } else {
-            Color::linear(0.9, 0.1, 0.1)
-        };
-        out.push_polygon(Polygon {
-            points: polygon.clone(),
+    for hand in &c.hands {
+        if let Some([at_hand, at_target]) = hand.anchors {
+            let color = Color::linear(0.9, 0.2, 0.9);
+            out.push_line(at_hand, at_target, color, 3.0, DepthMode::OnTop);
+            out.push_marker(at_target, color, 8.0, DepthMode::OnTop);
+        }
+    }
+    if options.balance {
+        push_balance(c, out);
+    }
+}
+
+/// The support polygon and the COM with its ground projection: green when the projection
+/// is inside the polygon, red outside (or without support), as the balance estimate says.
+fn push_balance(c: &CharacterView, out: &mut DrawList) {
+    let Some(com) = c.com else {
+        return;
+    };
+    let color = if c.com_inside {
+        Color::linear(0.1, 0.8, 0.2)
+    } else {
+        Color::linear(0.9, 0.1, 0.1)
+    };
+    let polygon = &c.support_polygon;
+    let ground_y = polygon.first().map_or(0.0, |p| p.y) + 0.005;
+    match polygon.len() {
+        0 => {}
+        1 => out.push_marker(polygon[0], color, 6.0, DepthMode::OnTop),
+        2 => out.push_line(polygon[0], polygon[1], color, 2.0, DepthMode::OnTop),
+        _ => out.push_polygon(Polygon {
+            points: polygon.iter().map(|p| *p + Vec3::Y * 0.002).collect(),
             fill: Some(color.with_alpha(0.35)),
             outline: Some(color),
             outline_width_px: 2.0,
             depth: DepthMode::OnTop,
-        });
-        out.push_marker(ground, color, 10.0, DepthMode::OnTop);
-        out.push_line(com, ground, color, 2.0, DepthMode::OnTop);
+        }),
     }
-}
-
-/// Whether `p` lies inside the convex or concave polygon `polygon`, on the ground plane (XZ).
-pub fn point_in_polygon_xz(p: Vec3, polygon: &[Vec3]) -> bool {
-    let mut inside = false;
-    let n = polygon.len();
-    for i in 0..n {
-        let a = polygon[i];
-        let b = polygon[(i + n - 1) % n];
-        if (a.z > p.z) != (b.z > p.z) {
-            let x = a.x + (p.z - a.z) * (b.x - a.x) / (b.z - a.z);
-            if p.x < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
+    let ground = Vec3::new(com.x, ground_y, com.z);
+    out.push_marker(com, color, 10.0, DepthMode::OnTop);
+    out.push_marker(ground, color, 10.0, DepthMode::OnTop);
+    out.push_line(com, ground, color, 2.0, DepthMode::OnTop);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::BodyView;
+    use crate::sim::{BodyView, ContactView};
     use glam::Quat;
     use kdcap_kd::LimbClass;
 
     #[test]
-    fn point_in_square() {
-        let square = [
-            Vec3::new(0.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(1.0, 0.0, 1.0),
-            Vec3::new(0.0, 0.0, 1.0),
-        ];
-        assert!(point_in_polygon_xz(Vec3::new(0.5, 3.0, 0.5), &square));
-        assert!(!point_in_polygon_xz(Vec3::new(1.5, 0.0, 0.5), &square));
-        assert!(!point_in_polygon_xz(Vec3::new(0.5, 0.0, -0.1), &square));
-    }
-
-    #[test]
-    fn bodies_forces_ghost_and_balance_reach_the_draw_list() {
+    fn bodies_forces_ghost_balance_and_grasps_reach_the_draw_list() {
         let body = BodyView {
             name: "pelvis".to_owned(),
             class: LimbClass::Other,
@@ -153,38 +165,60 @@ mod tests {
             multiplier: 1.0,
             force: Vec3::new(0.0, 100.0, 0.0),
         };
-        let character = CharacterView {
+        let mut character = CharacterView {
             bodies: vec![body],
             ghost_bones: vec![[Vec3::ZERO, Vec3::Y]],
             com: Some(Vec3::new(3.0, 1.0, 0.0)),
-            support_polygon: Some(vec![
+            support_polygon: vec![
                 Vec3::new(-0.1, 0.0, -0.1),
                 Vec3::new(0.1, 0.0, -0.1),
                 Vec3::new(0.1, 0.0, 0.1),
-            ]),
+            ],
+            com_inside: false,
+            contacts: vec![ContactView {
+                point: Vec3::new(0.1, 0.0, 0.1),
+                force: Vec3::new(0.0, 300.0, 0.0),
+            }],
             ..CharacterView::default()
         };
-        let snap = Snapshot {
+        character.hands[1].anchors = Some([Vec3::X, Vec3::new(1.0, 0.0, 0.1)]);
+        let mut snap = Snapshot {
             characters: vec![character],
             ..Snapshot::default()
         };
         let mut list = DrawList::default();
         build(&snap, ViewOptions::default(), &mut list);
         assert_eq!(list.primitives.len(), 2, "floor and one body");
-        assert_eq!(list.arrows.len(), 1);
-        assert_eq!(list.lines.len(), 2, "one ghost bone and the COM drop line");
+        assert_eq!(list.arrows.len(), 1, "the contact force (servo pulls off)");
+        assert!((list.arrows[0].end - list.arrows[0].start).y > 0.0);
+        assert_eq!(
+            list.lines.len(),
+            3,
+            "one ghost bone, the grasp line and the COM drop line"
+        );
         assert_eq!(list.polygons.len(), 1);
         // COM outside the polygon: red.
-        assert!(list.markers[0].color.r > 0.5 && list.markers[0].color.g < 0.5);
+        let com_marker = list.markers.last().unwrap();
+        assert!(com_marker.color.r > 0.5 && com_marker.color.g < 0.5);
+        snap.characters[0].com_inside = true;
+        build(&snap, ViewOptions::default(), &mut list);
+        let com_marker = list.markers.last().unwrap();
+        assert!(
+            com_marker.color.g > 0.5 && com_marker.color.r < 0.5,
+            "inside: green"
+        );
         build(
             &snap,
             ViewOptions {
                 forces: false,
+                servo_forces: true,
                 ghost: false,
                 balance: false,
             },
             &mut list,
         );
-        assert!(list.arrows.is_empty() && list.lines.is_empty() && list.polygons.is_empty());
+        assert_eq!(list.arrows.len(), 1, "the servo pull only");
+        assert_eq!(list.lines.len(), 1, "the grasp line only");
+        assert!(list.polygons.is_empty());
     }
 }

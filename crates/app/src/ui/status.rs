@@ -2,6 +2,8 @@
 
 use egui::Ui;
 
+use kdcap_scene::SampleRejections;
+
 use crate::sim::{LatencySummary, Snapshot};
 
 /// Shows the pipeline's health; `presented` is the UI's own capture -> frame-presented latency.
@@ -48,12 +50,40 @@ pub fn show(ui: &mut Ui, snap: &Snapshot, presented: LatencySummary) {
             format!("last command refused: {err}"),
         );
     }
-    if s.rejected.is_empty() {
-        ui.label("rejected samples: none");
-    } else {
-        ui.label("rejected samples:");
-        for (reason, count) in &s.rejected {
-            ui.label(format!("  {reason}: {count}"));
+    for c in &snap.characters {
+        let reasons: Vec<String> = rejection_reasons(&c.samples_rejected)
+            .into_iter()
+            .filter(|(_, n)| *n > 0)
+            .map(|(reason, n)| format!("{reason} {n}"))
+            .collect();
+        let stale = if c.source_stale {
+            " (source stale: holding the last pose)"
+        } else {
+            ""
+        };
+        if reasons.is_empty() {
+            ui.label(format!("{}: rejected samples: none{stale}", c.name));
+        } else {
+            ui.label(format!(
+                "{}: rejected samples: {}{stale}",
+                c.name,
+                reasons.join(", ")
+            ));
         }
     }
+}
+
+/// Every rejection reason with its count, in the report's order and wording.
+pub fn rejection_reasons(r: &SampleRejections) -> [(&'static str, u64); 9] {
+    [
+        ("malformed", r.malformed),
+        ("wrong skeleton", r.wrong_skeleton),
+        ("wrong joint set", r.wrong_joint_set),
+        ("non-finite", r.non_finite),
+        ("non-unit quaternion", r.non_unit_quaternion),
+        ("duplicate", r.duplicate),
+        ("out of order", r.out_of_order),
+        ("stale", r.stale),
+        ("angular speed", r.angular_speed),
+    ]
 }

@@ -1,0 +1,247 @@
+//! The world as the views show it: every character's bodies, ghost, balance (COM, support
+//! polygon), contact forces and grasps, and the scene's objects, written into a [`Snapshot`].
+//! The GUI's snapshots and the headless screenshots both come through [`fill_world_view`].
+
+use std::fmt::Write as _;
+
+use glam::Vec3;
+use kdcap_contact::{ColliderRegistry, Grasps};
+use kdcap_kd::limb_class;
+use kdcap_physics::rapier3d::prelude::ColliderHandle;
+use kdcap_physics::{PhysicsWorld, SegmentKind, SegmentState};
+use kdcap_scene::{DrivenCharacter, World};
+
+use super::command::{GraspKind, Hand};
+use super::snapshot::{
+    BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectView, Snapshot,
+};
+
+/// Fills the parts of `out` that show `world` itself — simulated time, characters, objects —
+/// leaving the scene name, transport and statistics alone. Reuses `out`'s allocations.
+pub fn fill_world_view(world: &World, out: &mut Snapshot) {
+    out.sim_time_s = world.time_s();
+    fill_objects(&world.physics, &world.registry, &mut out.objects);
+    out.characters
+        .resize_with(world.characters.len(), CharacterView::default);
+    for (i, view) in out.characters.iter_mut().enumerate() {
+        let c = &world.characters[i];
+        fill_character(c, view);
+        fill_balance(c, view);
+        fill_grasps(world, i, view);
+    }
+}
+
+/// The collider of the registered object number `id`, with its name.
+fn object(registry: &ColliderRegistry, id: usize) -> Option<(&str, ColliderHandle)> {
+    let name = registry.object_name(id)?;
+    Some((name, registry.object_collider(name)?))
+}
+
+/// The registered objects, each as its collider's bounding box.
+fn fill_objects(physics: &PhysicsWorld, registry: &ColliderRegistry, out: &mut Vec<ObjectView>) {
+    out.clear();
+    for id in 0.. {
+        let Some((name, handle)) = object(registry, id) else {
+            break;
+        };
+        let Some(collider) = physics.rapier.colliders.get(handle) else {
+            continue;
+        };
+        let pose = collider.position();
+        let aabb = collider.shape().compute_local_aabb();
+        out.push(ObjectView {
+            name: name.to_owned(),
+            kind: format!("{:?}", collider.shape().shape_type()).to_ascii_lowercase(),
+            position: pose.translation + pose.rotation * aabb.center(),
+            rotation: pose.rotation,
+            half_extents: aabb.half_extents(),
+        });
+    }
+}
+
+fn fill_character(c: &DrivenCharacter, view: &mut CharacterView) {
+    let spec = c.character.spec();
+    let state = c.state();
+    let targets = c.targets();
+    let controller = &c.controller;
+    view.name.clone_from(&c.name);
+    view.gains = controller.gains;
+    view.kinematic_on = controller.blend.kinematic_enabled();
+    view.kinematic_weight = controller.blend.kinematic();
+    view.damping = controller.damping;
+    view.servo = controller.servo;
+    view.bodies.clear();
+    view.ghost_bones.clear();
+    let mut squared_error = 0.0_f32;
+    for (i, segment) in spec.segments.iter().enumerate() {
+        // Before the first step the state is not read yet: show the targets' pose.
+        let target_pose = targets
+            .poses
+            .origins_m
+            .get(i)
+            .zip(targets.poses.rotations.get(i))
+            .map(|(&origin_m, &rotation)| SegmentState {
+                com_m: origin_m + rotation * segment.com_in_body_m,
+                origin_m,
+                rotation,
+                ..SegmentState::default()
+            });
+        let Some(s) = state.segments.get(i).copied().or(target_pose) else {
+            continue;
+        };
+        let target = targets.com_m.get(i).copied().unwrap_or(s.com_m);
+        let (fk, _) = controller.multipliers.factors(i);
+        // The kinematic servo's stiffness pull toward the target (its damping term left out).
+        let pull = (target - s.com_m)
+            * (controller.gains.kp
+                * fk
+                * controller.blend.kinematic_weight(i)
+                * segment.mass_kg as f32);
+        squared_error += (target - s.com_m).length_squared();
+        view.bodies.push(BodyView {
+            name: segment.kind.name().to_owned(),
+            class: limb_class(segment.kind),
+            position: s.com_m,
+            rotation: s.rotation,
+            bone: segment.bone_in_body_m.map(|p| s.origin_m + s.rotation * p),
+            radius: segment.radius_m,
+            multiplier: controller.multipliers.get(i),
+            force: pull,
+        });
+        if let (Some(origin), Some(rotation)) = (
+            targets.poses.origins_m.get(i),
+            targets.poses.rotations.get(i),
+        ) {
+            view.ghost_bones
+                .push(segment.bone_in_body_m.map(|p| *origin + *rotation * p));
+        }
+    }
+    let n = view.bodies.len().max(1) as f32;
+    view.tracking_error_m = (squared_error / n).sqrt();
+    view.samples_rejected = c.samples_rejected();
+    view.source_stale = c.is_source_stale();
+}
+
+/// COM, support polygon and margin from the contact crate's balance estimate (after the first
+/// step; before it there are no contacts), and the contact forces from the read-out.
+fn fill_balance(c: &DrivenCharacter, view: &mut CharacterView) {
+    let readout = &c.contacts.readout;
+    let balance = &c.contacts.balance;
+    view.contacts.clear();
+    let (mut support_y, mut supports) = (0.0_f32, 0_u32);
+    for (segment, point) in readout.points() {
+        view.contacts.push(ContactView {
+            point: point.point_m,
+            force: point.force_n(readout.dt_s),
+        });
+        if balance
+            .supporting_segments
+            .get(segment)
+            .copied()
+            .unwrap_or(false)
+            && point.normal.y > 0.0
+        {
+            support_y += point.point_m.y;
+            supports += 1;
+        }
+    }
+    let ground_y = if supports > 0 {
+        support_y / supports as f32
+    } else {
+        0.0
+    };
+    view.support_polygon.clear();
+    view.support_polygon.extend(
+        balance
+            .support_polygon
+            .iter()
+            .map(|p| Vec3::new(p.x, ground_y, p.y)),
+    );
+    let stepped = !c.state().segments.is_empty();
+    view.com = stepped.then_some(balance.com_m);
+    view.balance_margin_m = balance.margin_m;
+    view.com_inside = stepped && !balance.com_outside();
+}
+
+/// Both hands' grasps and the distance from each hand to everything they could grasp: the
+/// registered objects and the other characters' segments (`character/segment`).
+fn fill_grasps(world: &World, index: usize, view: &mut CharacterView) {
+    let c = &world.characters[index];
+    let grasps = &c.contacts.grasps;
+    view.grasp_reach_m = grasps.settings.reach_m;
+    for hand in Hand::BOTH {
+        let out = &mut view.hands[hand.index()];
+        let kind = match hand {
+            Hand::Left => SegmentKind::LeftHand,
+            Hand::Right => SegmentKind::RightHand,
+        };
+        out.exists = c.character.spec().find(kind).is_some();
+        fill_hand(grasps, &world.physics, hand, out);
+    }
+    let mut n = 0;
+    let mut add = |view: &mut CharacterView, name: std::fmt::Arguments<'_>, collider| {
+        if n == view.grasp_targets.len() {
+            view.grasp_targets.push(GraspTargetView::default());
+        }
+        let target = &mut view.grasp_targets[n];
+        target.name.clear();
+        // Writing into a String cannot fail.
+        let _ = target.name.write_fmt(name);
+        for hand in Hand::BOTH {
+            target.distance_m[hand.index()] =
+                Grasps::reach_distance_m(&world.physics, &c.character, hand.side(), collider);
+        }
+        n += 1;
+    };
+    for id in 0.. {
+        let Some((name, collider)) = object(&world.registry, id) else {
+            break;
+        };
+        add(view, format_args!("{name}"), collider);
+    }
+    for (j, other) in world.characters.iter().enumerate() {
+        if j == index {
+            continue;
+        }
+        for (segment, collider) in other
+            .character
+            .spec()
+            .segments
+            .iter()
+            .zip(other.character.colliders())
+        {
+            add(
+                view,
+                format_args!("{}/{}", other.name, segment.kind.name()),
+                *collider,
+            );
+        }
+    }
+    view.grasp_targets.truncate(n);
+}
+
+fn fill_hand(grasps: &Grasps, physics: &PhysicsWorld, hand: Hand, out: &mut HandView) {
+    let Some(mode) = grasps.holding(hand.side()) else {
+        out.holding = None;
+        out.anchors = None;
+        return;
+    };
+    // The hand's open grasp is its newest record that held and has not ended.
+    let held = grasps
+        .records()
+        .iter()
+        .rev()
+        .find(|r| r.hand == hand.name() && r.end_s.is_none() && r.refused_reason.is_none());
+    let name = held.map_or("?", |r| r.object.as_str());
+    match &mut out.holding {
+        Some((held_name, kind)) => {
+            held_name.clear();
+            held_name.push_str(name);
+            *kind = GraspKind::of(mode);
+        }
+        None => out.holding = Some((name.to_owned(), GraspKind::of(mode))),
+    }
+    out.anchors = grasps
+        .anchor_points_m(physics, hand.side())
+        .map(|(a, b)| [a, b]);
+}
