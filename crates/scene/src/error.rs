@@ -49,6 +49,14 @@ pub enum SceneError {
         /// Why it was rejected.
         reason: String,
     },
+    /// The scene file is larger than a scene can be.
+    #[error("{}: larger than the {limit_bytes} bytes a scene file may have", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit, bytes.
+        limit_bytes: usize,
+    },
     /// A character's source could not be opened (missing file, bad BVH, bad script).
     #[error("{}: {reason}", path.display())]
     Source {

@@ -179,10 +179,7 @@ impl Scene {
 
     /// [`Scene::load`] with the path rule `rule` (`kdcap run --allow-outside-paths`).
     pub fn load_with(path: &Path, rule: PathRule) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = crate::file_limits::read_scene_text(path)?;
         let base = path.parent().map(Path::to_owned).unwrap_or_default();
         Self::parse_with(&text, path, &base, rule)
     }
@@ -200,13 +197,13 @@ impl Scene {
         base_dir: &Path,
         rule: PathRule,
     ) -> Result<Self, SceneError> {
-        let options = ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        crate::file_limits::check_size(text.len(), origin)?;
+        let options = crate::file_limits::ron_options();
         let mut scene: Self = options.from_str(text).map_err(|e| SceneError::Syntax {
             path: origin.to_owned(),
             line: e.position.line,
             col: e.position.col,
-            message: e.code.to_string(),
+            message: crate::file_limits::syntax_message(&e.code),
         })?;
         base_dir.clone_into(&mut scene.base_dir);
         scene
