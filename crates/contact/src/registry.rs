@@ -71,6 +71,21 @@ impl ColliderRegistry {
         id
     }
 
+    /// Forgets the object called `name` (a scene object removed from the world): its name no
+    /// longer resolves and its collider reads as unknown. Returns whether it was registered.
+    pub fn remove_object(&mut self, name: &str) -> bool {
+        let Some(id) = self.object_names.iter().rposition(|n| n == name) else {
+            return false;
+        };
+        let handle = self.object_colliders[id];
+        if self.owner(handle) == ColliderOwner::Object(id) {
+            let (index, _) = handle.into_raw_parts();
+            self.slots[index as usize] = None;
+        }
+        self.object_names[id].clear();
+        true
+    }
+
     /// The owner of `handle`.
     pub fn owner(&self, handle: ColliderHandle) -> ColliderOwner {
         let (index, generation) = handle.into_raw_parts();
@@ -87,7 +102,7 @@ impl ColliderRegistry {
 
     /// The collider of the object called `name`.
     pub fn object_collider(&self, name: &str) -> Option<ColliderHandle> {
-        let id = self.object_names.iter().position(|n| n == name)?;
+        let id = self.object_names.iter().rposition(|n| n == name)?;
         self.object_colliders.get(id).copied()
     }
 }

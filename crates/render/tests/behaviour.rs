@@ -195,7 +195,7 @@ fn unknown_model() -> ModelId {
         unreachable!()
     };
     let model =
-        kdcap_render::Model::load_gltf(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/stapler.gltf"))
+        kdcap_render::Model::load_gltf(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/stapler.gltf"))
             .expect("the stapler loads");
     other.renderer_mut().upload_model(&model);
     other.renderer_mut().upload_model(&model)

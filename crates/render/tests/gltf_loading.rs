@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use kdcap_render::{Model, RenderError};
 
 fn stapler_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/stapler.gltf")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/stapler.gltf")
 }
 
 #[test]

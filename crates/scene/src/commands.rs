@@ -41,6 +41,8 @@ pub enum Command {
     Kinematic(bool),
     /// Gain overrides `kp=…,dp=…,kq=…,dq=…` on top of the current gains.
     Gains(String),
+    /// A command to a scene object (its `character` is ignored and may be left out).
+    Object(crate::objects::ObjectCommand),
 }
 
 /// One timestamped command.
@@ -49,7 +51,8 @@ pub enum Command {
 pub struct TimedCommand {
     /// Simulated time, seconds.
     pub at_s: f64,
-    /// The character's name in the scene.
+    /// The character's name in the scene (empty for object commands).
+    #[serde(default)]
     pub character: String,
     /// What to do.
     pub command: Command,
@@ -66,27 +69,30 @@ pub struct CommandList {
 impl CommandList {
     /// Parses a command file's `text`; `origin` names it in errors.
     pub fn parse(text: &str, origin: &Path) -> Result<Self, SceneError> {
-        let mut commands: Vec<TimedCommand> =
-            ron::from_str(text).map_err(|e| SceneError::Syntax {
+        let options = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let commands: Vec<TimedCommand> =
+            options.from_str(text).map_err(|e| SceneError::Syntax {
                 path: origin.to_owned(),
                 line: e.position.line,
                 col: e.position.col,
                 message: e.code.to_string(),
             })?;
-        for (i, c) in commands.iter().enumerate() {
-            if !(c.at_s.is_finite() && c.at_s >= 0.0) {
-                return Err(SceneError::Invalid {
-                    path: origin.to_owned(),
-                    field: format!("[{i}].at_s"),
-                    reason: format!("{} must be a time ≥ 0 s", c.at_s),
-                });
-            }
-        }
+        validate_times(&commands, "").map_err(|(field, reason)| SceneError::Invalid {
+            path: origin.to_owned(),
+            field,
+            reason,
+        })?;
+        Ok(Self::new(commands, origin))
+    }
+
+    /// `commands` (times checked) sorted by time, stable; `origin` names them in errors.
+    pub fn new(mut commands: Vec<TimedCommand>, origin: &Path) -> Self {
         commands.sort_by(|a, b| a.at_s.total_cmp(&b.at_s));
-        Ok(Self {
+        Self {
             commands,
             path: origin.to_owned(),
-        })
+        }
     }
 
     /// Reads and parses the command file at `path`.
@@ -106,6 +112,13 @@ impl CommandList {
                 field: format!("[{i}].{field}"),
                 reason,
             };
+            if let Command::Object(o) = &c.command {
+                world
+                    .objects
+                    .check(o)
+                    .map_err(|(f, r)| invalid(&format!("command.{f}"), r))?;
+                continue;
+            }
             let Some(character) = world.character(&c.character) else {
                 return Err(invalid(
                     "character",
@@ -123,11 +136,27 @@ impl CommandList {
                         .with_overrides(set)
                         .map_err(|e| invalid("command", e.to_string()))?;
                 }
-                Command::Release { .. } | Command::Kinematic(_) => {}
+                Command::Release { .. } | Command::Kinematic(_) | Command::Object(_) => {}
             }
         }
         Ok(())
     }
+}
+
+/// Checks that every command's time is finite and ≥ 0; errors name `{list}[i].at_s`.
+pub(crate) fn validate_times(
+    commands: &[TimedCommand],
+    list: &str,
+) -> Result<(), (String, String)> {
+    for (i, c) in commands.iter().enumerate() {
+        if !(c.at_s.is_finite() && c.at_s >= 0.0) {
+            return Err((
+                format!("{list}[{i}].at_s"),
+                format!("{} must be a time ≥ 0 s", c.at_s),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The collider called `name`: a registered object, or `character/segment`.
@@ -173,6 +202,9 @@ impl World {
     /// [`World::apply_command`], saying why the command was refused or skipped (the GUI
     /// shows it): an unknown name, a grasp refusal, a bad gain string.
     pub fn try_command(&mut self, command: &TimedCommand) -> Result<(), String> {
+        if let Command::Object(o) = &command.command {
+            return self.object_command(o);
+        }
         let now = self.time_s();
         let target = match &command.command {
             Command::Grasp { target, .. } => Some(resolve_target(self, target)),
@@ -197,6 +229,7 @@ impl World {
                 c.contacts.grasps.stop(&mut self.physics, *hand, now);
             }
             Command::Kinematic(on) => c.controller.blend.set_kinematic_enabled(*on),
+            Command::Object(_) => {}
             Command::Gains(set) => {
                 c.controller.gains = c
                     .controller

@@ -45,9 +45,18 @@ pub struct Scene {
     pub physics_dt_s: f64,
     /// The characters, in order (`--clip` replaces their sources in this order).
     pub characters: Vec<CharacterSpec>,
+    /// The scene objects, in order (see [`crate::objects`]).
+    #[serde(default)]
+    pub objects: Vec<crate::objects::ObjectSpec>,
+    /// Timed commands the scene runs by itself (as in `--commands`), applied at step boundaries.
+    #[serde(default)]
+    pub commands: Vec<crate::TimedCommand>,
     /// The folder relative paths are resolved against (the scene file's folder).
     #[serde(skip)]
     pub base_dir: PathBuf,
+    /// The file (or name) the scene was parsed from, for errors found later.
+    #[serde(skip)]
+    pub origin: PathBuf,
 }
 
 fn default_dt() -> f64 {
@@ -206,6 +215,7 @@ impl Scene {
             message: crate::file_limits::syntax_message(&e.code),
         })?;
         base_dir.clone_into(&mut scene.base_dir);
+        origin.clone_into(&mut scene.origin);
         scene
             .validate()
             .map_err(|(field, reason)| SceneError::Invalid {
@@ -264,7 +274,8 @@ impl Scene {
                 return Err((at("root"), reason));
             }
         }
-        Ok(())
+        crate::objects::validate_scene_objects(&self.objects, &self.characters)?;
+        crate::commands::validate_times(&self.commands, "commands")
     }
 
     /// The source of character `index` with its path resolved against the scene folder.

@@ -26,6 +26,13 @@ pub struct Report {
     pub physics_us_median: f64,
     /// Hex hash of the final simulation state (bit patterns of every body's pose and velocity).
     pub state_hash: String,
+    /// One entry per scene object (removed ones first, then the scene's in order).
+    #[serde(default)]
+    pub objects: Vec<crate::ObjectReport>,
+    /// Object commands refused during the run (an unknown object, an object without that
+    /// control).
+    #[serde(default)]
+    pub object_refusals: Vec<crate::objects::ObjectRefusal>,
 }
 
 /// What one run measured for one character.
@@ -140,6 +147,18 @@ mod tests {
             controller_us_median: 1.0,
             physics_us_median: 20.0,
             state_hash: "00".into(),
+            objects: vec![crate::ObjectReport {
+                name: "ball".into(),
+                max_speed_mps: 2.0,
+                max_height_m: 1.5,
+                displacement_m: 0.3,
+                gate: None,
+            }],
+            object_refusals: vec![crate::objects::ObjectRefusal {
+                at_s: 1.0,
+                object: "kite".into(),
+                reason: "object: no object `kite` in the scene".into(),
+            }],
         };
         let value: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
         let mut keys: Vec<_> = value.as_object().unwrap().keys().cloned().collect();
@@ -149,6 +168,8 @@ mod tests {
             [
                 "characters",
                 "controller_us_median",
+                "object_refusals",
+                "objects",
                 "physics_dt",
                 "physics_us_median",
                 "realtime_factor",
@@ -189,7 +210,14 @@ mod tests {
         );
         // The documentation lists every field.
         let doc = include_str!("../../../docs/report.md");
-        for key in keys.iter().chain(&ckeys) {
+        let okeys: Vec<String> = value["objects"][0]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .chain(["gate".to_owned()])
+            .collect();
+        for key in keys.iter().chain(&ckeys).chain(&okeys) {
             assert!(
                 doc.contains(&format!("`{key}`")),
                 "docs/report.md lacks `{key}`"

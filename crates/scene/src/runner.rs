@@ -109,5 +109,7 @@ pub fn run_world_observed(
         controller_us_median: median(&mut controller_us),
         physics_us_median: median(&mut physics_us),
         state_hash: world.state_hash(),
+        objects: world.objects.report(),
+        object_refusals: world.objects.refusals().to_vec(),
     }
 }

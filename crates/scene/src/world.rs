@@ -62,13 +62,16 @@ impl RunOptions {
 
 /// The simulation: physics world and characters, stepped on the simulation clock.
 pub struct World {
-    /// The physics world (add scene objects to `physics.rapier`).
+    /// The physics world.
     pub physics: PhysicsWorld,
     /// The characters, in scene order.
     pub characters: Vec<DrivenCharacter>,
     /// Who owns each collider (ground, characters' segments, objects): register scene
     /// objects here to see them named in the contacts and to grasp them.
     pub registry: kdcap_contact::ColliderRegistry,
+    /// The scene objects, in scene order (then as commands added them).
+    pub objects: crate::objects::SceneObjects,
+    pub(crate) scripted: crate::scripted::ScriptedCommands,
     external_forces: Vec<(usize, usize, Vec3)>,
     longest_source_s: f64,
 }
@@ -180,13 +183,19 @@ impl World {
         for (i, c) in characters.iter().enumerate() {
             registry.add_character(i, &c.character);
         }
-        Ok(Self {
+        let objects =
+            crate::objects::SceneObjects::build_scene(scene, &mut physics, &mut registry)?;
+        let mut world = Self {
             physics,
             characters,
             registry,
+            objects,
+            scripted: crate::scripted::ScriptedCommands::default(),
             external_forces: Vec::new(),
             longest_source_s,
-        })
+        };
+        world.scripted = crate::scripted::ScriptedCommands::checked(scene, &world)?;
+        Ok(world)
     }
 
     /// Length of one pass through the longest source, seconds (the default run length).
@@ -248,6 +257,7 @@ impl World {
             c.observe(&mut self.physics, now, *nan);
             c.observe_contacts(&self.physics, &self.registry);
         }
+        self.objects.observe(&self.physics, now);
     }
 
     /// Advances the simulation by one physics step: sources, controller, physics, metrics.
@@ -264,7 +274,11 @@ impl World {
         clock: &mut dyn FnMut() -> f64,
     ) -> (f64, f64) {
         let t0 = clock();
+        self.apply_scripted_commands();
         self.control(nan_met);
+        let dt_s = self.physics.dt_s();
+        self.objects
+            .drive(&mut self.physics, &self.characters, dt_s);
         let t1 = clock();
         self.physics.step();
         let t2 = clock();

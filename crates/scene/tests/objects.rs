@@ -1,0 +1,188 @@
+//! Scene objects: the `objects` format and its errors, objects in the world (registered,
+//! graspable, reported), object commands (move, add, remove, refusals), and the behaviours
+//! (rope, buoyancy, hinge drive, car, gate) on their own.
+
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use kdcap_scene::objects::ObjectCommand;
+use kdcap_scene::{
+    Command, CommandList, RunOptions, Scene, SceneError, TimedCommand, World,
+    run_world_with_commands,
+};
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A scene with one stand-in character and `objects` (RON list body).
+fn scene(objects: &str, commands: &str) -> Result<Scene, SceneError> {
+    Scene::parse(
+        &format!(
+            r#"(characters: [(name: "actor", source: Performance("assets/performances/default.ron"))],
+               objects: [{objects}], commands: [{commands}])"#
+        ),
+        Path::new("inline.ron"),
+        &workspace(),
+    )
+}
+
+fn world(objects: &str, commands: &str) -> World {
+    World::from_scene(&scene(objects, commands).unwrap(), &RunOptions::default()).unwrap()
+}
+
+fn run(world: &mut World, seconds: f64) -> kdcap_scene::Report {
+    run_world_with_commands(world, seconds, &CommandList::default())
+}
+
+#[test]
+fn bad_object_specs_name_the_field_path() {
+    let cases = [
+        (r#"(name: "a", shape: Sphere(radius_m: -1.0))"#, "objects[0].shape.radius_m"),
+        (
+            r#"(name: "a", shape: Sphere(radius_m: 1.0)), (name: "a", shape: Sphere(radius_m: 1.0))"#,
+            "objects[1].name",
+        ),
+        (
+            r#"(name: "a", shape: Box(half_extents_m: (1, 0, 1)))"#,
+            "objects[0].shape.half_extents_m",
+        ),
+        (
+            r#"(name: "a", shape: Mesh(asset: "teapot"))"#,
+            "objects[0].shape.asset",
+        ),
+        (
+            r#"(name: "a", shape: Sphere(radius_m: 1.0), body: Dynamic(mass_kg: 0))"#,
+            "objects[0].body.mass_kg",
+        ),
+        (
+            r#"(name: "a", shape: Sphere(radius_m: 1.0), joint: Rope(to: Object("b"), anchor: (0, 0, 0), length_m: 1))"#,
+            "objects[0].joint.to",
+        ),
+        (
+            r#"(name: "a", shape: Sphere(radius_m: 1.0), drive: (amplitude_nm: 1, frequency_hz: 1))"#,
+            "objects[0].drive",
+        ),
+        (
+            r#"(name: "a", shape: Sphere(radius_m: 1.0), body: Static, gate: (watch: "nobody"))"#,
+            "objects[0].gate.watch",
+        ),
+        (
+            r#"(name: "a", shape: Sphere(radius_m: 1.0), thrust: (force_n: 1, rider: "ghost"))"#,
+            "objects[0].thrust.rider",
+        ),
+        (
+            r#"(name: "a", shape: Sphere(radius_m: 1.0), restitution: 2)"#,
+            "objects[0].restitution",
+        ),
+    ];
+    for (text, field) in cases {
+        let err = scene(text, "").unwrap_err();
+        let SceneError::Invalid { field: f, .. } = &err else {
+            panic!("{text}: {err}");
+        };
+        assert_eq!(f, field, "{err}");
+    }
+    let err = scene(r#"(name: "a", shape: Sphere(radius_m: 1.0, colour: 3))"#, "")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("colour") && err.starts_with("inline.ron:"), "{err}");
+}
+
+#[test]
+fn objects_are_built_registered_graspable_and_reported() {
+    let mut world = world(
+        r#"
+        (name: "table", shape: Box(half_extents_m: (0.4, 0.4, 0.4)), body: Static,
+         position: (0.0, 0.4, 1.5)),
+        (name: "ball", shape: Sphere(radius_m: 0.1), body: Dynamic(mass_kg: 0.5),
+         position: (0.0, 2.0, 1.5), velocity_m_per_s: (0.0, 1.0, 0.0)),
+        (name: "stapler", shape: Mesh(asset: "stapler", scale: 3.0), body: Dynamic(mass_kg: 2),
+         position: (1.5, 0.5, 0.0), yaw_pitch_roll_deg: (90, 0, 0)),
+        "#,
+        "",
+    );
+    assert_eq!(
+        world.objects.iter().map(|o| o.name()).collect::<Vec<_>>(),
+        ["table", "ball", "stapler"]
+    );
+    for name in ["table", "ball", "stapler"] {
+        assert!(world.grasp_target(name).is_ok(), "{name} is not a grasp target");
+    }
+    let (p, q) = world.objects.get("stapler").unwrap().pose(&world.physics);
+    assert!((p - Vec3::new(1.5, 0.5, 0.0)).length() < 1e-6);
+    assert!(((q * Vec3::X) - Vec3::NEG_Z).length() < 1e-5, "{q}");
+    let report = run(&mut world, 1.0);
+    let ball = report.objects.iter().find(|o| o.name == "ball").unwrap();
+    // Thrown up at 1 m/s from 2 m: peaks 5 cm higher, lands on the table top (0.8 m + 0.1 m).
+    assert!((ball.max_height_m - 2.051).abs() < 0.01, "{ball:?}");
+    let (p, _) = world.objects.get("ball").unwrap().pose(&world.physics);
+    assert!((p.y - 0.9).abs() < 0.02, "ball at {p}");
+    assert!((ball.displacement_m - 1.1).abs() < 0.02, "{ball:?}");
+    assert!(ball.max_speed_mps > 4.0, "{ball:?}");
+    let table = report.objects.iter().find(|o| o.name == "table").unwrap();
+    assert_eq!((table.max_speed_mps, table.displacement_m), (0.0, 0.0));
+    // The stapler's convex hull rests on the floor.
+    let (p, _) = world.objects.get("stapler").unwrap().pose(&world.physics);
+    assert!(p.y < 0.2 && p.y > -0.05, "stapler at {p}");
+}
+
+#[test]
+fn object_commands_move_add_remove_and_refusals_are_recorded() {
+    let commands = r#"
+        (at_s: 0.1, command: Object(Move(object: "ball", position: (3.0, 0.5, 0.0)))),
+        (at_s: 0.2, command: Object(Add((name: "box", shape: Box(half_extents_m: (0.1, 0.1, 0.1)),
+                                         position: (-3.0, 0.1, 0.0))))),
+        (at_s: 0.3, command: Object(Remove(object: "ball"))),
+        (at_s: 0.4, command: Object(Move(object: "ball", position: (0.0, 1.0, 0.0)))),
+    "#;
+    let mut world = world(
+        r#"(name: "ball", shape: Sphere(radius_m: 0.1), position: (0.0, 0.1, 2.0))"#,
+        commands,
+    );
+    let report = run(&mut world, 0.5);
+    assert_eq!(
+        world.objects.iter().map(|o| o.name()).collect::<Vec<_>>(),
+        ["box"]
+    );
+    assert!(world.grasp_target("ball").is_err());
+    assert!(world.grasp_target("box").is_ok());
+    // The removed ball keeps its report: it was moved 3.6 m away before it went.
+    let ball = &report.objects[0];
+    assert_eq!(ball.name, "ball");
+    assert!(ball.displacement_m > 3.0, "{ball:?}");
+    assert_eq!(report.object_refusals.len(), 1, "{:?}", report.object_refusals);
+    let refusal = &report.object_refusals[0];
+    assert_eq!(refusal.object, "ball");
+    assert!((refusal.at_s - 0.4).abs() < 0.01 && refusal.reason.contains("no object"));
+    // Checking a command list against the world names the field.
+    let list = CommandList::new(
+        vec![TimedCommand {
+            at_s: 0.0,
+            character: String::new(),
+            command: Command::Object(ObjectCommand::Car {
+                object: "box".into(),
+                throttle: 1.0,
+                steer: 0.0,
+            }),
+        }],
+        Path::new("c.ron"),
+    );
+    let err = list.check(&world).unwrap_err().to_string();
+    assert!(err.contains("[0].command.object") && err.contains("no car"), "{err}");
+}
+
+#[test]
+fn a_scene_command_naming_an_unknown_object_fails_the_load() {
+    let scene = scene(
+        "",
+        r#"(at_s: 1.0, command: Object(Thrust(object: "kite", force_n: 3.0)))"#,
+    )
+    .unwrap();
+    let err = World::from_scene(&scene, &RunOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("kite") && err.contains("command.object"), "{err}");
+}
