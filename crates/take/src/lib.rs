@@ -1,0 +1,58 @@
+//! Takes of kdcap: record a run, replay it bit for bit, export it.
+//!
+//! Layer 4, above `kdcap-scene` (it records what the scene's world delivers and does). It
+//! must not depend on networking, rendering or UI; the CLI (`kdcap run --record DIR`,
+//! `kdcap replay DIR`) and the GUI call it.
+//!
+//! A take is a folder (every file is described in `FORMAT.md`):
+//! - `scene.ron` — the scene file, byte for byte; `run.ron` — the run options in effect, the
+//!   scene's folder, the run length and the characters ([`TakeManifest`]);
+//! - `inputs/<character>.samples` — every sample each source delivered, poll by poll
+//!   ([`SamplesWriter`], [`SamplesFile`]);
+//! - `commands.ron` — every command applied, with its step ([`RecordedCommand`]);
+//! - `<character>.bvh` — the simulated motion on the input skeleton, one frame per poll that
+//!   delivered samples ([`MotionConverter`], [`BvhStream`]);
+//! - `report.json` — the run's [`kdcap_scene::Report`], written at the end.
+//!
+//! Everything is written incrementally by [`TakeRecorder`] and flushed at least every
+//! [`FLUSH_SIM_S`] of simulated time or [`FLUSH_WALL_S`] of wall time, whichever comes first,
+//! so a killed run loses at most the last half second. Write errors are values handed to an
+//! error handler at once; the recording stops, the simulation goes on.
+//!
+//! [`replay_take`] rebuilds the world from the recorded samples ([`RecordedSource`]) and
+//! commands: with no change it reproduces the run bit for bit (same `state_hash`, same
+//! output bytes).
+//!
+//! ```
+//! use kdcap_take::{RecordedSource, SamplesFile, SourceHeader};
+//! use kdcap_mocap::{LiveSource, Skeleton};
+//! let file = SamplesFile {
+//!     header: SourceHeader { name: "none".into(), metres_per_unit: 1.0, duration_s: 0.0,
+//!         skeleton: Skeleton { joints: vec![] } },
+//!     polls: vec![],
+//!     truncated: false,
+//! };
+//! let mut source = RecordedSource::new(file);
+//! let mut out = Vec::new();
+//! source.poll(1.0, &mut out);
+//! assert!(out.is_empty());
+//! ```
+
+mod bvh_stream;
+mod error;
+mod manifest;
+mod motion;
+mod recorder;
+mod samples;
+mod session;
+
+pub use bvh_stream::{BvhStream, FRAMES_FIELD_DIGITS};
+pub use error::TakeError;
+pub use manifest::{RecordedCommand, RecordedOptions, TAKE_FORMAT, TakeCharacter, TakeManifest};
+pub use motion::MotionConverter;
+pub use recorder::{FLUSH_SIM_S, FLUSH_WALL_S, TakeRecorder, TakeSetup, TakeSummary};
+pub use samples::{
+    RecordedPoll, RecordedSource, SAMPLES_MAGIC, SAMPLES_VERSION, SamplesFile, SamplesWriter,
+    SourceHeader,
+};
+pub use session::{ReplayChanges, RunOutcome, TakeContents, replay_take, run_scene};

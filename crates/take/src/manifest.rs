@@ -1,0 +1,223 @@
+//! `run.ron` (how the take was run) and `commands.ron` (every command applied, with its step).
+
+use std::path::{Path, PathBuf};
+
+use kdcap_kd::{DampingMode, GainPreset, ServoMode};
+use kdcap_scene::{Command, CommandList, RunOptions, TimedCommand};
+use serde::{Deserialize, Serialize};
+
+use crate::TakeError;
+
+/// The version of the take layout this crate writes and reads.
+pub const TAKE_FORMAT: u32 = 1;
+
+/// `run.ron`: everything besides the scene file and the inputs that a replay needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TakeManifest {
+    /// [`TAKE_FORMAT`] of the writer.
+    pub format: u32,
+    /// The scene file the take was recorded from (its copy is `scene.ron`).
+    pub scene_file: PathBuf,
+    /// The folder the scene's relative paths resolve against.
+    pub base_dir: PathBuf,
+    /// Simulated seconds the run was asked for.
+    pub seconds: f64,
+    /// The run options in effect.
+    pub options: RecordedOptions,
+    /// The characters in scene order, with the file stem of their inputs and outputs.
+    pub characters: Vec<TakeCharacter>,
+}
+
+/// One character of a take.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TakeCharacter {
+    /// The name in the scene.
+    pub name: String,
+    /// `inputs/<stem>.samples` and `<stem>.bvh`.
+    pub file_stem: String,
+}
+
+/// The [`RunOptions`] of a take, as written in `run.ron`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordedOptions {
+    /// Clips that replaced the scene's sources (for reference: a replay uses the samples).
+    pub clips: Vec<PathBuf>,
+    /// A preset for every character.
+    pub preset: Option<GainPreset>,
+    /// Gain overrides for every character.
+    pub set: Option<String>,
+    /// Physics step, seconds.
+    pub dt_s: Option<f64>,
+    /// Servo integration.
+    pub servo: Option<ServoMode>,
+    /// Damping mode.
+    pub damping: Option<DampingMode>,
+}
+
+impl RecordedOptions {
+    /// The options of a run.
+    pub fn from_run(options: &RunOptions) -> Self {
+        Self {
+            clips: options.clips.clone(),
+            preset: options.preset,
+            set: options.set.clone(),
+            dt_s: options.dt_s,
+            servo: options.servo,
+            damping: options.damping,
+        }
+    }
+
+    /// Run options for `seconds` (clips are left out: a replay's sources are its samples).
+    pub fn to_run(&self, seconds: f64) -> RunOptions {
+        RunOptions {
+            clips: Vec::new(),
+            seconds: Some(seconds),
+            preset: self.preset,
+            set: self.set.clone(),
+            dt_s: self.dt_s,
+            servo: self.servo,
+            damping: self.damping,
+            ..RunOptions::default()
+        }
+    }
+}
+
+/// One command as applied: the step boundary it was applied at (steps taken before it) and
+/// that boundary's simulated time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordedCommand {
+    /// Physics steps taken when it was applied.
+    pub step: u64,
+    /// Simulated time then, seconds.
+    pub at_s: f64,
+    /// The character's name.
+    pub character: String,
+    /// What it did.
+    pub command: Command,
+}
+
+impl RecordedCommand {
+    /// The commands as a list a run applies at the same step boundaries.
+    pub fn to_command_list(commands: &[Self]) -> CommandList {
+        let mut list = CommandList::default();
+        list.commands = commands
+            .iter()
+            .map(|c| TimedCommand {
+                at_s: c.at_s,
+                character: c.character.clone(),
+                command: c.command.clone(),
+            })
+            .collect();
+        list
+    }
+}
+
+/// Pretty RON of `value`.
+pub(crate) fn to_ron<T: Serialize>(value: &T, path: &Path) -> Result<String, TakeError> {
+    ron::ser::to_string_pretty(value, ron::ser::PrettyConfig::default())
+        .map(|mut s| {
+            s.push('\n');
+            s
+        })
+        .map_err(|e| TakeError::format(path, e.to_string()))
+}
+
+/// Reads the RON file at `path` into a `T`.
+pub(crate) fn read_ron<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, TakeError> {
+    let text = std::fs::read_to_string(path).map_err(|e| TakeError::io(path, e))?;
+    ron::from_str(&text).map_err(|e| {
+        TakeError::format(
+            path,
+            format!("{}:{}: {}", e.position.line, e.position.col, e.code),
+        )
+    })
+}
+
+/// Writes `text` to `path` through a temporary file and a rename, so the file is always
+/// either the old or the new whole text.
+pub(crate) fn write_atomically(path: &Path, text: &str) -> Result<(), TakeError> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(|e| TakeError::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| TakeError::io(path, e))
+}
+
+/// A file stem for `name`: ASCII letters, digits, `-` and `_` kept, the rest `_`; `index`
+/// is appended where that leaves it empty or equal to one of `taken`.
+pub(crate) fn file_stem(name: &str, index: usize, taken: &[TakeCharacter]) -> String {
+    let stem: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if stem.is_empty() || taken.iter().any(|t| t.file_stem == stem) {
+        format!("{stem}_{index}")
+    } else {
+        stem
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_and_commands_round_trip_through_ron() {
+        let manifest = TakeManifest {
+            format: TAKE_FORMAT,
+            scene_file: "scenes/default.ron".into(),
+            base_dir: "/x/scenes".into(),
+            seconds: 1.0 / 3.0,
+            options: RecordedOptions {
+                preset: Some(GainPreset::Giant),
+                set: Some("kp=1".into()),
+                dt_s: Some(1.0 / 960.0),
+                servo: Some(ServoMode::Explicit),
+                ..RecordedOptions::default()
+            },
+            characters: vec![TakeCharacter {
+                name: "a b".into(),
+                file_stem: "a_b".into(),
+            }],
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.ron");
+        write_atomically(&path, &to_ron(&manifest, &path).unwrap()).unwrap();
+        let back: TakeManifest = read_ron(&path).unwrap();
+        assert_eq!(back, manifest);
+        assert_eq!(back.seconds.to_bits(), (1.0_f64 / 3.0).to_bits());
+
+        let commands = vec![RecordedCommand {
+            step: 240,
+            at_s: 240.0 * f64::from(1.0_f32 / 480.0),
+            character: "a".into(),
+            command: Command::Gains("kp=3".into()),
+        }];
+        let text = to_ron(&commands, &path).unwrap();
+        let back: Vec<RecordedCommand> = ron::from_str(&text).unwrap();
+        assert_eq!(back, commands);
+        assert_eq!(
+            RecordedCommand::to_command_list(&back).commands[0].at_s,
+            commands[0].at_s
+        );
+    }
+
+    #[test]
+    fn file_stems_are_safe_and_unique() {
+        let taken = vec![TakeCharacter {
+            name: "a/b".into(),
+            file_stem: "a_b".into(),
+        }];
+        assert_eq!(file_stem("actor", 0, &[]), "actor");
+        assert_eq!(file_stem("a b", 1, &taken), "a_b_1");
+        assert_eq!(file_stem("", 2, &[]), "_2");
+    }
+}

@@ -1,0 +1,307 @@
+//! [`TakeRecorder`]: writes a take while a run goes on (a [`RunObserver`] for the headless
+//! runner; the GUI calls [`TakeRecorder::record_step`] and [`TakeRecorder::record_command`]
+//! itself).
+
+use std::path::{Path, PathBuf};
+
+use kdcap_mocap::{Pose, monotonic_now_s};
+use kdcap_scene::{Report, RunObserver, TimedCommand, World};
+
+use crate::bvh_stream::BvhStream;
+use crate::manifest::{
+    RecordedCommand, TAKE_FORMAT, TakeCharacter, TakeManifest, file_stem, to_ron, write_atomically,
+};
+use crate::motion::MotionConverter;
+use crate::samples::{SamplesWriter, SourceHeader};
+use crate::{RecordedOptions, TakeError};
+
+/// Simulated seconds between flushes at most.
+pub const FLUSH_SIM_S: f64 = 0.5;
+/// Wall-clock seconds between flushes at most (whichever of the two comes first).
+pub const FLUSH_WALL_S: f64 = 0.5;
+
+/// What a take needs to know besides the world: the scene file, how it was run, and the
+/// sources' units and lengths.
+#[derive(Debug, Clone)]
+pub struct TakeSetup {
+    /// The scene file's path (for `run.ron`).
+    pub scene_file: PathBuf,
+    /// The scene file's text (copied to `scene.ron` byte for byte).
+    pub scene_text: String,
+    /// The folder the scene's relative paths resolve against.
+    pub base_dir: PathBuf,
+    /// The run options in effect.
+    pub options: RecordedOptions,
+    /// Simulated seconds the run is asked for.
+    pub seconds: f64,
+    /// Per character in scene order: metres per skeleton unit (before the character's
+    /// scale) and the length of one pass through its source, seconds.
+    pub sources: Vec<(f32, f64)>,
+}
+
+/// What a finished take holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TakeSummary {
+    /// The take folder.
+    pub dir: PathBuf,
+    /// BVH frames written per character, in scene order.
+    pub frames: Vec<u64>,
+    /// Bytes of samples written per character.
+    pub sample_bytes: Vec<u64>,
+    /// Commands recorded.
+    pub commands: usize,
+    /// Flushes done.
+    pub flushes: u64,
+}
+
+struct CharacterTake {
+    samples: SamplesWriter,
+    bvh: BvhStream,
+    converter: MotionConverter,
+    /// The latest good input pose (for the joints no segment drives).
+    input: Pose,
+    last_capture_s: Option<f64>,
+    out: Pose,
+}
+
+/// Writes a take folder incrementally; see the crate documentation for its layout.
+///
+/// Write errors never panic and never stop the simulation: the first one stops the
+/// recording, goes to the error handler at once (default: `tracing::error!`) and is kept for
+/// [`TakeRecorder::error`] and [`TakeRecorder::finish`].
+pub struct TakeRecorder {
+    dir: PathBuf,
+    characters: Vec<CharacterTake>,
+    commands: Vec<RecordedCommand>,
+    commands_written: Option<usize>,
+    dt_s: f64,
+    last_flush_sim_s: f64,
+    last_flush_wall_s: f64,
+    flushes: u64,
+    error: Option<TakeError>,
+    on_error: Box<dyn FnMut(&TakeError) + Send>,
+}
+
+impl std::fmt::Debug for TakeRecorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TakeRecorder")
+            .field("dir", &self.dir)
+            .field("error", &self.error)
+            .finish_non_exhaustive()
+    }
+}
+
+fn create_dir(path: &Path) -> Result<(), TakeError> {
+    std::fs::create_dir_all(path).map_err(|e| TakeError::io(path, e))
+}
+
+impl TakeRecorder {
+    /// Creates the take folder `dir` for `world` (just built, not stepped yet): writes
+    /// `scene.ron`, `run.ron`, `commands.ron`, the samples headers and the time-0 poll.
+    /// Fails at once where the folder can't be created or written.
+    pub fn create(dir: &Path, setup: &TakeSetup, world: &World) -> Result<Self, TakeError> {
+        create_dir(dir)?;
+        create_dir(&dir.join("inputs"))?;
+        let mut names: Vec<TakeCharacter> = Vec::with_capacity(world.characters.len());
+        for (i, c) in world.characters.iter().enumerate() {
+            let stem = file_stem(&c.name, i, &names);
+            names.push(TakeCharacter {
+                name: c.name.clone(),
+                file_stem: stem,
+            });
+        }
+        let scene_copy = dir.join("scene.ron");
+        std::fs::write(&scene_copy, &setup.scene_text)
+            .map_err(|e| TakeError::io(&scene_copy, e))?;
+        let manifest = TakeManifest {
+            format: TAKE_FORMAT,
+            scene_file: setup.scene_file.clone(),
+            base_dir: setup.base_dir.clone(),
+            seconds: setup.seconds,
+            options: setup.options.clone(),
+            characters: names.clone(),
+        };
+        let run = dir.join("run.ron");
+        write_atomically(&run, &to_ron(&manifest, &run)?)?;
+        let mut characters = Vec::with_capacity(world.characters.len());
+        for ((c, name), &(metres_per_unit, duration_s)) in
+            world.characters.iter().zip(&names).zip(&setup.sources)
+        {
+            let spec = c.character.spec();
+            let header = SourceHeader {
+                name: c.source_name().to_owned(),
+                metres_per_unit,
+                duration_s,
+                skeleton: spec.skeleton.clone(),
+            };
+            let samples_path = dir
+                .join("inputs")
+                .join(format!("{}.samples", name.file_stem));
+            let bvh_path = dir.join(format!("{}.bvh", name.file_stem));
+            characters.push(CharacterTake {
+                samples: SamplesWriter::create(&samples_path, &header)?,
+                bvh: BvhStream::create(&bvh_path, &spec.skeleton)?,
+                converter: MotionConverter::new(spec),
+                input: kdcap_mocap::Pose::rest(&spec.skeleton),
+                last_capture_s: None,
+                out: kdcap_mocap::Pose::rest(&spec.skeleton),
+            });
+        }
+        let mut recorder = Self {
+            dir: dir.to_owned(),
+            characters,
+            commands: Vec::new(),
+            commands_written: None,
+            dt_s: world.dt_s(),
+            last_flush_sim_s: world.time_s(),
+            last_flush_wall_s: monotonic_now_s(),
+            flushes: 0,
+            error: None,
+            on_error: Box::new(|e| tracing::error!("take recording stopped: {e}")),
+        };
+        recorder.record_polls(world);
+        recorder.flush_now(false)?;
+        Ok(recorder)
+    }
+
+    /// Calls `handler` with the first write error, at once (the CLI prints it).
+    pub fn set_error_handler(&mut self, handler: impl FnMut(&TakeError) + Send + 'static) {
+        self.on_error = Box::new(handler);
+    }
+
+    /// The take folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// The error that stopped the recording, if any.
+    pub fn error(&self) -> Option<&TakeError> {
+        self.error.as_ref()
+    }
+
+    /// Whether the recording is still going (no error so far).
+    pub fn is_recording(&self) -> bool {
+        self.error.is_none()
+    }
+
+    /// Records `world` after a step: each character's poll and, where it delivered samples,
+    /// a BVH frame of the simulated pose; flushes every [`FLUSH_SIM_S`] or [`FLUSH_WALL_S`].
+    pub fn record_step(&mut self, world: &World) {
+        if self.error.is_some() {
+            return;
+        }
+        self.record_polls(world);
+        let wall = monotonic_now_s();
+        if world.time_s() - self.last_flush_sim_s >= FLUSH_SIM_S
+            || wall - self.last_flush_wall_s >= FLUSH_WALL_S
+        {
+            self.last_flush_sim_s = world.time_s();
+            self.last_flush_wall_s = wall;
+            let result = self.flush_now(false);
+            self.note(result);
+        }
+    }
+
+    /// Records `command`, just applied to `world`.
+    pub fn record_command(&mut self, world: &World, command: &TimedCommand) {
+        if self.error.is_some() {
+            return;
+        }
+        self.commands.push(RecordedCommand {
+            step: world.physics.step_count(),
+            at_s: world.time_s(),
+            character: command.character.clone(),
+            command: command.command.clone(),
+        });
+    }
+
+    /// Writes everything still queued and `report.json`; returns what the take holds, or the
+    /// error that stopped the recording.
+    pub fn finish(mut self, report: &Report) -> Result<TakeSummary, TakeError> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.flush_now(true)?;
+        let path = self.dir.join("report.json");
+        std::fs::write(&path, format!("{}\n", report.to_json()))
+            .map_err(|e| TakeError::io(&path, e))?;
+        Ok(TakeSummary {
+            dir: self.dir.clone(),
+            frames: self
+                .characters
+                .iter()
+                .map(|c| c.bvh.frames_written())
+                .collect(),
+            sample_bytes: self
+                .characters
+                .iter()
+                .map(|c| c.samples.bytes_written())
+                .collect(),
+            commands: self.commands.len(),
+            flushes: self.flushes,
+        })
+    }
+
+    fn note(&mut self, result: Result<(), TakeError>) {
+        if let Err(e) = result {
+            (self.on_error)(&e);
+            self.error = Some(e);
+        }
+    }
+
+    fn record_polls(&mut self, world: &World) {
+        for (take, c) in self.characters.iter_mut().zip(&world.characters) {
+            let (time_s, samples) = c.last_poll();
+            take.samples.record_poll(time_s, samples);
+            if samples.is_empty() {
+                continue;
+            }
+            let joints = take.input.rotations.len();
+            for s in samples {
+                let good = s.pose.is_finite()
+                    && s.pose.rotations.len() == joints
+                    && s.pose.translations.len() == joints
+                    && s.capture_time_s.is_finite();
+                if !good {
+                    continue;
+                }
+                take.input.clone_from(&s.pose);
+                if let Some(last) = take.last_capture_s
+                    && s.capture_time_s > last
+                {
+                    take.bvh.set_frame_time(s.capture_time_s - last);
+                }
+                take.last_capture_s = Some(s.capture_time_s);
+            }
+            let spec = c.character.spec();
+            let bodies = c.character.poses(&world.physics);
+            take.converter
+                .convert_into(spec, &bodies, &take.input, &mut take.out);
+            take.bvh.push(&take.out);
+        }
+    }
+
+    fn flush_now(&mut self, closing: bool) -> Result<(), TakeError> {
+        for c in &mut self.characters {
+            c.samples.flush()?;
+            c.bvh.flush(closing, self.dt_s)?;
+        }
+        if self.commands_written != Some(self.commands.len()) {
+            let path = self.dir.join("commands.ron");
+            write_atomically(&path, &to_ron(&self.commands, &path)?)?;
+            self.commands_written = Some(self.commands.len());
+        }
+        self.flushes += 1;
+        Ok(())
+    }
+}
+
+impl RunObserver for TakeRecorder {
+    fn command_applied(&mut self, world: &World, command: &TimedCommand) {
+        self.record_command(world, command);
+    }
+
+    fn stepped(&mut self, world: &World) {
+        self.record_step(world);
+    }
+}

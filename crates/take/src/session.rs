@@ -1,0 +1,196 @@
+//! Recording a scene run and replaying a take: the two entry points of `kdcap run --record`
+//! and `kdcap replay`.
+
+use std::path::{Path, PathBuf};
+
+use kdcap_scene::{
+    CommandList, OpenedSource, Report, RunOptions, Scene, World, open_scene_sources,
+    run_world_observed,
+};
+
+use crate::manifest::{RecordedCommand, TakeManifest, read_ron};
+use crate::recorder::{TakeRecorder, TakeSetup, TakeSummary};
+use crate::samples::{RecordedSource, SamplesFile};
+use crate::{RecordedOptions, TakeError};
+
+/// A finished run, with or without a take.
+#[derive(Debug)]
+pub struct RunOutcome {
+    /// The world as the run left it.
+    pub world: World,
+    /// The run's report.
+    pub report: Report,
+    /// The take written, or the error that stopped its recording (the run itself went on);
+    /// `None` without recording.
+    pub take: Option<Result<TakeSummary, TakeError>>,
+}
+
+/// What a replay changes.
+#[derive(Debug, Clone, Default)]
+pub struct ReplayChanges {
+    /// Gain overrides applied after the take's own `--set`.
+    pub set: Option<String>,
+    /// Commands in place of the take's.
+    pub commands: Option<CommandList>,
+    /// Record the replay as a new take here.
+    pub record: Option<PathBuf>,
+}
+
+/// A take folder read back.
+#[derive(Debug, Clone)]
+pub struct TakeContents {
+    /// `run.ron`.
+    pub manifest: TakeManifest,
+    /// `scene.ron`, as text.
+    pub scene_text: String,
+    /// `inputs/<character>.samples` per character, in scene order.
+    pub samples: Vec<SamplesFile>,
+    /// `commands.ron`.
+    pub commands: Vec<RecordedCommand>,
+}
+
+impl TakeContents {
+    /// Reads the take folder `dir` (a take cut short reads back up to its last flush).
+    pub fn read(dir: &Path) -> Result<Self, TakeError> {
+        let manifest: TakeManifest = read_ron(&dir.join("run.ron"))?;
+        let scene_path = dir.join("scene.ron");
+        let scene_text =
+            std::fs::read_to_string(&scene_path).map_err(|e| TakeError::io(&scene_path, e))?;
+        let samples = manifest
+            .characters
+            .iter()
+            .map(|c| {
+                SamplesFile::read(&dir.join("inputs").join(format!("{}.samples", c.file_stem)))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let commands = read_ron(&dir.join("commands.ron"))?;
+        Ok(Self {
+            manifest,
+            scene_text,
+            samples,
+            commands,
+        })
+    }
+}
+
+/// Runs `scene_file` headless with `options` and `commands`, recording the take into
+/// `record` where given. `on_error` hears of a write error at once; the run goes on.
+pub fn run_scene(
+    scene_file: &Path,
+    options: &RunOptions,
+    commands: &CommandList,
+    record: Option<&Path>,
+    on_error: impl FnMut(&TakeError) + Send + 'static,
+) -> Result<RunOutcome, TakeError> {
+    let scene_text =
+        std::fs::read_to_string(scene_file).map_err(|e| TakeError::io(scene_file, e))?;
+    let base = scene_file.parent().unwrap_or(Path::new(""));
+    let base_dir = std::path::absolute(base).map_err(|e| TakeError::io(base, e))?;
+    let scene = Scene::parse(&scene_text, scene_file, &base_dir)?;
+    let sources = open_scene_sources(&scene, options)?;
+    let setup = TakeSetup {
+        scene_file: scene_file.to_owned(),
+        scene_text,
+        base_dir,
+        options: RecordedOptions::from_run(options),
+        seconds: 0.0,
+        sources: Vec::new(),
+    };
+    run_with_sources(
+        &scene,
+        setup,
+        options.seconds,
+        sources,
+        commands,
+        record,
+        on_error,
+    )
+}
+
+/// Re-simulates the take in `dir` from its recorded inputs and commands, with `changes`.
+/// Without changes the run is bit-identical to the recorded one.
+pub fn replay_take(
+    dir: &Path,
+    changes: &ReplayChanges,
+    on_error: impl FnMut(&TakeError) + Send + 'static,
+) -> Result<RunOutcome, TakeError> {
+    let take = TakeContents::read(dir)?;
+    let manifest = &take.manifest;
+    let scene = Scene::parse(&take.scene_text, &dir.join("scene.ron"), &manifest.base_dir)?;
+    let mut options = manifest.options.clone();
+    if let Some(set) = &changes.set {
+        options.set = Some(match &options.set {
+            Some(recorded) => format!("{recorded},{set}"),
+            None => set.clone(),
+        });
+    }
+    let sources = take
+        .samples
+        .into_iter()
+        .map(|file| OpenedSource {
+            metres_per_unit: file.header.metres_per_unit,
+            duration_s: file.header.duration_s,
+            source: Box::new(RecordedSource::new(file)),
+        })
+        .collect();
+    let commands = changes
+        .commands
+        .clone()
+        .unwrap_or_else(|| RecordedCommand::to_command_list(&take.commands));
+    let setup = TakeSetup {
+        scene_file: manifest.scene_file.clone(),
+        scene_text: take.scene_text.clone(),
+        base_dir: manifest.base_dir.clone(),
+        options: options.clone(),
+        seconds: 0.0,
+        sources: Vec::new(),
+    };
+    let run_options = options.to_run(manifest.seconds);
+    run_with_sources(
+        &scene,
+        setup,
+        run_options.seconds,
+        sources,
+        &commands,
+        changes.record.as_deref(),
+        on_error,
+    )
+}
+
+fn run_with_sources(
+    scene: &Scene,
+    mut setup: TakeSetup,
+    seconds: Option<f64>,
+    sources: Vec<OpenedSource>,
+    commands: &CommandList,
+    record: Option<&Path>,
+    on_error: impl FnMut(&TakeError) + Send + 'static,
+) -> Result<RunOutcome, TakeError> {
+    setup.sources = sources
+        .iter()
+        .map(|s| (s.metres_per_unit, s.duration_s))
+        .collect();
+    let mut options = setup.options.to_run(0.0);
+    options.seconds = seconds;
+    let mut world = World::from_scene_with_sources(scene, &options, sources)?;
+    commands.check(&world)?;
+    let seconds = seconds.unwrap_or_else(|| world.longest_source_s());
+    setup.seconds = seconds;
+    let Some(dir) = record else {
+        let report = run_world_observed(&mut world, seconds, commands, &mut ());
+        return Ok(RunOutcome {
+            world,
+            report,
+            take: None,
+        });
+    };
+    let mut recorder = TakeRecorder::create(dir, &setup, &world)?;
+    recorder.set_error_handler(on_error);
+    let report = run_world_observed(&mut world, seconds, commands, &mut recorder);
+    let take = recorder.finish(&report);
+    Ok(RunOutcome {
+        world,
+        report,
+        take: Some(take),
+    })
+}

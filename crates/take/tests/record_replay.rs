@@ -1,0 +1,197 @@
+//! Recording the default scene, reading the take back and replaying it: bit-identical
+//! without changes, different with other gains; write errors stop the recording only.
+
+#![expect(clippy::unwrap_used, reason = "tests panic on broken fixtures")]
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use kdcap_mocap::read_bvh_file;
+use kdcap_scene::{CommandList, RunOptions};
+use kdcap_take::{ReplayChanges, RunOutcome, TakeContents, replay_take, run_scene};
+
+const SECONDS: f64 = 3.0;
+
+fn default_scene() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron")
+}
+
+fn commands() -> CommandList {
+    CommandList::parse(
+        r#"[
+            (at_s: 1.0, character: "actor", command: Gains("kq=400")),
+            (at_s: 2.0, character: "actor", command: Kinematic(false)),
+        ]"#,
+        Path::new("commands.ron"),
+    )
+    .unwrap()
+}
+
+fn record(dir: &Path) -> RunOutcome {
+    let options = RunOptions {
+        seconds: Some(SECONDS),
+        ..RunOptions::default()
+    };
+    run_scene(&default_scene(), &options, &commands(), Some(dir), |e| {
+        panic!("write error: {e}")
+    })
+    .unwrap()
+}
+
+fn replay(dir: &Path, changes: &ReplayChanges) -> RunOutcome {
+    replay_take(dir, changes, |e| panic!("write error: {e}")).unwrap()
+}
+
+fn read(path: PathBuf) -> Vec<u8> {
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn a_take_replays_bit_for_bit_and_other_gains_change_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (take, again, stiffer) = (
+        tmp.path().join("take"),
+        tmp.path().join("again"),
+        tmp.path().join("stiffer"),
+    );
+    let recorded = record(&take);
+    let summary = recorded.take.unwrap().unwrap();
+    // One frame per 120 Hz sample, the one at time 0 included.
+    let expected_frames = (SECONDS * 120.0).round() as u64 + 1;
+    assert_eq!(summary.frames, [expected_frames]);
+    assert_eq!(summary.commands, 2);
+
+    // The take reads back: samples, commands, BVH on the input skeleton, report.
+    let contents = TakeContents::read(&take).unwrap();
+    let samples = &contents.samples[0];
+    assert!(!samples.truncated);
+    assert_eq!(samples.polls.len() as u64, expected_frames);
+    assert_eq!(samples.sample_count() as u64, expected_frames);
+    assert_eq!(contents.commands.len(), 2);
+    let dt = recorded.report.physics_dt;
+    for (c, at) in contents.commands.iter().zip([1.0, 2.0]) {
+        assert!((c.at_s - at).abs() <= 0.5 * dt, "{c:?}");
+        assert_eq!(c.at_s, c.step as f64 * dt);
+    }
+    let clip = read_bvh_file(take.join("actor.bvh")).unwrap();
+    assert_eq!(clip.frame_count() as u64, expected_frames);
+    assert_eq!(clip.skeleton(), &samples.header.skeleton);
+    assert_eq!(clip.frame_time_s(), 1.0 / 120.0);
+    let report: kdcap_scene::Report =
+        serde_json::from_slice(&read(take.join("report.json"))).unwrap();
+    assert_eq!(report.state_hash, recorded.report.state_hash);
+    assert_eq!(read(take.join("scene.ron")), read(default_scene()));
+
+    // The simulated motion, not the input: the BVH's root follows the pelvis body.
+    let first = clip.pose(0).root_translation();
+    let last = clip.pose(clip.frame_count() - 1).root_translation();
+    assert!(first.is_finite() && last.is_finite());
+
+    // Replay without changes: the same state and the same bytes.
+    let replayed = replay(
+        &take,
+        &ReplayChanges {
+            record: Some(again.clone()),
+            ..ReplayChanges::default()
+        },
+    );
+    assert!(replayed.take.unwrap().is_ok());
+    assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
+    assert_eq!(replayed.report.steps, recorded.report.steps);
+    assert_eq!(replayed.report.characters, recorded.report.characters);
+    for file in [
+        "actor.bvh",
+        "inputs/actor.samples",
+        "commands.ron",
+        "run.ron",
+        "scene.ron",
+    ] {
+        assert!(
+            read(take.join(file)) == read(again.join(file)),
+            "{file} differs after a replay"
+        );
+    }
+
+    // Replay with other gains: another motion from the same inputs.
+    let changed = replay(
+        &take,
+        &ReplayChanges {
+            set: Some("kp=50".into()),
+            record: Some(stiffer.clone()),
+            ..ReplayChanges::default()
+        },
+    );
+    assert_ne!(changed.report.state_hash, recorded.report.state_hash);
+    assert!(read(take.join("actor.bvh")) != read(stiffer.join("actor.bvh")));
+    assert_eq!(
+        read(take.join("inputs/actor.samples")),
+        read(stiffer.join("inputs/actor.samples")),
+        "the inputs are the take's"
+    );
+    let run: kdcap_take::TakeManifest =
+        ron::from_str(&String::from_utf8(read(stiffer.join("run.ron"))).unwrap()).unwrap();
+    assert_eq!(run.options.set.as_deref(), Some("kp=50"));
+}
+
+#[test]
+fn an_unwritable_take_folder_fails_at_once_naming_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("a-file");
+    std::fs::write(&file, "not a folder").unwrap();
+    let dir = file.join("take");
+    let options = RunOptions {
+        seconds: Some(0.1),
+        ..RunOptions::default()
+    };
+    let err = run_scene(
+        &default_scene(),
+        &options,
+        &CommandList::default(),
+        Some(&dir),
+        |_| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("a-file"), "{err}");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_full_disk_stops_the_recording_at_once_and_the_run_goes_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("take");
+    std::fs::create_dir(&dir).unwrap();
+    // Every write to /dev/full fails with ENOSPC, as on a full disk.
+    std::os::unix::fs::symlink("/dev/full", dir.join("actor.bvh")).unwrap();
+    let errors = Arc::new(Mutex::new(Vec::new()));
+    let heard = Arc::clone(&errors);
+    let options = RunOptions {
+        seconds: Some(1.5),
+        ..RunOptions::default()
+    };
+    let outcome = run_scene(
+        &default_scene(),
+        &options,
+        &CommandList::default(),
+        Some(&dir),
+        move |e| {
+            heard.lock().unwrap().push(e.to_string());
+        },
+    )
+    .unwrap();
+    let errors = errors.lock().unwrap();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].contains("actor.bvh"), "{}", errors[0]);
+    let err = outcome.take.unwrap().unwrap_err().to_string();
+    assert_eq!(err, errors[0]);
+    // The simulation ran its whole length.
+    assert_eq!(
+        outcome.report.sim_seconds,
+        outcome.report.steps as f64 * outcome.report.physics_dt
+    );
+    assert!((outcome.report.sim_seconds - 1.5).abs() < 0.01);
+    assert_eq!(outcome.report.characters[0].nan_events, 0);
+    // What was flushed before the error reads back.
+    let samples = TakeContents::read(&dir).unwrap().samples;
+    assert!(!samples[0].polls.is_empty());
+}
