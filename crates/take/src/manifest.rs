@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use kdcap_kd::{DampingMode, GainPreset, ServoMode};
-use kdcap_scene::{Command, CommandList, RunOptions, TimedCommand};
+use kdcap_scene::{Command, CommandList, PathRule, RunOptions, TimedCommand};
 use serde::{Deserialize, Serialize};
 
 use crate::TakeError;
@@ -55,6 +55,9 @@ pub struct RecordedOptions {
     pub servo: Option<ServoMode>,
     /// Damping mode.
     pub damping: Option<DampingMode>,
+    /// Whether the scene may name paths outside its folder (`--allow-outside-paths`).
+    #[serde(default)]
+    pub allow_outside_paths: bool,
 }
 
 impl RecordedOptions {
@@ -67,6 +70,16 @@ impl RecordedOptions {
             dt_s: options.dt_s,
             servo: options.servo,
             damping: options.damping,
+            allow_outside_paths: options.path_rule == PathRule::AllowOutside,
+        }
+    }
+
+    /// The path rule the scene was loaded with.
+    pub fn path_rule(&self) -> PathRule {
+        if self.allow_outside_paths {
+            PathRule::AllowOutside
+        } else {
+            PathRule::InsideSceneFolder
         }
     }
 
@@ -80,6 +93,7 @@ impl RecordedOptions {
             dt_s: self.dt_s,
             servo: self.servo,
             damping: self.damping,
+            path_rule: self.path_rule(),
             ..RunOptions::default()
         }
     }

@@ -86,7 +86,7 @@ pub fn run_scene(
         std::fs::read_to_string(scene_file).map_err(|e| TakeError::io(scene_file, e))?;
     let base = scene_file.parent().unwrap_or(Path::new(""));
     let base_dir = std::path::absolute(base).map_err(|e| TakeError::io(base, e))?;
-    let scene = Scene::parse(&scene_text, scene_file, &base_dir)?;
+    let scene = Scene::parse_with(&scene_text, scene_file, &base_dir, options.path_rule)?;
     let sources = open_scene_sources(&scene, options)?;
     let setup = TakeSetup {
         scene_file: scene_file.to_owned(),
@@ -116,7 +116,12 @@ pub fn replay_take(
 ) -> Result<RunOutcome, TakeError> {
     let take = TakeContents::read(dir)?;
     let manifest = &take.manifest;
-    let scene = Scene::parse(&take.scene_text, &dir.join("scene.ron"), &manifest.base_dir)?;
+    let scene = Scene::parse_with(
+        &take.scene_text,
+        &dir.join("scene.ron"),
+        &manifest.base_dir,
+        manifest.options.path_rule(),
+    )?;
     let mut options = manifest.options.clone();
     if let Some(set) = &changes.set {
         options.set = Some(match &options.set {

@@ -12,6 +12,7 @@ mod mocap_stream;
 mod mocap_synth;
 mod mocap_units;
 mod run;
+mod take;
 
 use clap::Subcommand;
 use kdcap::ui::gui_args::GuiArgs;
@@ -26,6 +27,9 @@ pub enum Command {
     Run(run::RunArgs),
     /// Benchmark the controller, physics, full step, mocap frame and real-time capacity.
     Bench(bench::BenchArgs),
+    /// Re-simulate a take (`kdcap run --record`) from its recorded inputs, optionally with
+    /// other gains or commands; bit-identical without changes.
+    Replay(take::ReplayArgs),
 }
 
 /// Runs `command`; with none, opens the tool on the default scene (`gui`: the GUI's options).
@@ -33,6 +37,7 @@ pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
     match command {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Replay(args)) => take::replay(&args),
         Some(Command::Run(args)) => {
             let headless_shot = args.headless.then_some(gui.screenshot.as_deref()).flatten();
             run::run(&args, headless_shot, |scene, options| {

@@ -3,7 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context as _;
 use clap::Args;
 use kdcap::sim::{Snapshot, fill_world_view};
 use kdcap::ui::screenshot::{self, ShotCamera};
@@ -49,6 +48,10 @@ pub struct RunArgs {
     /// applied at step boundaries; headless only.
     #[arg(long, value_name = "FILE")]
     pub commands: Option<PathBuf>,
+    /// Record the run as a take in this folder (inputs, commands, BVH per character, report;
+    /// see `kdcap replay`); headless only.
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
     /// Size of the headless `--screenshot` of the final frame, `WIDTHxHEIGHT`.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = screenshot::parse_size)]
     pub size: (u32, u32),
@@ -107,6 +110,9 @@ pub fn run(
         if args.commands.is_some() {
             anyhow::bail!("--commands needs --headless (in the GUI the operator panel commands)");
         }
+        if args.record.is_some() {
+            anyhow::bail!("--record needs --headless (in the GUI the operator panel records)");
+        }
         return open_gui(&args.scene, &options);
     }
     let scene = Scene::load_with(&args.scene, options.path_rule)?;
@@ -114,7 +120,13 @@ pub fn run(
         Some(path) => CommandList::load(path)?,
         None => CommandList::default(),
     };
-    let (world, report) = run_headless_keeping_world(&scene, &options, &commands)?;
+    let (world, report, take_error) = match &args.record {
+        Some(dir) => super::take::run_recorded(&args.scene, &options, &commands, dir)?,
+        None => {
+            let (world, report) = run_headless_keeping_world(&scene, &options, &commands)?;
+            (world, report, None)
+        }
+    };
     if let Some(path) = screenshot {
         let mut snap = Snapshot::default();
         fill_world_view(&world, &mut snap);
@@ -122,16 +134,6 @@ pub fn run(
         let camera = screenshot::camera_for(&snap, args.camera);
         screenshot::write_png(&snap, &camera, width, height, path)?;
     }
-    let json = report.to_json();
-    match &args.report {
-        Some(path) => std::fs::write(path, format!("{json}\n"))
-            .with_context(|| format!("writing the report to {}", path.display()))?,
-        None => {
-            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
-            {
-                println!("{json}");
-            }
-        }
-    }
-    Ok(())
+    super::take::write_report(&report, args.report.as_deref())?;
+    take_error.map_or(Ok(()), Err)
 }

@@ -1,0 +1,100 @@
+//! Takes (kdcap-take): `kdcap run … --record DIR` records one, `kdcap replay DIR`
+//! re-simulates it from its recorded inputs.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use clap::Args;
+use kdcap_kd::Gains;
+use kdcap_scene::{CommandList, Report, RunOptions, World};
+use kdcap_take::{ReplayChanges, RunOutcome, TakeError, replay_take, run_scene};
+
+/// The options of `kdcap replay`.
+#[derive(Args, Debug)]
+pub struct ReplayArgs {
+    /// The take folder (written by `kdcap run … --headless --record DIR`).
+    pub take: PathBuf,
+    /// Gain overrides on top of the take's, e.g. `kp=300` (any of kp, dp, kq, dq).
+    #[arg(long, value_name = "kp=…,dp=…,kq=…,dq=…")]
+    pub set: Option<String>,
+    /// Timed commands (the `kdcap run --commands` format) in place of the take's.
+    #[arg(long, value_name = "FILE")]
+    pub commands: Option<PathBuf>,
+    /// Record the replay as a new take in this folder.
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
+    /// Write the report (JSON, fields in docs/report.md) to this file instead of stdout.
+    #[arg(long, value_name = "PATH")]
+    pub report: Option<PathBuf>,
+}
+
+/// Prints a take's write error the moment it happens (the run goes on, recording stops).
+fn print_at_once(e: &TakeError) {
+    #[expect(clippy::print_stderr, reason = "the CLI reports a write error at once")]
+    {
+        eprintln!("take recording stopped: {e:#}");
+    }
+}
+
+/// The outcome's world and report, and the error that stopped its recording, if any.
+fn split(outcome: RunOutcome) -> (World, Report, Option<anyhow::Error>) {
+    let error = match outcome.take {
+        Some(Err(e)) => Some(anyhow::Error::new(e).context("the take is incomplete")),
+        _ => None,
+    };
+    (outcome.world, outcome.report, error)
+}
+
+/// `kdcap run SCENE --headless --record DIR`: the run, recorded. A folder that can't be
+/// written fails before the run; a write error during the run is printed at once, the run
+/// finishes, and the error comes back third (the command then fails).
+pub(super) fn run_recorded(
+    scene: &Path,
+    options: &RunOptions,
+    commands: &CommandList,
+    dir: &Path,
+) -> anyhow::Result<(World, Report, Option<anyhow::Error>)> {
+    let outcome = run_scene(scene, options, commands, Some(dir), print_at_once)
+        .with_context(|| format!("recording the take {}", dir.display()))?;
+    Ok(split(outcome))
+}
+
+/// Writes `report` to `path`, or prints it on stdout.
+pub(super) fn write_report(report: &Report, path: Option<&Path>) -> anyhow::Result<()> {
+    let json = report.to_json();
+    match path {
+        Some(path) => std::fs::write(path, format!("{json}\n"))
+            .with_context(|| format!("writing the report to {}", path.display()))?,
+        None => {
+            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
+            {
+                println!("{json}");
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Runs `kdcap replay`.
+pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
+    if let Some(set) = &args.set {
+        Gains::default()
+            .with_overrides(set)
+            .map_err(|e| anyhow::anyhow!("--set: {e}"))?;
+    }
+    let commands = args
+        .commands
+        .as_deref()
+        .map(CommandList::load)
+        .transpose()?;
+    let changes = ReplayChanges {
+        set: args.set.clone(),
+        commands,
+        record: args.record.clone(),
+    };
+    let outcome = replay_take(&args.take, &changes, print_at_once)
+        .with_context(|| format!("replaying the take {}", args.take.display()))?;
+    let (_, report, error) = split(outcome);
+    write_report(&report, args.report.as_deref())?;
+    error.map_or(Ok(()), Err)
+}
