@@ -5,8 +5,8 @@ use glam::{Quat, Vec3};
 use kdcap_contact::ColliderRegistry;
 use kdcap_physics::PhysicsWorld;
 use kdcap_physics::rapier3d::prelude::{
-    ColliderBuilder, JointAxis, Pose, RevoluteJointBuilder, RigidBodyBuilder, RigidBodyHandle,
-    RopeJointBuilder, SharedShape,
+    ColliderBuilder, JointAxis, MotorModel, Pose, RevoluteJointBuilder, RigidBodyBuilder,
+    RigidBodyHandle, RopeJointBuilder, SharedShape,
 };
 
 use super::spec::{BodySpec, JointSpec, JointTarget, MeshCollider, ObjectSpec, ShapeSpec};
@@ -168,7 +168,11 @@ impl SceneObjects {
                 }
             }
             JointSpec::Hinge {
-                axis, limits_deg, ..
+                axis,
+                limits_deg,
+                spring_nm_per_rad,
+                damping_nm_s_per_rad,
+                ..
             } => {
                 let axis = axis.normalize();
                 let start = parent_rotation.inverse() * rotation;
@@ -178,12 +182,19 @@ impl SceneObjects {
                     .contacts_enabled(false)
                     .build();
                 hinge.data.set_local_axis1(start * axis);
+                let zero = hinge.angle(&parent_rotation, &rotation);
+                if *spring_nm_per_rad > 0.0 || *damping_nm_s_per_rad > 0.0 {
+                    hinge
+                        .set_motor_model(MotorModel::ForceBased)
+                        .set_motor_position(zero, *spring_nm_per_rad, *damping_nm_s_per_rad);
+                }
                 if let Some((lo, hi)) = limits_deg {
-                    let zero = hinge.angle(&parent_rotation, &rotation);
-                    hinge.data.set_limits(
-                        JointAxis::AngX,
-                        [zero + lo.to_radians(), zero + hi.to_radians()],
-                    );
+                    // rapier measures the angle from its own zero and maybe the other way
+                    // round: map the limits (degrees from the start, about `axis`) into it.
+                    let turned = rotation * Quat::from_axis_angle(axis, 0.01);
+                    let sign = (hinge.angle(&parent_rotation, &turned) - zero).signum();
+                    let (a, b) = (zero + sign * lo.to_radians(), zero + sign * hi.to_radians());
+                    hinge.data.set_limits(JointAxis::AngX, [a.min(b), a.max(b)]);
                 }
                 rapier.impulse_joints.insert(parent, body, hinge, true);
                 BuiltJoint {

@@ -181,6 +181,13 @@ pub enum JointSpec {
         /// Angle limits `(min, max)`, degrees from the starting pose; `None`: free.
         #[serde(default)]
         limits_deg: Option<(f32, f32)>,
+        /// A spring back to the starting angle, N·m/rad (default 0: none), like the spring that
+        /// holds a stapler open.
+        #[serde(default)]
+        spring_nm_per_rad: f32,
+        /// The spring's damping, N·m·s/rad (default 0).
+        #[serde(default)]
+        damping_nm_s_per_rad: f32,
     },
 }
 
@@ -435,6 +442,8 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
             attach,
             axis,
             limits_deg,
+            spring_nm_per_rad,
+            damping_nm_s_per_rad,
             ..
         } => {
             check_finite("joint.anchor", *anchor)?;
@@ -442,6 +451,8 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
             if !(axis.is_finite() && axis.length() > 1e-6) {
                 return Err(("joint.axis".into(), "must be a non-zero vector".into()));
             }
+            check_nonnegative("joint.spring_nm_per_rad", *spring_nm_per_rad)?;
+            check_nonnegative("joint.damping_nm_s_per_rad", *damping_nm_s_per_rad)?;
             if let Some((lo, hi)) = limits_deg
                 && !(lo.is_finite() && hi.is_finite() && lo <= hi)
             {
