@@ -247,15 +247,9 @@ impl DrivenCharacter {
         let track = &mut self.track;
         for sample in &self.samples {
             let pose = &sample.pose;
-            if !pose.is_finite()
-                || pose.rotations.len() != joints
-                || pose.translations.len() != joints
-                || !sample.capture_time_s.is_finite()
-            {
-                bad_sample = true;
-                self.health.note_refused(
-                    pose.rotations.len() == joints && pose.translations.len() == joints,
-                );
+            if let Err(why) = self.health.accept(sample, joints) {
+                // A non-unit rotation is refused but is no non-finite value.
+                bad_sample |= why != crate::source_health::Refusal::NonUnitQuaternion;
                 continue;
             }
             good += 1;

@@ -1,11 +1,14 @@
 //! How a character's live source is doing: whether it is stale (no good sample for a while),
 //! for how long it has been stale in all, and what was rejected, per reason.
 
-use kdcap_mocap::{ConditionCounters, LiveSource};
+use kdcap_mocap::{ConditionCounters, LiveSource, Sample};
 use serde::{Deserialize, Serialize};
 
 /// A source with no good sample for longer than this is stale, seconds (12 frames at 120 Hz).
 pub const STALE_AFTER_S: f64 = 0.1;
+
+/// How far from 1 a rotation's length may be (as conditioning's default).
+const UNIT_QUATERNION_TOLERANCE: f32 = 1e-3;
 
 /// Samples (or datagrams) thrown out before they could drive the character, per reason.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -57,6 +60,17 @@ impl SampleRejections {
     }
 }
 
+/// Why a character refused a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Refusal {
+    /// Not one translation and one rotation per joint.
+    WrongJointSet,
+    /// A NaN or infinite value.
+    NonFinite,
+    /// A rotation that is not a unit quaternion.
+    NonUnitQuaternion,
+}
+
 /// The health of one character's source, updated at every poll.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SourceHealth {
@@ -89,13 +103,30 @@ impl SourceHealth {
         self.last_poll_s = Some(now_s);
     }
 
-    /// Counts a sample the character refused: non-finite values or the wrong joint set.
-    pub(crate) fn note_refused(&mut self, non_finite: bool) {
-        if non_finite {
-            self.own.non_finite += 1;
+    /// Whether a sample may drive a character on a skeleton of `joints` joints; a refusal (a
+    /// wrong joint set, a NaN or infinite value, a rotation that is not a unit quaternion) is
+    /// counted.
+    pub(crate) fn accept(&mut self, sample: &Sample, joints: usize) -> Result<(), Refusal> {
+        let pose = &sample.pose;
+        let (why, counter) = if pose.rotations.len() != joints || pose.translations.len() != joints
+        {
+            (Refusal::WrongJointSet, &mut self.own.wrong_joint_set)
+        } else if !pose.is_finite() || !sample.capture_time_s.is_finite() {
+            (Refusal::NonFinite, &mut self.own.non_finite)
+        } else if pose
+            .rotations
+            .iter()
+            .any(|q| (q.length() - 1.0).abs() > UNIT_QUATERNION_TOLERANCE)
+        {
+            (
+                Refusal::NonUnitQuaternion,
+                &mut self.own.non_unit_quaternion,
+            )
         } else {
-            self.own.wrong_joint_set += 1;
-        }
+            return Ok(());
+        };
+        *counter += 1;
+        Err(why)
     }
 
     fn is_stale_at(&self, t: f64) -> bool {
@@ -123,6 +154,7 @@ impl SourceHealth {
         }
         all.wrong_joint_set += self.own.wrong_joint_set;
         all.non_finite += self.own.non_finite;
+        all.non_unit_quaternion += self.own.non_unit_quaternion;
         all
     }
 }

@@ -12,6 +12,7 @@ mod mocap_stream;
 mod mocap_synth;
 mod mocap_units;
 mod run;
+mod soak;
 mod take;
 
 use clap::Subcommand;
@@ -27,6 +28,9 @@ pub enum Command {
     Run(run::RunArgs),
     /// Benchmark the controller, physics, full step, mocap frame and real-time capacity.
     Bench(bench::BenchArgs),
+    /// Cycle every scene and gain preset with faults injected; check for panics, NaN and
+    /// memory growth.
+    Soak(soak::SoakArgs),
     /// Re-simulate a take (`kdcap run --record`) from its recorded inputs, optionally with
     /// other gains or commands; bit-identical without changes.
     Replay(take::ReplayArgs),
@@ -37,6 +41,7 @@ pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
     match command {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Soak(args)) => soak::run(&args),
         Some(Command::Replay(args)) => take::replay(&args),
         Some(Command::Run(args)) => {
             let headless_shot = args.headless.then_some(gui.screenshot.as_deref()).flatten();
