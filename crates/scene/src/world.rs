@@ -317,7 +317,10 @@ pub fn open_scene_sources(
                 .unwrap_or_else(|| spec.source.clone()),
         };
         let mut opened = open_source(&source_spec, spec.unit_scale)?;
-        opened.source = spec.root.wrap(opened.source, opened.metres_per_unit);
+        // The character is `scale` times its source: the offset is in world metres.
+        opened.source = spec
+            .root
+            .wrap(opened.source, opened.metres_per_unit * spec.scale);
         opened.duration_s += spec.root.time_shift_s.max(0.0);
         sources.push(opened);
     }
