@@ -1,0 +1,179 @@
+//! Takes from the command line: `kdcap run --headless --record DIR` and `kdcap replay DIR`
+//! (byte-equal outputs without changes, other ones with `--set`), a take killed with
+//! SIGKILL reads back with at most a second missing, an unwritable take folder fails at once.
+
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, SystemTime};
+
+use kdcap_mocap::read_bvh_file;
+use kdcap_take::TakeContents;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn kdcap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kdcap"))
+        .args(args)
+        .current_dir(workspace())
+        .output()
+        .unwrap()
+}
+
+fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn text(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn report(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn record_then_replay_gives_the_same_bytes_and_set_changes_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (take, again, changed) = (
+        tmp.path().join("take"),
+        tmp.path().join("again"),
+        tmp.path().join("changed"),
+    );
+    let (r1, r2, r3) = (
+        tmp.path().join("r1.json"),
+        tmp.path().join("r2.json"),
+        tmp.path().join("r3.json"),
+    );
+    ok(&kdcap(&[
+        "run",
+        "scenes/default.ron",
+        "--headless",
+        "--seconds",
+        "3",
+        "--record",
+        text(&take),
+        "--report",
+        text(&r1),
+    ]));
+    ok(&kdcap(&[
+        "replay",
+        text(&take),
+        "--record",
+        text(&again),
+        "--report",
+        text(&r2),
+    ]));
+    ok(&kdcap(&[
+        "replay",
+        text(&take),
+        "--set",
+        "kp=40,dq=5",
+        "--record",
+        text(&changed),
+        "--report",
+        text(&r3),
+    ]));
+    let (r1, r2, r3) = (report(&r1), report(&r2), report(&r3));
+    assert_eq!(r1["state_hash"], r2["state_hash"]);
+    assert_eq!(r1["characters"], r2["characters"]);
+    assert_eq!(
+        report(&take.join("report.json"))["state_hash"],
+        r1["state_hash"]
+    );
+    assert_ne!(r1["state_hash"], r3["state_hash"]);
+    let bvh = |dir: &Path| std::fs::read(dir.join("actor.bvh")).unwrap();
+    assert!(
+        bvh(&take) == bvh(&again),
+        "a plain replay writes the same BVH"
+    );
+    assert!(bvh(&take) != bvh(&changed), "other gains, other motion");
+    assert_eq!(
+        read_bvh_file(take.join("actor.bvh")).unwrap().frame_count(),
+        361
+    );
+}
+
+#[test]
+fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let take = tmp.path().join("take");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kdcap"))
+        .args([
+            "run",
+            "scenes/default.ron",
+            "--headless",
+            "--seconds",
+            "100000",
+            "--record",
+            text(&take),
+        ])
+        .current_dir(workspace())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(2500));
+    assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+    // Child::kill sends SIGKILL on Unix.
+    child.kill().unwrap();
+    let killed_at = SystemTime::now();
+    child.wait().unwrap();
+
+    let bvh_path = take.join("actor.bvh");
+    let last_write = std::fs::metadata(&bvh_path).unwrap().modified().unwrap();
+    let unwritten = killed_at.duration_since(last_write).unwrap_or_default();
+    assert!(
+        unwritten <= Duration::from_secs(1),
+        "the BVH was last written {unwritten:?} before the kill"
+    );
+    let clip = read_bvh_file(&bvh_path).unwrap();
+    let contents = TakeContents::read(&take).unwrap();
+    let polls = contents.samples[0].polls.len();
+    let last_poll_s = contents.samples[0].polls.last().unwrap().time_s;
+    // One frame per poll with samples (120 Hz); the BVH trails the samples by one flush.
+    let frames = clip.frame_count();
+    assert!(frames >= 120, "{frames} frames after 2.5 s");
+    assert!(
+        frames <= polls && polls - frames <= 120,
+        "{frames} BVH frames for {polls} polls up to {last_poll_s} s"
+    );
+    assert_eq!(clip.skeleton(), &contents.samples[0].header.skeleton);
+    assert!(!take.join("report.json").exists(), "killed before the end");
+}
+
+#[test]
+fn an_unwritable_take_folder_fails_before_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("plain-file");
+    std::fs::write(&file, "x").unwrap();
+    let report = tmp.path().join("r.json");
+    let out = kdcap(&[
+        "run",
+        "scenes/default.ron",
+        "--headless",
+        "--seconds",
+        "1",
+        "--record",
+        text(&file.join("take")),
+        "--report",
+        text(&report),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("recording the take") && stderr.contains("plain-file"),
+        "{stderr}"
+    );
+    assert!(!report.exists(), "nothing ran");
+    let out = kdcap(&["run", "scenes/default.ron", "--record", "x"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--record needs --headless"));
+}
