@@ -98,9 +98,9 @@ pub struct Car {
 const CAR_GRIP_PER_S: f32 = 10.0;
 
 impl Car {
-    /// Drives `body` for one step: throttle along its forward (+Z) in the ground plane,
-    /// steering as a yaw rate growing with speed, and tyre grip removing side slip.
-    pub fn apply(&self, body: &mut RigidBody) {
+    /// Drives `body` for one step of `dt_s`: throttle along its forward (+Z) in the ground
+    /// plane, steering as a yaw rate growing with speed, and tyre grip removing side slip.
+    pub fn apply(&self, body: &mut RigidBody, dt_s: f32) {
         let rotation = *body.rotation();
         let forward = (rotation * Vec3::Z).with_y(0.0).normalize_or_zero();
         let side = Vec3::Y.cross(forward);
@@ -113,9 +113,10 @@ impl Car {
         body.add_force(drive + grip, true);
         let reach = (speed / s.full_steer_speed_m_per_s).clamp(-1.0, 1.0);
         let yaw_rate = self.steer.clamp(-1.0, 1.0) * s.max_yaw_rate_rad_per_s * reach;
-        let inertia = body.mass_properties().local_mprops.principal_inertia().y;
-        let error = yaw_rate - body.angvel().y;
-        body.add_torque(Vec3::Y * (inertia * CAR_GRIP_PER_S * error), true);
+        // The yaw rate settles towards the steered one with the grip's time constant.
+        let w = body.angvel();
+        let settle = (CAR_GRIP_PER_S * dt_s).min(1.0);
+        body.set_angvel(w.with_y(w.y + (yaw_rate - w.y) * settle), true);
     }
 }
 
