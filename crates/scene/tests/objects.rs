@@ -234,7 +234,7 @@ fn a_rope_holds_its_length() {
 }
 
 #[test]
-fn a_car_drives_straight_under_throttle() {
+fn a_car_drives_and_turns_when_steered() {
     let car = r#"(name: "car", shape: Box(half_extents_m: (0.5, 0.25, 1.0)), body: Dynamic(mass_kg: 200),
         position: (4.0, 0.26, 0.0), friction: 0.1,
         car: (max_force_n: 1500, max_yaw_rate_rad_per_s: 1.0))"#;
@@ -243,7 +243,6 @@ fn a_car_drives_straight_under_throttle() {
         let f = q * Vec3::Z;
         f.x.atan2(f.z)
     };
-    // Steering is not verified: with `steer` set the car did not turn (0.2° in 2 s).
     let mut straight = world(
         car,
         r#"(at_s: 0.0, command: Object(Car(object: "car", throttle: 1.0, steer: 0.0)))"#,
@@ -253,6 +252,21 @@ fn a_car_drives_straight_under_throttle() {
     assert!(p.z > 3.0, "the car went only to {p}");
     assert!(heading(&straight).abs() < 0.02, "{}", heading(&straight));
     assert!(report.objects[0].max_speed_mps > 3.0);
+    let mut turning = world(
+        car,
+        r#"(at_s: 0.0, command: Object(Car(object: "car", throttle: 1.0, steer: 1.0)))"#,
+    );
+    run(&mut turning, 2.0);
+    let turned = heading(&turning).to_degrees();
+    println!("turned {turned:.1}°");
+    assert!(turned > 30.0, "steered left, the car turned {turned}°");
+    let mut right = world(
+        car,
+        r#"(at_s: 0.0, command: Object(Car(object: "car", throttle: 1.0, steer: -0.5)))"#,
+    );
+    run(&mut right, 2.0);
+    let right_turn = heading(&right).to_degrees();
+    assert!(right_turn < -10.0 && right_turn > -turned, "{right_turn}°");
 }
 
 #[test]

@@ -94,13 +94,13 @@ pub struct Car {
     pub steer: f32,
 }
 
-/// How fast the car's yaw rate and side slip settle, s⁻¹.
+/// How fast the car's side slip settles, s⁻¹.
 const CAR_GRIP_PER_S: f32 = 10.0;
 
 impl Car {
-    /// Drives `body` for one step of `dt_s`: throttle along its forward (+Z) in the ground
-    /// plane, steering as a yaw rate growing with speed, and tyre grip removing side slip.
-    pub fn apply(&self, body: &mut RigidBody, dt_s: f32) {
+    /// Drives `body` for one step: throttle along its forward (+Z) in the ground plane,
+    /// steering as a yaw rate growing with speed, and tyre grip removing side slip.
+    pub fn apply(&self, body: &mut RigidBody) {
         let rotation = *body.rotation();
         let forward = (rotation * Vec3::Z).with_y(0.0).normalize_or_zero();
         let side = Vec3::Y.cross(forward);
@@ -113,10 +113,9 @@ impl Car {
         body.add_force(drive + grip, true);
         let reach = (speed / s.full_steer_speed_m_per_s).clamp(-1.0, 1.0);
         let yaw_rate = self.steer.clamp(-1.0, 1.0) * s.max_yaw_rate_rad_per_s * reach;
-        // The yaw rate settles towards the steered one with the grip's time constant.
-        let w = body.angvel();
-        let settle = (CAR_GRIP_PER_S * dt_s).min(1.0);
-        body.set_angvel(w.with_y(w.y + (yaw_rate - w.y) * settle), true);
+        // The tyres set the yaw rate: the steered one, whatever the ground's friction (a
+        // torque would have to beat the sliding friction of the whole box first).
+        body.set_angvel(body.angvel().with_y(yaw_rate), true);
     }
 }
 

@@ -40,7 +40,7 @@ impl SceneObjects {
                 apply_thrust(t, rider, body);
             }
             if let Some(car) = &c.car {
-                car.apply(body, dt_s);
+                car.apply(body);
             }
             if let Some((parent, axis, torque)) = hinge_torque {
                 let torque = (*body.rotation() * axis) * torque;
