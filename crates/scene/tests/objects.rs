@@ -305,3 +305,47 @@ fn a_hinge_drive_swings_its_object_and_a_gate_notes_the_pass() {
     // The flap's centre is 0.4 m from the hinge: it never reaches the gate 1 m up.
     assert!(!gate.passed);
 }
+
+#[test]
+fn thrust_pushes_along_the_body_up_and_a_trimesh_holds_things_up() {
+    // A board rolled 90° (its up along −X) with thrust of its weight: it falls under gravity
+    // and is pushed along −X at g. The stapler base as a static trimesh catches a ball.
+    let mut world = world(
+        r#"(name: "board", shape: Box(half_extents_m: (0.3, 0.02, 0.3)), body: Dynamic(mass_kg: 2.0),
+            position: (3.0, 5.0, 0.0), yaw_pitch_roll_deg: (0, 0, 90),
+            thrust: (force_n: 19.62)),
+           (name: "base", shape: Mesh(asset: "stapler", node: "base", collider: TriMesh, scale: 10.0),
+            body: Static, position: (-3.0, 0.0, 0.0)),
+           (name: "ball", shape: Sphere(radius_m: 0.05), position: (-3.0, 1.0, 0.0))"#,
+        "",
+    );
+    run(&mut world, 0.5);
+    let (p, _) = world.objects.get("board").unwrap().pose(&world.physics);
+    let (v, _) = world.objects.get("board").unwrap().velocity(&world.physics);
+    println!("board at {p}, moving {v}");
+    // 0.5 s at g: 4.9 m/s down and 4.9 m/s along −X, 1.23 m each way.
+    assert!(
+        (v.x + 4.905).abs() < 0.05 && (v.y + 4.905).abs() < 0.05,
+        "{v}"
+    );
+    assert!((p.x - (3.0 - 1.226)).abs() < 0.02, "{p}");
+    run(&mut world, 1.0);
+    let (ball, _) = world.objects.get("ball").unwrap().pose(&world.physics);
+    // The base's top is 10 × 2 cm up: the ball rests on it, not on the floor.
+    assert!((ball.y - (0.2 + 0.05)).abs() < 0.01, "ball at {ball}");
+}
+
+#[test]
+fn same_scene_same_run_bit_for_bit() {
+    let path = workspace().join("scenes/tetherball.ron");
+    let scene = Scene::load(&path).unwrap();
+    let run_once = || {
+        let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
+        let report = run(&mut world, 3.0);
+        (report.state_hash, report.objects)
+    };
+    let (hash_a, objects_a) = run_once();
+    let (hash_b, objects_b) = run_once();
+    assert_eq!(hash_a, hash_b);
+    assert_eq!(objects_a, objects_b);
+}
