@@ -1,0 +1,422 @@
+//! The client: joins a server, keeps its clock in sync, streams its performer's samples and
+//! records the states it receives.
+
+use std::collections::BTreeMap;
+use std::net::{Ipv4Addr, Ipv6Addr, SocketAddr};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use kdcap_mocap::{LiveSource, Sample, monotonic_now_s};
+use tokio::sync::mpsc;
+
+use crate::NetError;
+use crate::client_source::{ClientSource, SourceClock};
+use crate::clock::{ClockEstimator, percentile};
+use crate::control::{ControlMessage, Welcome, read_message, write_message};
+use crate::datagram::{Datagram, SampleDatagram, decode_datagram};
+use crate::report::{ClientReport, ReceivedCharacter, StepHash};
+use crate::server::session::lock;
+use crate::server::transport_config;
+use crate::tls::{SERVER_NAME, quic_client_config};
+
+/// Clock probes sent before streaming starts.
+const INITIAL_PROBES: u32 = 8;
+/// Clock probes while streaming, one per this interval.
+const PROBE_INTERVAL: Duration = Duration::from_millis(250);
+/// How often the streaming thread polls its source.
+const SOURCE_POLL: Duration = Duration::from_millis(1);
+
+/// Settings of a client.
+#[derive(Debug, Clone)]
+pub struct ClientConfig {
+    /// The server's address.
+    pub server: SocketAddr,
+    /// The character to play: its name, or its index in the scene.
+    pub character: String,
+    /// The session token the server printed.
+    pub token: String,
+    /// The server certificate's SHA-256 (hex) to trust.
+    pub fingerprint: String,
+    /// What to stream.
+    pub source: ClientSource,
+    /// Wall-clock seconds to stay; `None`: until the server ends the session.
+    pub seconds: Option<f64>,
+}
+
+/// What the downlink task counts.
+#[derive(Debug, Default)]
+struct Downlink {
+    states: u64,
+    malformed: u64,
+    reordered: u64,
+    /// Per character: first step, newest step, states received.
+    per_character: BTreeMap<u16, (u64, u64, u64)>,
+    /// Per character: what arrived.
+    received: BTreeMap<u16, ReceivedCharacter>,
+    last_step: u64,
+    last_hash: u64,
+}
+
+/// Joins the server in `config`, streams until the seconds are up or the session ends, and
+/// reports. Blocks; runs its own small network runtime.
+pub fn run_client(config: &ClientConfig) -> Result<ClientReport, NetError> {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()
+        .map_err(|source| NetError::Socket {
+            what: "starting the network runtime".into(),
+            source,
+        })?;
+    runtime.block_on(session(config))
+}
+
+async fn connect(config: &ClientConfig) -> Result<(quinn::Endpoint, quinn::Connection), NetError> {
+    let local: SocketAddr = if config.server.is_ipv4() {
+        (Ipv4Addr::UNSPECIFIED, 0).into()
+    } else {
+        (Ipv6Addr::UNSPECIFIED, 0).into()
+    };
+    let mut endpoint = quinn::Endpoint::client(local).map_err(|source| NetError::Socket {
+        what: format!("binding {local}"),
+        source,
+    })?;
+    let mut client_config = quic_client_config(&config.fingerprint)?;
+    client_config.transport_config(Arc::new(transport_config()));
+    endpoint.set_default_client_config(client_config);
+    let connecting = endpoint
+        .connect(config.server, SERVER_NAME)
+        .map_err(|e| NetError::Connection(format!("{}: {e}", config.server)))?;
+    let connection = tokio::time::timeout(Duration::from_secs(10), connecting)
+        .await
+        .map_err(|_| NetError::Connection(format!("{}: no answer within 10 s", config.server)))?
+        .map_err(|e| NetError::Connection(format!("{}: {e}", config.server)))?;
+    Ok((endpoint, connection))
+}
+
+async fn join(
+    config: &ClientConfig,
+    send: &mut quinn::SendStream,
+    recv: &mut quinn::RecvStream,
+) -> Result<Welcome, NetError> {
+    let join = ControlMessage::Join {
+        token: config.token.clone(),
+        character: config.character.clone(),
+    };
+    write_message(send, &join).await?;
+    match read_message(recv).await? {
+        Some(ControlMessage::Welcome(w)) => Ok(w),
+        Some(ControlMessage::Refused { reason }) => Err(NetError::Refused(reason)),
+        Some(other) => Err(NetError::Protocol(format!(
+            "expected a welcome, got {other:?}"
+        ))),
+        None => Err(NetError::Protocol("the server closed the stream".into())),
+    }
+}
+
+/// Sends probes until `INITIAL_PROBES` pongs came back (answering the server's pings).
+async fn initial_sync(
+    send: &mut quinn::SendStream,
+    recv: &mut quinn::RecvStream,
+    estimator: &mut ClockEstimator,
+) -> Result<(), NetError> {
+    for id in 0..INITIAL_PROBES {
+        write_message(
+            send,
+            &ControlMessage::Ping {
+                id,
+                sent_s: monotonic_now_s(),
+            },
+        )
+        .await?;
+        loop {
+            match read_message(recv).await? {
+                Some(ControlMessage::Pong {
+                    ping_sent_s,
+                    received_s,
+                    replied_s,
+                    ..
+                }) => {
+                    estimator.add(ping_sent_s, received_s, replied_s, monotonic_now_s());
+                    break;
+                }
+                Some(ControlMessage::Ping { id, sent_s }) => {
+                    answer_ping(send, id, sent_s).await?;
+                }
+                Some(other) => {
+                    return Err(NetError::Protocol(format!(
+                        "expected a pong, got {other:?}"
+                    )));
+                }
+                None => return Err(NetError::Protocol("the server closed the stream".into())),
+            }
+        }
+    }
+    Ok(())
+}
+
+async fn answer_ping(send: &mut quinn::SendStream, id: u32, sent_s: f64) -> Result<(), NetError> {
+    let received_s = monotonic_now_s();
+    let pong = ControlMessage::Pong {
+        id,
+        ping_sent_s: sent_s,
+        received_s,
+        replied_s: monotonic_now_s(),
+    };
+    write_message(send, &pong).await
+}
+
+async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
+    let started_s = monotonic_now_s();
+    let (endpoint, connection) = connect(config).await?;
+    let (mut send, mut recv) = connection
+        .open_bi()
+        .await
+        .map_err(|e| NetError::Connection(e.to_string()))?;
+    let welcome = join(config, &mut send, &mut recv).await?;
+    tracing::info!(character = %welcome.character_name, client_id = welcome.client_id, "joined");
+    let (source, clock) =
+        config
+            .source
+            .open(&welcome.skeleton, welcome.skeleton_id, monotonic_now_s())?;
+    let mut estimator = ClockEstimator::default();
+    initial_sync(&mut send, &mut recv, &mut estimator).await?;
+    let offset = Arc::new(Mutex::new(estimator.offset_s().unwrap_or(0.0)));
+    let stop = Arc::new(AtomicBool::new(false));
+    let sent = Arc::new(AtomicU64::new(0));
+    let unsent = Arc::new(AtomicU64::new(0));
+    let streamer = {
+        let stream = Streamer {
+            connection: connection.clone(),
+            client_id: welcome.client_id,
+            offset: offset.clone(),
+            stop: stop.clone(),
+            sent: sent.clone(),
+            unsent: unsent.clone(),
+        };
+        std::thread::Builder::new()
+            .name("kdcap-net-stream".into())
+            .spawn(move || stream.run(source, clock))
+            .map_err(|source| NetError::Socket {
+                what: "starting the streaming thread".into(),
+                source,
+            })?
+    };
+    let downlink = Arc::new(Mutex::new(Downlink::default()));
+    let receiver = tokio::spawn(receive_states(connection.clone(), downlink.clone()));
+    let (end_reason, session_end) =
+        control_loop(config, &mut send, recv, &mut estimator, &offset, started_s).await;
+    stop.store(true, Ordering::Relaxed);
+    let _ = streamer.join();
+    receiver.abort();
+    connection.close(0_u32.into(), b"client done");
+    let _ = tokio::time::timeout(Duration::from_secs(1), endpoint.wait_idle()).await;
+    let wall_seconds = monotonic_now_s() - started_s;
+    let down = lock(&downlink);
+    let every = u64::from(welcome.state_every_steps.max(1));
+    let states_lost: u64 = down
+        .per_character
+        .values()
+        .map(|&(first, newest, got)| ((newest - first) / every + 1).saturating_sub(got))
+        .sum();
+    let seen = states_lost + down.states;
+    let ms = |p: f64| percentile(estimator.rtts_s(), p) * 1000.0;
+    Ok(ClientReport {
+        character: welcome.character_name,
+        client_id: welcome.client_id,
+        samples_sent: sent.load(Ordering::Relaxed),
+        samples_unsent: unsent.load(Ordering::Relaxed),
+        states_received: down.states,
+        datagrams_malformed: down.malformed,
+        states_lost,
+        downlink_loss_fraction: if seen > 0 {
+            states_lost as f64 / seen as f64
+        } else {
+            0.0
+        },
+        states_reordered: down.reordered,
+        last_state_step: down.last_step,
+        last_state_hash: format!("{:016x}", down.last_hash),
+        state_rate_hz: if wall_seconds > 0.0 {
+            down.states as f64 / wall_seconds
+        } else {
+            0.0
+        },
+        characters: down.received.values().cloned().collect(),
+        session_end,
+        rtt_ms_p50: ms(50.0),
+        rtt_ms_p99: ms(99.0),
+        clock_offset_s: estimator.offset_s().unwrap_or(0.0),
+        wall_seconds,
+        end_reason,
+    })
+}
+
+/// Probes the clock, answers the server's pings, waits for the end; returns why it ended
+/// and the server's end-of-session step and hash when it sent them.
+async fn control_loop(
+    config: &ClientConfig,
+    send: &mut quinn::SendStream,
+    mut recv: quinn::RecvStream,
+    estimator: &mut ClockEstimator,
+    offset: &Mutex<f64>,
+    started_s: f64,
+) -> (String, Option<StepHash>) {
+    let (tx, mut rx) = mpsc::channel(64);
+    let reader = tokio::spawn(async move {
+        loop {
+            let message = read_message(&mut recv).await;
+            let stop = !matches!(message, Ok(Some(_)));
+            if tx.send(message).await.is_err() || stop {
+                break;
+            }
+        }
+    });
+    let deadline = config.seconds.map_or(Duration::MAX, |s| {
+        Duration::from_secs_f64((s - (monotonic_now_s() - started_s)).max(0.0))
+    });
+    let sleep = tokio::time::sleep(deadline.min(Duration::from_hours(24 * 365)));
+    tokio::pin!(sleep);
+    let mut ticker = tokio::time::interval(PROBE_INTERVAL);
+    let mut id = INITIAL_PROBES;
+    let mut session_end = None;
+    let reason = loop {
+        tokio::select! {
+            message = rx.recv() => match message {
+                Some(Ok(Some(ControlMessage::Ping { id, sent_s }))) => {
+                    if let Err(err) = answer_ping(send, id, sent_s).await {
+                        break err.to_string();
+                    }
+                }
+                Some(Ok(Some(ControlMessage::Pong { ping_sent_s, received_s, replied_s, .. }))) => {
+                    estimator.add(ping_sent_s, received_s, replied_s, monotonic_now_s());
+                    if let Some(o) = estimator.offset_s() {
+                        *lock(offset) = o;
+                    }
+                }
+                Some(Ok(Some(ControlMessage::End { step, state_hash }))) => {
+                    session_end = Some(StepHash { step, state_hash: format!("{state_hash:016x}") });
+                    break "server ended the session".to_owned();
+                }
+                Some(Ok(Some(other))) => {
+                    tracing::warn!(?other, "unexpected control message");
+                }
+                Some(Ok(None)) | None => break "the server closed the control stream".to_owned(),
+                Some(Err(err)) => break err.to_string(),
+            },
+            _ = ticker.tick() => {
+                id = id.wrapping_add(1);
+                let ping = ControlMessage::Ping { id, sent_s: monotonic_now_s() };
+                if let Err(err) = write_message(send, &ping).await {
+                    break err.to_string();
+                }
+            }
+            () = &mut sleep => {
+                let leave = ControlMessage::Leave { reason: "seconds elapsed".into() };
+                let _ = write_message(send, &leave).await;
+                let _ = send.finish();
+                break "seconds elapsed".to_owned();
+            }
+        }
+    };
+    reader.abort();
+    (reason, session_end)
+}
+
+async fn receive_states(connection: quinn::Connection, downlink: Arc<Mutex<Downlink>>) {
+    while let Ok(bytes) = connection.read_datagram().await {
+        let mut d = lock(&downlink);
+        let Ok(Datagram::State(state)) = decode_datagram(&bytes) else {
+            d.malformed += 1;
+            continue;
+        };
+        d.states += 1;
+        let entry = d
+            .per_character
+            .entry(state.character)
+            .or_insert((state.step, state.step, 0));
+        let reordered = state.step < entry.1;
+        entry.0 = entry.0.min(state.step);
+        entry.1 = entry.1.max(state.step);
+        entry.2 += 1;
+        d.reordered += u64::from(reordered);
+        let root = state
+            .segments
+            .first()
+            .map_or([0.0; 3], |s| s.origin_m.to_array());
+        let finite = state
+            .segments
+            .iter()
+            .all(|s| s.origin_m.is_finite() && s.rotation.is_finite())
+            && state.time_s.is_finite();
+        let seen = d
+            .received
+            .entry(state.character)
+            .or_insert(ReceivedCharacter {
+                index: state.character,
+                first_root_m: root,
+                all_finite: true,
+                ..ReceivedCharacter::default()
+            });
+        seen.states += 1;
+        seen.all_finite &= finite;
+        if !reordered {
+            seen.last_root_m = root;
+        }
+        if state.step >= d.last_step {
+            d.last_step = state.step;
+            d.last_hash = state.state_hash;
+        }
+    }
+}
+
+/// The streaming thread: polls the source, stamps each sample on the server's clock, sends it.
+struct Streamer {
+    connection: quinn::Connection,
+    client_id: u32,
+    offset: Arc<Mutex<f64>>,
+    stop: Arc<AtomicBool>,
+    sent: Arc<AtomicU64>,
+    unsent: Arc<AtomicU64>,
+}
+
+impl Streamer {
+    fn run(self, mut source: Box<dyn LiveSource>, clock: SourceClock) {
+        let mut samples: Vec<Sample> = Vec::new();
+        let mut datagram = SampleDatagram {
+            client_id: self.client_id,
+            ..SampleDatagram::default()
+        };
+        let mut bytes = Vec::new();
+        let mut sequence = 0_u64;
+        while !self.stop.load(Ordering::Relaxed) {
+            let now = monotonic_now_s();
+            let (poll_s, to_local) = match clock {
+                SourceClock::SinceStart(start) => (now - start, start),
+                SourceClock::Monotonic => (now, 0.0),
+            };
+            samples.clear();
+            source.poll(poll_s, &mut samples);
+            let offset = *lock(&self.offset);
+            for sample in &samples {
+                let Some(&root) = sample.pose.translations.first() else {
+                    continue;
+                };
+                datagram.sequence = sequence;
+                sequence += 1;
+                datagram.capture_time_s = sample.capture_time_s + to_local + offset;
+                datagram.root_translation = root;
+                datagram.rotations.clone_from(&sample.pose.rotations);
+                let ok = datagram.encode_into(&mut bytes).is_ok()
+                    && self
+                        .connection
+                        .send_datagram(bytes::Bytes::copy_from_slice(&bytes))
+                        .is_ok();
+                let counter = if ok { &self.sent } else { &self.unsent };
+                counter.fetch_add(1, Ordering::Relaxed);
+            }
+            std::thread::sleep(SOURCE_POLL);
+        }
+    }
+}

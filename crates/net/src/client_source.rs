@@ -1,0 +1,142 @@
+//! What a client streams: a clip, the stand-in performer, or a live UDP/VMC receiver.
+
+use std::path::PathBuf;
+use std::str::FromStr;
+
+use kdcap_mocap::udp::{UdpReceiver, packet::skeleton_id};
+use kdcap_mocap::vmc::{VmcConfig, VmcReceiver};
+use kdcap_mocap::{ClockSync, LiveSource, Skeleton};
+use kdcap_scene::{SourceSpec, open_source};
+
+use crate::NetError;
+
+/// A client's performance source (`--source`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ClientSource {
+    /// `clip:FILE`: a BVH clip replayed in real time, looping.
+    Clip(PathBuf),
+    /// `standin:NAME` or `standin:FILE`: the stand-in performer playing a built-in script
+    /// (`tug_of_war`, `stroll`, …) or a script file (RON), looping.
+    Standin(PathBuf),
+    /// `udp:PORT`: kdcap pose packets received on a local UDP port (`kdcap mocap stream`).
+    Udp(u16),
+    /// `vmc:PORT`: VMC (OSC) bone messages received on a local UDP port, positions in metres.
+    Vmc(u16),
+}
+
+impl FromStr for ClientSource {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        let (kind, rest) = text.split_once(':').ok_or_else(|| {
+            format!("`{text}`: expected clip:FILE, standin:FILE, udp:PORT or vmc:PORT")
+        })?;
+        let port = |p: &str| {
+            p.parse::<u16>()
+                .map_err(|e| format!("`{text}`: port `{p}`: {e}"))
+        };
+        match kind {
+            "clip" if !rest.is_empty() => Ok(Self::Clip(rest.into())),
+            "standin" if !rest.is_empty() => Ok(Self::Standin(rest.into())),
+            "udp" => port(rest).map(Self::Udp),
+            "vmc" => port(rest).map(Self::Vmc),
+            _ => Err(format!(
+                "`{text}`: expected clip:FILE, standin:FILE, udp:PORT or vmc:PORT"
+            )),
+        }
+    }
+}
+
+/// Which clock an opened source is polled with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum SourceClock {
+    /// Playback: seconds since the stream started at this monotonic time.
+    SinceStart(f64),
+    /// Receivers: the process's monotonic clock itself.
+    Monotonic,
+}
+
+impl ClientSource {
+    /// Opens the source for a character on `skeleton` (with id `id`): a clip or script must
+    /// be on the same skeleton; receivers take it as theirs.
+    pub(crate) fn open(
+        &self,
+        skeleton: &Skeleton,
+        id: u32,
+        start_s: f64,
+    ) -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
+        let receiver_error = |port: u16, e: std::io::Error| NetError::Socket {
+            what: format!("binding UDP port {port}"),
+            source: e,
+        };
+        let playback = |spec: SourceSpec| -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
+            let opened = open_source(&spec, None)?;
+            let found = skeleton_id(opened.source.skeleton());
+            if found != id {
+                return Err(NetError::Source(format!(
+                    "{} is on another skeleton ({} joints, id {found:08x}) than the character ({} joints, id {id:08x})",
+                    opened.source.name(),
+                    opened.source.skeleton().joint_count(),
+                    skeleton.joint_count()
+                )));
+            }
+            Ok((opened.source, SourceClock::SinceStart(start_s)))
+        };
+        match self {
+            Self::Clip(path) => playback(SourceSpec::Clip(path.clone())),
+            Self::Standin(path) => {
+                let name = path.to_string_lossy();
+                let builtin = kdcap_performer::builtin_script(&name).is_some();
+                playback(if builtin && !path.exists() {
+                    SourceSpec::StandIn(name.into_owned())
+                } else {
+                    SourceSpec::Performance(path.clone())
+                })
+            }
+            Self::Udp(port) => {
+                let receiver = UdpReceiver::bind(
+                    ("0.0.0.0", *port),
+                    skeleton.clone(),
+                    ClockSync::EstimateOffset,
+                )
+                .map_err(|e| receiver_error(*port, e))?;
+                Ok((Box::new(receiver), SourceClock::Monotonic))
+            }
+            Self::Vmc(port) => {
+                let receiver =
+                    VmcReceiver::bind(("0.0.0.0", *port), skeleton.clone(), VmcConfig::default())
+                        .map_err(|e| receiver_error(*port, e))?;
+                Ok((Box::new(receiver), SourceClock::Monotonic))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sources_parse_and_bad_ones_say_why() {
+        assert_eq!(
+            "clip:a.bvh".parse::<ClientSource>().unwrap(),
+            ClientSource::Clip("a.bvh".into())
+        );
+        assert_eq!(
+            "standin:x/y.ron".parse::<ClientSource>().unwrap(),
+            ClientSource::Standin("x/y.ron".into())
+        );
+        assert_eq!(
+            "udp:9763".parse::<ClientSource>().unwrap(),
+            ClientSource::Udp(9763)
+        );
+        assert_eq!(
+            "vmc:39539".parse::<ClientSource>().unwrap(),
+            ClientSource::Vmc(39539)
+        );
+        for bad in ["clip:", "udp:x", "udp:70000", "tape:1", "nothing"] {
+            let err = bad.parse::<ClientSource>().unwrap_err();
+            assert!(err.contains(bad), "{err}");
+        }
+    }
+}

@@ -1,0 +1,303 @@
+//! Server and clients in one process, on loopback: two actors drive their own characters and
+//! agree with the server on the state; a lossy relay; refusals and garbage; a client that
+//! comes back.
+
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+
+mod common;
+
+use std::time::Duration;
+
+use common::{LossyRelay, client, server_hash_at, start_server};
+use kdcap_net::{ClientReport, NetError, run_client};
+
+fn distance(a: [f32; 3], b: [f32; 3]) -> f32 {
+    glam::Vec3::from(a).distance(glam::Vec3::from(b))
+}
+
+fn check_hash_agrees(client: &ClientReport, server: &kdcap_net::ServerReport) {
+    let hash = server_hash_at(server, client.last_state_step).unwrap_or_else(|| {
+        panic!(
+            "step {} of {} is not among the server's recent states",
+            client.last_state_step, client.character
+        )
+    });
+    assert_eq!(client.last_state_hash, hash, "{}", client.character);
+}
+
+#[test]
+fn two_actors_drive_their_own_characters_and_agree_on_the_state() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start_server(dir.path(), 8.0);
+    let left = client(&server, "left", "stroll");
+    let right = client(&server, "1", "tug_of_war");
+    let a = std::thread::spawn(move || run_client(&left).unwrap());
+    let b = std::thread::spawn(move || run_client(&right).unwrap());
+    let (a, b) = (a.join().unwrap(), b.join().unwrap());
+    let report = server.thread.join().unwrap();
+    for c in [&a, &b] {
+        assert_eq!(c.end_reason, "server ended the session", "{c:?}");
+        let end = c.session_end.as_ref().unwrap();
+        assert_eq!(end.step, report.scene.steps);
+        assert_eq!(end.state_hash, report.scene.state_hash);
+        check_hash_agrees(c, &report);
+        // About 120 states a second per character for ~8 s, on loopback nearly all arrive.
+        assert!(c.states_received > 2 * 800, "{c:?}");
+        assert!(c.downlink_loss_fraction < 0.02, "{c:?}");
+        assert!(c.characters.iter().all(|r| r.all_finite), "{c:?}");
+        assert!(c.rtt_ms_p50 > 0.0 && c.rtt_ms_p99 < 100.0, "{c:?}");
+    }
+    assert_eq!(
+        (a.character.as_str(), b.character.as_str()),
+        ("left", "right")
+    );
+    for (link, sent) in report.clients.iter().zip([a.samples_sent, b.samples_sent]) {
+        assert_eq!(link.joins, 1, "{link:?}");
+        assert_eq!(link.reconnects, 0, "{link:?}");
+        assert!(
+            link.samples_received + 5 >= sent && sent > 700,
+            "{link:?} of {sent}"
+        );
+        assert!(
+            link.samples_accepted as f64 > 0.95 * link.samples_received as f64,
+            "{link:?}"
+        );
+        assert!(link.rtt_ms_p50 > 0.0, "{link:?}");
+    }
+    // The stroll walks out 1.2 m/s from 1.5 s on; the tug of war stays near its place; the
+    // scene's own source (idle) would move neither. Each character followed its own client.
+    let walked = |r: &ClientReport, i: usize| {
+        distance(r.characters[i].first_root_m, r.characters[i].last_root_m)
+    };
+    assert!(walked(&a, 0) > 2.5, "left moved {} m", walked(&a, 0));
+    assert!(walked(&a, 1) < 1.0, "right moved {} m", walked(&a, 1));
+    assert!((walked(&a, 0) - walked(&b, 0)).abs() < 0.05);
+    for c in &report.scene.characters {
+        assert_eq!(c.nan_events, 0, "{c:?}");
+    }
+}
+
+#[test]
+fn a_lossy_link_holds_and_the_reports_show_the_loss() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start_server(dir.path(), 8.0);
+    let relay = LossyRelay::start(server.addr, 0.10, Duration::from_millis(50), 7);
+    let mut lossy = client(&server, "left", "stroll");
+    lossy.server = relay.addr;
+    let clean = client(&server, "right", "tug_of_war");
+    let a = std::thread::spawn(move || run_client(&lossy).unwrap());
+    let b = std::thread::spawn(move || run_client(&clean).unwrap());
+    let (a, b) = (a.join().unwrap(), b.join().unwrap());
+    let report = server.thread.join().unwrap();
+    let dropped = relay.dropped.load(std::sync::atomic::Ordering::Relaxed);
+    let forwarded = relay.forwarded.load(std::sync::atomic::Ordering::Relaxed);
+    let loss = dropped as f64 / (dropped + forwarded) as f64;
+    assert!((0.07..0.13).contains(&loss), "the relay dropped {loss}");
+    drop(relay);
+    assert!(dropped > 100, "the relay dropped {dropped}");
+    for c in &report.scene.characters {
+        assert_eq!(c.nan_events, 0, "{c:?}");
+    }
+    assert!(a.characters.iter().all(|r| r.all_finite));
+    // The session held: states kept coming to the end, the end message arrived.
+    assert_eq!(a.end_reason, "server ended the session", "{a:?}");
+    check_hash_agrees(&a, &report);
+    check_hash_agrees(&b, &report);
+    assert!((0.05..0.2).contains(&a.downlink_loss_fraction), "{a:?}");
+    assert!(a.states_reordered > 10, "{a:?}");
+    assert!(b.downlink_loss_fraction < 0.02, "{b:?}");
+    let link = &report.clients[0];
+    assert!((0.05..0.2).contains(&link.uplink_loss_fraction), "{link:?}");
+    // With 0–50 ms of jitter on 8 ms spacing many samples arrive behind a newer one: they are
+    // rejected (the newest wins); every sample is accounted for.
+    assert!(link.samples_accepted > 250, "{link:?}");
+    assert!(link.samples_out_of_order > 50, "{link:?}");
+    assert!(
+        link.samples_accepted + link.samples_rejected + 5 >= link.samples_received,
+        "{link:?}"
+    );
+    assert!(link.rtt_ms_p50 > 5.0, "{link:?}");
+    assert!(
+        report.clients[1].uplink_loss_fraction < 0.02,
+        "{:?}",
+        report.clients[1]
+    );
+}
+
+#[test]
+fn bad_tokens_unknown_characters_and_garbage_are_refused_and_counted() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start_server(dir.path(), 6.0);
+    let good = client(&server, "left", "tug_of_war");
+    let good = std::thread::spawn(move || run_client(&good).unwrap());
+    std::thread::sleep(Duration::from_millis(500));
+    let mut wrong = client(&server, "right", "stroll");
+    wrong.token = "not-the-token".into();
+    let mut none = wrong.clone();
+    none.token.clear();
+    let mut unknown = client(&server, "middle", "stroll");
+    unknown.seconds = Some(1.0);
+    let mut untrusted = client(&server, "right", "stroll");
+    untrusted.fingerprint = "00".repeat(32);
+    for (config, expect) in [
+        (&wrong, "wrong token"),
+        (&none, "no token"),
+        (&unknown, "no character `middle` (it has left, right)"),
+    ] {
+        match run_client(config) {
+            Err(NetError::Refused(reason)) => assert!(reason.contains(expect), "{reason}"),
+            other => panic!("{expect}: {other:?}"),
+        }
+    }
+    match run_client(&untrusted) {
+        Err(NetError::Connection(reason)) => assert!(reason.contains("fingerprint"), "{reason}"),
+        other => panic!("untrusted certificate: {other:?}"),
+    }
+    let garbage_sent = garbage_client(&server);
+    // Raw UDP garbage at the QUIC port is dropped by the endpoint.
+    let udp = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    for k in 0..200_u32 {
+        udp.send_to(&k.to_le_bytes().repeat(50), server.addr)
+            .unwrap();
+    }
+    let good = good.join().unwrap();
+    let report = server.thread.join().unwrap();
+    assert_eq!(report.refused_joins, 3, "{:?}", report.refusals);
+    assert!(report.refusals.iter().any(|r| r.contains("wrong token")));
+    let left = &report.clients[0];
+    let right = &report.clients[1];
+    // The garbage client held `right`: every one of its datagrams was counted and dropped.
+    assert_eq!(right.datagrams_malformed, garbage_sent, "{right:?}");
+    assert_eq!(right.samples_received, 0, "{right:?}");
+    // The good session went on untouched.
+    assert_eq!(left.joins, 1);
+    assert_eq!(left.datagrams_malformed, 0);
+    assert!(
+        left.samples_accepted as f64 > 0.95 * left.samples_received as f64,
+        "{left:?}"
+    );
+    assert_eq!(good.end_reason, "server ended the session");
+    check_hash_agrees(&good, &report);
+    for c in &report.scene.characters {
+        assert_eq!(c.nan_events, 0, "{c:?}");
+    }
+}
+
+/// Joins `right` properly, then sends garbage datagrams (random bytes, truncated samples,
+/// samples with another client's id, a state) and leaves; returns how many.
+fn garbage_client(server: &common::RunningServer) -> u64 {
+    use kdcap_net::control::{ControlMessage, decode_control};
+    use kdcap_net::datagram::{SampleDatagram, SegmentPose, StateDatagram};
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    runtime.block_on(async {
+        let mut endpoint = quinn::Endpoint::client("127.0.0.1:0".parse().unwrap()).unwrap();
+        endpoint.set_default_client_config(
+            kdcap_net::tls::quic_client_config(&server.fingerprint).unwrap(),
+        );
+        let connection = endpoint
+            .connect(server.addr, kdcap_net::tls::SERVER_NAME)
+            .unwrap()
+            .await
+            .unwrap();
+        let (mut send, mut recv) = connection.open_bi().await.unwrap();
+        let join = ControlMessage::Join {
+            token: server.token.clone(),
+            character: "right".into(),
+        };
+        send.write_all(&join.encode().unwrap()).await.unwrap();
+        let mut prefix = [0; 4];
+        recv.read_exact(&mut prefix).await.unwrap();
+        let mut body = vec![0; u32::from_le_bytes(prefix) as usize];
+        recv.read_exact(&mut body).await.unwrap();
+        let ControlMessage::Welcome(welcome) = decode_control(&body).unwrap() else {
+            panic!("not welcomed");
+        };
+        let joints = welcome.skeleton.joint_count();
+        let mut sent = 0;
+        let mut rng = common::Rng(99);
+        let mut bytes = Vec::new();
+        for k in 0..300_u64 {
+            let datagram = match k % 4 {
+                0 => (0..=(k % 200))
+                    .map(|_| (rng.next_f64() * 256.0) as u8)
+                    .collect(),
+                1 => {
+                    SampleDatagram {
+                        client_id: welcome.client_id,
+                        sequence: k,
+                        rotations: vec![glam::Quat::IDENTITY; joints],
+                        ..Default::default()
+                    }
+                    .encode_into(&mut bytes)
+                    .unwrap();
+                    bytes[..bytes.len() - 3].to_vec()
+                }
+                2 => {
+                    SampleDatagram {
+                        client_id: welcome.client_id + 1000,
+                        sequence: k,
+                        rotations: vec![glam::Quat::IDENTITY; joints],
+                        ..Default::default()
+                    }
+                    .encode_into(&mut bytes)
+                    .unwrap();
+                    bytes.clone()
+                }
+                _ => {
+                    StateDatagram {
+                        segments: vec![SegmentPose::default()],
+                        ..Default::default()
+                    }
+                    .encode_into(&mut bytes)
+                    .unwrap();
+                    bytes.clone()
+                }
+            };
+            connection
+                .send_datagram(bytes::Bytes::from(datagram))
+                .unwrap();
+            sent += 1;
+            tokio::time::sleep(Duration::from_millis(2)).await;
+        }
+        // Let the last ones arrive before leaving.
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        connection.close(0_u32.into(), b"done");
+        endpoint.wait_idle().await;
+        sent
+    })
+}
+
+#[test]
+fn a_client_that_leaves_and_comes_back_gets_its_character_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start_server(dir.path(), 9.0);
+    let steady = client(&server, "right", "tug_of_war");
+    let steady = std::thread::spawn(move || run_client(&steady).unwrap());
+    let mut first = client(&server, "left", "stroll");
+    first.seconds = Some(2.5);
+    let first = run_client(&first).unwrap();
+    assert_eq!(first.end_reason, "seconds elapsed");
+    // Away for a second: the character holds its last pose meanwhile.
+    std::thread::sleep(Duration::from_secs(1));
+    let again = run_client(&client(&server, "left", "stroll")).unwrap();
+    let steady = steady.join().unwrap();
+    let report = server.thread.join().unwrap();
+    let left = &report.clients[0];
+    assert_eq!((left.joins, left.reconnects), (2, 1), "{left:?}");
+    assert!(left.connected_at_end, "{left:?}");
+    // The returning client's samples were accepted from its first (numbering restarted).
+    assert!(
+        left.samples_accepted as f64 > 0.95 * (first.samples_sent + again.samples_sent) as f64,
+        "{left:?} {first:?} {again:?}"
+    );
+    assert!(again.states_received > 500, "{again:?}");
+    check_hash_agrees(&again, &report);
+    check_hash_agrees(&steady, &report);
+    assert_eq!(report.clients[1].reconnects, 0);
+    for c in &report.scene.characters {
+        assert_eq!(c.nan_events, 0, "{c:?}");
+    }
+}
