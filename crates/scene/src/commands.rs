@@ -1,5 +1,6 @@
-//! Timestamped commands for a run (`kdcap run --commands FILE`): grasps, kinematic forces
-//! on/off and gain changes, applied at the first step boundary at or after their time.
+//! Timestamped commands for a run (`kdcap run --commands FILE`, or a scene's own `commands`):
+//! grasps, kinematic forces on/off, gain changes and object controls, applied at the first step
+//! boundary at or after their time.
 //!
 //! ```ron
 //! [
@@ -7,8 +8,11 @@
 //!     (at_s: 1.5, character: "actor", command: Release(hand: Right)),
 //!     (at_s: 2.0, character: "actor", command: Kinematic(false)),
 //!     (at_s: 2.5, character: "actor", command: Gains("kp=300,dq=20")),
+//!     (at_s: 3.0, command: Object(Buoyancy(object: "balloon", size: 2.0))),
 //! ]
 //! ```
+//!
+//! Object commands ([`crate::objects::ObjectCommand`]) need no `character`.
 //!
 //! A grasp target is a registered object's name or `character/segment` (`small/head`).
 

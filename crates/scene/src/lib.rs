@@ -4,14 +4,20 @@
 //! (`kdcap-kd`) from live sources (`kdcap-mocap` playback, the `kdcap-performer` stand-in) and
 //! reports on the run. It must not depend on networking, rendering or UI.
 //!
+//! Scene objects ([`objects`]: boxes, spheres, capsules, glTF meshes; ropes, hinges, buoyancy,
+//! a wind-up drive, thrust, a car, slalom gates) live in [`World::objects`], are stepped with
+//! the characters and are changed by [`Command::Object`].
+//!
 //! ```
 //! use std::path::Path;
 //! let scene = kdcap_scene::Scene::parse(
-//!     r#"(characters: [(name: "actor", source: Performance("default.ron"), preset: "stapler")])"#,
+//!     r#"(characters: [(name: "actor", source: Performance("default.ron"), preset: "stapler")],
+//!         objects: [(name: "ball", shape: Sphere(radius_m: 0.1), position: (0, 1, 1))])"#,
 //!     Path::new("inline.ron"),
 //!     Path::new("."),
 //! )?;
 //! assert_eq!(scene.characters[0].gains().kp, 200.0);
+//! assert_eq!(scene.objects[0].name, "ball");
 //! # Ok::<(), kdcap_scene::SceneError>(())
 //! ```
 
@@ -38,8 +44,8 @@ pub use contact::CharacterContacts;
 pub use driven::DrivenCharacter;
 pub use error::SceneError;
 pub use faults::{FaultInjector, FaultPlan, InjectedFaults, inject_faults};
-pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
+pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
 pub use objects::{ObjectCommand, ObjectReport, ObjectSpec, SceneObject, SceneObjects};
 pub use paths::PathRule;
 pub use report::{CharacterReport, Report, median};
