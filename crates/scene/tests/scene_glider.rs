@@ -49,7 +49,10 @@ fn the_board_flies_under_its_rider_and_follows_the_turn() {
     );
     assert_eq!(report.characters[0].nan_events, 0);
     assert!(airborne_s >= 10.0, "airborne for {airborne_s} s");
-    assert!(farthest_m < 0.3, "the board left its rider ({farthest_m} m)");
+    assert!(
+        farthest_m < 0.3,
+        "the board left its rider ({farthest_m} m)"
+    );
     assert!(after - before >= 45.0, "heading {before}° → {after}°");
     let gate = |name: &str| {
         report
@@ -60,5 +63,8 @@ fn the_board_flies_under_its_rider_and_follows_the_turn() {
             .unwrap()
     };
     assert!(gate("gate_1").passed, "the board starts inside gate_1");
-    assert!(!gate("gate_2").passed, "the stand-in turns in place: no gate ahead is passed");
+    assert!(
+        !gate("gate_2").passed,
+        "the stand-in turns in place: no gate ahead is passed"
+    );
 }
