@@ -244,6 +244,83 @@ fn grasp_button_in_reach_starts_a_grasp_in_the_simulation_and_stop_releases_it()
     assert_eq!(snap.stats.last_command_error, None);
 }
 
+/// The default scene's actor with a balloon and a car.
+fn world_with_balloon_and_car() -> World {
+    let scene = Scene::parse(
+        r#"(characters: [(name: "actor", source: Performance("assets/performances/default.ron"))],
+           objects: [
+               (name: "red balloon", shape: Sphere(radius_m: 0.2), body: Dynamic(mass_kg: Some(0.01)),
+                position: (-2.0, 1.5, 0.0), buoyancy: Some(())),
+               (name: "car", shape: Box(half_extents_m: (0.3, 0.15, 0.5)), position: (3.0, 0.16, 0.0),
+                car: Some((max_force_n: 200.0, max_yaw_rate_rad_per_s: 1.0))),
+           ])"#,
+        Path::new("inline.ron"),
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."),
+    )
+    .unwrap();
+    World::from_scene(&scene, &RunOptions::default()).unwrap()
+}
+
+fn object<'a>(snap: &'a Snapshot, name: &str) -> Option<&'a kdcap::sim::ObjectView> {
+    snap.objects.iter().find(|o| o.name == name)
+}
+
+#[test]
+fn objects_are_listed_edited_added_removed_and_the_car_drives_from_the_arrow_keys() {
+    let mut harness = harness_on(world_with_balloon_and_car());
+    harness.run();
+    wait_for(&harness.state().sim, |s| s.stats.steps > 0);
+    harness.run();
+    // Select the balloon; its size is a live control.
+    harness.get_by_label("red balloon").click();
+    harness.run();
+    harness
+        .get_by_role_and_label(Role::SpinButton, "size (×)")
+        .set_value_accesskit(2.0);
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| {
+        object(s, "red balloon").is_some_and(|b| b.controls.buoyancy.unwrap().settings.size == 2.0)
+    });
+    assert_eq!(
+        object(&snap, "red balloon").unwrap().shape,
+        kdcap::sim::ObjectShape::Sphere { radius: 0.4 },
+        "size scales the shape"
+    );
+    // Move it numerically.
+    harness
+        .get_by_role_and_label(Role::SpinButton, "x")
+        .set_value_accesskit(-3.0);
+    harness.run();
+    wait_for(&harness.state().sim, |s| {
+        object(s, "red balloon").is_some_and(|b| (b.position.x + 3.0).abs() < 0.05)
+    });
+    // Add a box: it appears in the simulation, selected; then remove it.
+    harness.get_by_label("Add object").click();
+    harness.run();
+    wait_for(&harness.state().sim, |s| object(s, "box 1").is_some());
+    harness.run();
+    harness.get_by_label("Remove box 1").click();
+    harness.run();
+    wait_for(&harness.state().sim, |s| object(s, "box 1").is_none());
+    // The arrow keys drive the car while held.
+    harness.key_down(egui::Key::ArrowUp);
+    harness.key_down(egui::Key::ArrowLeft);
+    harness.run();
+    wait_for(&harness.state().sim, |s| {
+        object(s, "car").is_some_and(|c| {
+            let car = c.controls.car.unwrap();
+            car.throttle == 1.0 && car.steer == 1.0
+        })
+    });
+    harness.key_up(egui::Key::ArrowUp);
+    harness.key_up(egui::Key::ArrowLeft);
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| {
+        object(s, "car").is_some_and(|c| c.controls.car.unwrap().throttle == 0.0)
+    });
+    assert_eq!(snap.stats.last_command_error, None);
+}
+
 #[test]
 fn panel_snapshot() {
     let mut harness = harness();

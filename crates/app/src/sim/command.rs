@@ -3,6 +3,7 @@
 use kdcap_contact::GraspMode;
 use kdcap_kd::{DampingMode, Gains, ServoMode};
 use kdcap_physics::Side;
+use kdcap_scene::ObjectCommand;
 
 /// A hand, for grasps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -158,6 +159,9 @@ pub enum SimCommand {
         /// Which hand.
         hand: Hand,
     },
+    /// A scene object command (move, add, remove, buoyancy, drive, thrust, car), applied
+    /// through the scene's own command path.
+    Object(ObjectCommand),
 }
 
 /// A command as it was applied: simulation time and step it took effect at.

@@ -4,6 +4,7 @@
 mod command;
 mod latency;
 mod pacer;
+pub mod priority;
 mod scene_world;
 mod snapshot;
 mod thread;
@@ -15,8 +16,8 @@ pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
 pub use scene_world::{RECORD_UNAVAILABLE, SceneSim};
 pub use snapshot::{
-    BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectView, SimStats,
-    Snapshot, SnapshotSlot, TransportView,
+    BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
+    SimStats, Snapshot, SnapshotSlot, TransportView,
 };
 pub use thread::{SimHandle, SimOptions, SimWorld, StepTiming};
 pub use transport::{TransportSource, TransportState};

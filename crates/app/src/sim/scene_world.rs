@@ -199,6 +199,13 @@ impl SimWorld for SceneSim {
             SimCommand::GraspStop { character, hand } => {
                 self.scene_command(character, Command::Release { hand: hand.side() })?;
             }
+            SimCommand::Object(ref object) => {
+                self.world.try_command(&TimedCommand {
+                    at_s: self.world.time_s(),
+                    character: String::new(),
+                    command: Command::Object(object.clone()),
+                })?;
+            }
         }
         Ok(())
     }

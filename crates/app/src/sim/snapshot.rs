@@ -12,6 +12,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use glam::{Quat, Vec3};
 use kdcap_kd::{DampingMode, Gains, LimbClass, ServoMode};
 use kdcap_scene::SampleRejections;
+use kdcap_scene::objects::Controls;
 
 use super::command::GraspKind;
 
@@ -36,19 +37,54 @@ pub struct BodyView {
     pub force: Vec3,
 }
 
+/// The shape an object is drawn with, in its body frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ObjectShape {
+    /// A box centred on the body origin.
+    Box {
+        /// Half extents, metres.
+        half_extents: Vec3,
+    },
+    /// A sphere centred on the body origin.
+    Sphere {
+        /// Radius, metres.
+        radius: f32,
+    },
+    /// A capsule along the body's Y.
+    Capsule {
+        /// Radius, metres.
+        radius: f32,
+        /// Half the cylinder's length, metres.
+        half_height: f32,
+    },
+    /// A mesh, drawn as its collider's bounding box.
+    Bounds {
+        /// Centre of the box in the body frame, metres.
+        centre: Vec3,
+        /// Half extents, metres.
+        half_extents: Vec3,
+    },
+}
+
 /// A scene object, as drawn and listed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObjectView {
     /// Name in the scene file.
     pub name: String,
-    /// Object kind (`box`, `balloon`, …).
+    /// Object kind (`box`, `sphere`, `mesh stapler`, …).
     pub kind: String,
-    /// Position in the world, metres.
+    /// What it is drawn as (its current shape: a balloon's size scales it).
+    pub shape: ObjectShape,
+    /// Position of the body origin in the world, metres.
     pub position: Vec3,
     /// Orientation in the world.
     pub rotation: Quat,
-    /// Half extents of its bounding box, metres.
-    pub half_extents: Vec3,
+    /// Whether it is fixed in the world.
+    pub is_static: bool,
+    /// Its live controls (buoyancy, hinge drive, thrust, car): what object commands change.
+    pub controls: Controls,
+    /// A rope's two ends, world metres.
+    pub rope: Option<[Vec3; 2]>,
 }
 
 /// One contact point of a character and the force on it there.
@@ -168,6 +204,8 @@ pub struct SimStats {
     pub commands_applied: u64,
     /// The last command the simulation refused, and why.
     pub last_command_error: Option<String>,
+    /// Whether the simulation thread runs at raised priority (see `SimOptions`).
+    pub priority_raised: bool,
 }
 
 /// Everything the UI shows about one instant of the simulation.

@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 use super::command::{SimCommand, TimedCommand};
 use super::latency::{LatencySummary, LatencyWindow};
 use super::pacer::Pacer;
+use super::priority;
 use super::snapshot::{Snapshot, SnapshotSlot};
 
 /// Time one step's parts took.
@@ -43,11 +44,17 @@ pub trait SimWorld: Send + 'static {
 pub struct SimOptions {
     /// Most steps run back to back to catch up after a stall; beyond it simulated time slips.
     pub max_catch_up: u32,
+    /// Ask the OS to run the simulation thread ahead of the UI and renderer threads (see
+    /// [`super::priority`]); where that is not permitted the thread runs at normal priority.
+    pub raise_priority: bool,
 }
 
 impl Default for SimOptions {
     fn default() -> Self {
-        Self { max_catch_up: 16 }
+        Self {
+            max_catch_up: 16,
+            raise_priority: true,
+        }
     }
 }
 
@@ -156,6 +163,14 @@ impl<W: SimWorld> Runner<W> {
     }
 
     fn run(mut self) -> Vec<TimedCommand> {
+        let priority_raised = self.options.raise_priority
+            && match priority::raise_current_thread() {
+                Ok(()) => true,
+                Err(why) => {
+                    tracing::info!("{why}; steps may start late while the renderer is busy");
+                    false
+                }
+            };
         let dt = self.world.dt_s();
         let mut pacer = Pacer::new(dt, self.options.max_catch_up, self.now_s());
         let mut log = Vec::new();
@@ -221,6 +236,7 @@ impl<W: SimWorld> Runner<W> {
                 stats.capture_to_publish_p99_s = summary.p99_s;
                 stats.commands_applied = commands_applied;
                 stats.last_command_error.clone_from(&last_error);
+                stats.priority_raised = priority_raised;
                 snap.published_at_s = now;
                 spare = Some(self.slot.publish(next));
             }

@@ -9,18 +9,20 @@ use kdcap_contact::{ColliderRegistry, Grasps};
 use kdcap_kd::limb_class;
 use kdcap_physics::rapier3d::prelude::ColliderHandle;
 use kdcap_physics::{PhysicsWorld, SegmentKind, SegmentState};
+use kdcap_scene::objects::ShapeSpec;
 use kdcap_scene::{DrivenCharacter, World};
 
 use super::command::{GraspKind, Hand};
 use super::snapshot::{
-    BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectView, Snapshot,
+    BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
+    Snapshot,
 };
 
 /// Fills the parts of `out` that show `world` itself — simulated time, characters, objects —
 /// leaving the scene name, transport and statistics alone. Reuses `out`'s allocations.
 pub fn fill_world_view(world: &World, out: &mut Snapshot) {
     out.sim_time_s = world.time_s();
-    fill_objects(&world.physics, &world.registry, &mut out.objects);
+    fill_objects(world, &mut out.objects);
     out.characters
         .resize_with(world.characters.len(), CharacterView::default);
     for (i, view) in out.characters.iter_mut().enumerate() {
@@ -31,31 +33,83 @@ pub fn fill_world_view(world: &World, out: &mut Snapshot) {
     }
 }
 
-/// The collider of the registered object number `id`, with its name.
-fn object(registry: &ColliderRegistry, id: usize) -> Option<(&str, ColliderHandle)> {
+/// The collider of the registered object number `id`, with its name (`None` past the last;
+/// a removed object has an empty name).
+fn object(registry: &ColliderRegistry, id: usize) -> Option<(&str, Option<ColliderHandle>)> {
     let name = registry.object_name(id)?;
-    Some((name, registry.object_collider(name)?))
+    let collider = if name.is_empty() {
+        None
+    } else {
+        registry.object_collider(name)
+    };
+    Some((name, collider))
 }
 
-/// The registered objects, each as its collider's bounding box.
-fn fill_objects(physics: &PhysicsWorld, registry: &ColliderRegistry, out: &mut Vec<ObjectView>) {
-    out.clear();
-    for id in 0.. {
-        let Some((name, handle)) = object(registry, id) else {
-            break;
+/// The scene's objects: pose, current shape, controls, rope.
+fn fill_objects(world: &World, out: &mut Vec<ObjectView>) {
+    out.truncate(world.objects.len());
+    for (i, object) in world.objects.iter().enumerate() {
+        let view = object.view(&world.physics);
+        let (kind, shape) = match view.shape {
+            ShapeSpec::Box { half_extents_m } => (
+                "box",
+                ObjectShape::Box {
+                    half_extents: *half_extents_m,
+                },
+            ),
+            ShapeSpec::Sphere { radius_m } => ("sphere", ObjectShape::Sphere { radius: *radius_m }),
+            ShapeSpec::Capsule {
+                half_height_m,
+                radius_m,
+            } => (
+                "capsule",
+                ObjectShape::Capsule {
+                    radius: *radius_m,
+                    half_height: *half_height_m,
+                },
+            ),
+            ShapeSpec::Mesh { .. } => {
+                let aabb = world
+                    .physics
+                    .rapier
+                    .colliders
+                    .get(object.collider())
+                    .map(|c| c.shape().compute_local_aabb());
+                (
+                    "mesh",
+                    ObjectShape::Bounds {
+                        centre: aabb.map_or(Vec3::ZERO, |b| b.center()),
+                        half_extents: aabb.map_or(Vec3::splat(0.05), |b| b.half_extents()),
+                    },
+                )
+            }
         };
-        let Some(collider) = physics.rapier.colliders.get(handle) else {
-            continue;
-        };
-        let pose = collider.position();
-        let aabb = collider.shape().compute_local_aabb();
-        out.push(ObjectView {
-            name: name.to_owned(),
-            kind: format!("{:?}", collider.shape().shape_type()).to_ascii_lowercase(),
-            position: pose.translation + pose.rotation * aabb.center(),
-            rotation: pose.rotation,
-            half_extents: aabb.half_extents(),
-        });
+        if out.len() == i {
+            out.push(ObjectView {
+                name: String::new(),
+                kind: String::new(),
+                shape,
+                position: view.position_m,
+                rotation: view.rotation,
+                is_static: view.is_static,
+                controls: object.controls.clone(),
+                rope: None,
+            });
+        }
+        let o = &mut out[i];
+        o.name.clone_from(&object.spec().name);
+        o.kind.clear();
+        o.kind.push_str(kind);
+        if let ShapeSpec::Mesh { asset, .. } = view.shape {
+            o.kind.push(' ');
+            o.kind.push_str(asset);
+        }
+        o.shape = shape;
+        o.position = view.position_m;
+        o.rotation = view.rotation;
+        o.is_static = view.is_static;
+        o.controls.clone_from(&object.controls);
+        o.rope = view.rope_m.map(|(a, b)| [a, b]);
     }
 }
 
@@ -197,7 +251,9 @@ fn fill_grasps(world: &World, index: usize, view: &mut CharacterView) {
         let Some((name, collider)) = object(&world.registry, id) else {
             break;
         };
-        add(view, format_args!("{name}"), collider);
+        if let Some(collider) = collider {
+            add(view, format_args!("{name}"), collider);
+        }
     }
     for (j, other) in world.characters.iter().enumerate() {
         if j == index {

@@ -284,6 +284,11 @@ pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<()
             .with_title(title)
             .with_inner_size([1280.0, 800.0]),
         renderer: eframe::Renderer::Wgpu,
+        // One frame queued, not two: the operator and the actor see the newest state sooner.
+        wgpu_options: egui_wgpu::WgpuConfiguration {
+            surface: egui_wgpu::SurfaceConfig::LOW_LATENCY,
+            ..egui_wgpu::WgpuConfiguration::default()
+        },
         ..eframe::NativeOptions::default()
     };
     let wants_shots = unattended.screenshot.is_some();

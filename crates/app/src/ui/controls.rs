@@ -228,27 +228,6 @@ pub fn grasps(
     }
 }
 
-/// The scene's objects, or a line saying there are none.
-pub fn objects(ui: &mut Ui, snap: &Snapshot) {
-    if snap.objects.is_empty() {
-        ui.label("This scene has no objects.");
-        return;
-    }
-    egui::Grid::new("objects").striped(true).show(ui, |ui| {
-        ui.strong("name");
-        ui.strong("kind");
-        ui.strong("position (m)");
-        ui.end_row();
-        for object in &snap.objects {
-            ui.label(&object.name);
-            ui.label(&object.kind);
-            let p = object.position;
-            ui.label(format!("{:.2}, {:.2}, {:.2}", p.x, p.y, p.z));
-            ui.end_row();
-        }
-    });
-}
-
 /// Play/pause, loop, restart, speed and time offset of each source.
 pub fn transport(ui: &mut Ui, snap: &Snapshot, out: &mut Vec<SimCommand>) {
     if snap.transport.is_empty() {

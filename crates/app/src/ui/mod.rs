@@ -7,6 +7,7 @@ pub mod controls;
 pub mod gain_file;
 pub mod gains_section;
 pub mod gui_args;
+pub mod objects_panel;
 pub mod panel;
 pub mod plots;
 pub mod scene_view;

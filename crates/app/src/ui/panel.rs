@@ -4,6 +4,7 @@ use egui::{CollapsingHeader, Ui};
 
 use super::controls::{self, GraspChoice};
 use super::gains_section::GainsSection;
+use super::objects_panel::ObjectsPanel;
 use super::plots::PlotHistory;
 use super::shortcuts::{self, Shortcut};
 use super::{body_map, status};
@@ -18,6 +19,8 @@ pub struct OperatorPanel {
     pub gains: GainsSection,
     /// Grasp choices, left hand then right hand.
     pub grasp: [GraspChoice; 2],
+    /// The objects section (selection, add).
+    pub objects: ObjectsPanel,
     /// History for the live plots.
     pub plots: PlotHistory,
     /// Whether the help panel is shown.
@@ -62,7 +65,8 @@ impl OperatorPanel {
         }
         CollapsingHeader::new("Objects")
             .default_open(true)
-            .show(ui, |ui| controls::objects(ui, snap));
+            .show(ui, |ui| self.objects.show(ui, snap, &mut out));
+        self.objects.car_keys(ui.ctx(), snap, &mut out);
         CollapsingHeader::new("Source transport")
             .default_open(true)
             .show(ui, |ui| controls::transport(ui, snap, &mut out));

@@ -3,7 +3,7 @@
 use glam::{Mat4, Vec3};
 use kdcap_render::{Color, DepthMode, DrawList, Grid, Material, Polygon, Shape};
 
-use crate::sim::{CharacterView, Snapshot};
+use crate::sim::{CharacterView, ObjectShape, ObjectView, Snapshot};
 
 /// What to include in a view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,13 +59,48 @@ pub fn build(snap: &Snapshot, options: ViewOptions, out: &mut DrawList) {
         push_character(i, character, options, out);
     }
     for object in &snap.objects {
-        out.push_primitive(
+        push_object(object, out);
+    }
+}
+
+fn push_object(object: &ObjectView, out: &mut DrawList) {
+    let pose = Mat4::from_rotation_translation(object.rotation, object.position);
+    let (shape, pose) = match object.shape {
+        ObjectShape::Box { half_extents } => (
             Shape::Box {
-                half_extents_m: object.half_extents,
+                half_extents_m: half_extents,
             },
-            Mat4::from_rotation_translation(object.rotation, object.position),
-            Material::from_color(Color::from_srgb8(110, 120, 190)),
-        );
+            pose,
+        ),
+        ObjectShape::Sphere { radius } => (Shape::Sphere { radius_m: radius }, pose),
+        ObjectShape::Capsule {
+            radius,
+            half_height,
+        } => (
+            Shape::Capsule {
+                radius_m: radius,
+                half_height_m: half_height,
+            },
+            pose,
+        ),
+        ObjectShape::Bounds {
+            centre,
+            half_extents,
+        } => (
+            Shape::Box {
+                half_extents_m: half_extents,
+            },
+            pose * Mat4::from_translation(centre),
+        ),
+    };
+    let color = if object.is_static {
+        Color::from_srgb8(120, 125, 140)
+    } else {
+        Color::from_srgb8(110, 120, 190)
+    };
+    out.push_primitive(shape, pose, Material::from_color(color));
+    if let Some([a, b]) = object.rope {
+        out.push_line(a, b, Color::linear(0.9, 0.9, 0.9), 2.0, DepthMode::Tested);
     }
 }
 
