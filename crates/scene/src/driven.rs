@@ -374,6 +374,17 @@ impl DrivenCharacter {
         self.health.stale_seconds()
     }
 
+    /// What is wrong with the live source, for the operator (`None` while it is fresh).
+    pub fn source_status(&self) -> Option<String> {
+        self.health.status(&self.samples_rejected())
+    }
+
+    /// The skeleton the character was built on (its source's; a stream for another skeleton is
+    /// refused, never adopted).
+    pub fn source_skeleton(&self) -> &kdcap_mocap::Skeleton {
+        self.source.skeleton()
+    }
+
     /// Samples rejected so far, per reason (the source's decoding and conditioning, and the
     /// character's own checks).
     pub fn samples_rejected(&self) -> crate::SampleRejections {

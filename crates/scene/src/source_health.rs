@@ -138,6 +138,42 @@ impl SourceHealth {
         self.last_poll_s.is_some_and(|t| self.is_stale_at(t))
     }
 
+    /// What an operator should read about a stale source (`None` while it is fresh): how long
+    /// without a good sample, and what has been rejected so far (`rejections`).
+    pub(crate) fn status(&self, rejections: &SampleRejections) -> Option<String> {
+        let now = self.last_poll_s?;
+        if !self.is_stale_at(now) {
+            return None;
+        }
+        let since = self.last_good_s.map_or(now, |good| now - good);
+        let mut text = format!("no good sample for {since:.1} s, holding the last good pose");
+        let r = rejections;
+        let reasons = [
+            (r.malformed, "undecodable"),
+            (
+                r.wrong_skeleton,
+                "for another skeleton (the character keeps its own)",
+            ),
+            (r.wrong_joint_set, "with the wrong joint set"),
+            (r.non_finite, "with NaN or infinite values"),
+            (r.non_unit_quaternion, "with non-unit rotations"),
+            (r.duplicate, "duplicated"),
+            (r.out_of_order, "out of order"),
+            (r.stale, "too old or from the future (a sender clock jump?)"),
+            (r.angular_speed, "turning implausibly fast"),
+        ];
+        let rejected: Vec<String> = reasons
+            .iter()
+            .filter(|(count, _)| *count > 0)
+            .map(|(count, why)| format!("{count} {why}"))
+            .collect();
+        if !rejected.is_empty() {
+            text.push_str("; rejected so far: ");
+            text.push_str(&rejected.join(", "));
+        }
+        Some(text)
+    }
+
     /// Seconds spent stale so far.
     pub(crate) fn stale_seconds(&self) -> f64 {
         self.stale_s
