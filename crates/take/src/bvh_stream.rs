@@ -112,7 +112,8 @@ impl BvhStream {
         self.file.write_all(self.text.as_bytes()).map_err(io)?;
         let at = self.frames_field_at.unwrap_or_default();
         self.file.seek(SeekFrom::Start(at)).map_err(io)?;
-        let field = format!("{frames:0width$}", width = FRAMES_FIELD_DIGITS);
+        let width = FRAMES_FIELD_DIGITS;
+        let field = format!("{frames:0width$}");
         self.file.write_all(field.as_bytes()).map_err(io)?;
         self.file.seek(SeekFrom::End(0)).map_err(io)?;
         self.frames_written = frames;

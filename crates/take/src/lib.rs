@@ -12,6 +12,9 @@
 //! - `commands.ron` — every command applied, with its step ([`RecordedCommand`]);
 //! - `<character>.bvh` — the simulated motion on the input skeleton, one frame per poll that
 //!   delivered samples ([`MotionConverter`], [`BvhStream`]);
+//! - `objects.gltf` with `objects/*.bin` — the scene objects as glTF nodes with meshes and
+//!   one animation (translation, rotation) at the first character's frame instants
+//!   ([`ObjectsGltf`], [`ShapeMesh`]);
 //! - `report.json` — the run's [`kdcap_scene::Report`], written at the end.
 //!
 //! Everything is written incrementally by [`TakeRecorder`] and flushed at least every
@@ -40,14 +43,17 @@
 
 mod bvh_stream;
 mod error;
+mod gltf_out;
 mod manifest;
 mod motion;
 mod recorder;
 mod samples;
 mod session;
+mod shapes;
 
 pub use bvh_stream::{BvhStream, FRAMES_FIELD_DIGITS};
 pub use error::TakeError;
+pub use gltf_out::ObjectsGltf;
 pub use manifest::{RecordedCommand, RecordedOptions, TAKE_FORMAT, TakeCharacter, TakeManifest};
 pub use motion::MotionConverter;
 pub use recorder::{FLUSH_SIM_S, FLUSH_WALL_S, TakeRecorder, TakeSetup, TakeSummary};
@@ -56,3 +62,4 @@ pub use samples::{
     SourceHeader,
 };
 pub use session::{ReplayChanges, RunOutcome, TakeContents, replay_take, run_scene};
+pub use shapes::ShapeMesh;

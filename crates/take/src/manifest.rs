@@ -94,7 +94,6 @@ impl RecordedOptions {
             servo: self.servo,
             damping: self.damping,
             path_rule: self.path_rule(),
-            ..RunOptions::default()
         }
     }
 }

@@ -8,6 +8,7 @@ use kdcap_mocap::{Pose, monotonic_now_s};
 use kdcap_scene::{Report, RunObserver, TimedCommand, World};
 
 use crate::bvh_stream::BvhStream;
+use crate::gltf_out::ObjectsGltf;
 use crate::manifest::{
     RecordedCommand, TAKE_FORMAT, TakeCharacter, TakeManifest, file_stem, to_ron, write_atomically,
 };
@@ -72,6 +73,7 @@ struct CharacterTake {
 pub struct TakeRecorder {
     dir: PathBuf,
     characters: Vec<CharacterTake>,
+    objects: ObjectsGltf,
     commands: Vec<RecordedCommand>,
     commands_written: Option<usize>,
     dt_s: f64,
@@ -150,6 +152,7 @@ impl TakeRecorder {
         let mut recorder = Self {
             dir: dir.to_owned(),
             characters,
+            objects: ObjectsGltf::create(dir)?,
             commands: Vec::new(),
             commands_written: None,
             dt_s: world.dt_s(),
@@ -159,7 +162,7 @@ impl TakeRecorder {
             error: None,
             on_error: Box::new(|e| tracing::error!("take recording stopped: {e}")),
         };
-        recorder.record_polls(world);
+        recorder.record_polls(world)?;
         recorder.flush_now(false)?;
         Ok(recorder)
     }
@@ -190,7 +193,11 @@ impl TakeRecorder {
         if self.error.is_some() {
             return;
         }
-        self.record_polls(world);
+        let result = self.record_polls(world);
+        self.note(result);
+        if self.error.is_some() {
+            return;
+        }
         let wall = monotonic_now_s();
         if world.time_s() - self.last_flush_sim_s >= FLUSH_SIM_S
             || wall - self.last_flush_wall_s >= FLUSH_WALL_S
@@ -249,7 +256,16 @@ impl TakeRecorder {
         }
     }
 
-    fn record_polls(&mut self, world: &World) {
+    /// Records every character's latest poll; where the first character got samples, a
+    /// keyframe of the objects too.
+    fn record_polls(&mut self, world: &World) -> Result<(), TakeError> {
+        if world
+            .characters
+            .first()
+            .is_some_and(|c| !c.last_poll().1.is_empty())
+        {
+            self.objects.record(world)?;
+        }
         for (take, c) in self.characters.iter_mut().zip(&world.characters) {
             let (time_s, samples) = c.last_poll();
             take.samples.record_poll(time_s, samples);
@@ -279,6 +295,7 @@ impl TakeRecorder {
                 .convert_into(spec, &bodies, &take.input, &mut take.out);
             take.bvh.push(&take.out);
         }
+        Ok(())
     }
 
     fn flush_now(&mut self, closing: bool) -> Result<(), TakeError> {
@@ -286,6 +303,7 @@ impl TakeRecorder {
             c.samples.flush()?;
             c.bvh.flush(closing, self.dt_s)?;
         }
+        self.objects.flush()?;
         if self.commands_written != Some(self.commands.len()) {
             let path = self.dir.join("commands.ron");
             write_atomically(&path, &to_ron(&self.commands, &path)?)?;

@@ -42,8 +42,9 @@ fn replay(dir: &Path, changes: &ReplayChanges) -> RunOutcome {
     replay_take(dir, changes, |e| panic!("write error: {e}")).unwrap()
 }
 
-fn read(path: PathBuf) -> Vec<u8> {
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+fn read(path: impl AsRef<Path>) -> Vec<u8> {
+    let path = path.as_ref();
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 #[test]
@@ -194,4 +195,58 @@ fn a_full_disk_stops_the_recording_at_once_and_the_run_goes_on() {
     // What was flushed before the error reads back.
     let samples = TakeContents::read(&dir).unwrap().samples;
     assert!(!samples[0].polls.is_empty());
+}
+
+#[test]
+fn a_take_with_objects_replays_to_the_same_gltf_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (take, again) = (tmp.path().join("take"), tmp.path().join("again"));
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/tetherball.ron");
+    let options = RunOptions {
+        seconds: Some(2.0),
+        ..RunOptions::default()
+    };
+    let recorded = run_scene(
+        &scene,
+        &options,
+        &CommandList::default(),
+        Some(&take),
+        |e| panic!("{e}"),
+    )
+    .unwrap();
+    recorded.take.unwrap().unwrap();
+    let replayed = replay(
+        &take,
+        &ReplayChanges {
+            record: Some(again.clone()),
+            ..ReplayChanges::default()
+        },
+    );
+    assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
+    assert_eq!(replayed.report.objects, recorded.report.objects);
+    let mut files = vec!["objects.gltf".to_owned()];
+    for entry in std::fs::read_dir(take.join("objects")).unwrap() {
+        files.push(format!(
+            "objects/{}",
+            entry.unwrap().file_name().to_string_lossy()
+        ));
+    }
+    assert!(files.len() > 4, "{files:?}");
+    for file in &files {
+        assert!(
+            read(take.join(file)) == read(again.join(file)),
+            "{file} differs"
+        );
+    }
+    // The ball moves: its translations are not all the same.
+    let doc: serde_json::Value = serde_json::from_slice(&read(take.join("objects.gltf"))).unwrap();
+    let ball = doc["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|n| n["name"] == "ball")
+        .unwrap();
+    let bin = read(take.join(format!("objects/{ball}.translations.bin")));
+    assert_eq!(bin.len(), 241 * 12);
+    assert!(bin[..12] != bin[bin.len() - 12..], "the ball never moved");
 }

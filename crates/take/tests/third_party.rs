@@ -95,3 +95,122 @@ fn exported_bvh_loads_in_pybvh_with_the_right_joints_frames_and_root() {
         }
     }
 }
+
+/// The `node_modules` folder holding `gltf-validator`: `KDCAP_NODE_MODULES`, else
+/// `crates/take/tests/node_modules` (where CI installs it); `None` (with the reason printed)
+/// when node or the validator are missing, a failure under CI.
+fn gltf_validator() -> Option<PathBuf> {
+    if !available("node", "node", &["--version"]) {
+        return None;
+    }
+    let dir = std::env::var_os("KDCAP_NODE_MODULES")
+        .map_or_else(|| here().join("tests/node_modules"), PathBuf::from);
+    if dir.join("gltf-validator").is_dir() {
+        return Some(dir);
+    }
+    let reason = format!(
+        "gltf-validator is not installed in {} (npm install --prefix crates/take/tests gltf-validator, or set KDCAP_NODE_MODULES)",
+        dir.display()
+    );
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "{reason}; CI is set, so this is a failure"
+    );
+    #[expect(clippy::print_stderr, reason = "tests report why they skip")]
+    {
+        eprintln!("skipping: {reason}");
+    }
+    None
+}
+
+/// Validates `gltf` with the Khronos validator; returns its report.
+fn validate(modules: &Path, gltf: &Path) -> serde_json::Value {
+    let out = Command::new("node")
+        .arg(here().join("tests/gltf_validate.js"))
+        .arg(modules)
+        .arg(gltf)
+        .output()
+        .unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    assert!(
+        out.status.success() && report["issues"]["numErrors"] == 0,
+        "{}: {:#}",
+        gltf.display(),
+        report["issues"]
+    );
+    let issues = &report["issues"];
+    #[expect(
+        clippy::print_stderr,
+        reason = "the validator's summary, for the record"
+    )]
+    {
+        eprintln!(
+            "{}: {} errors, {} warnings, {} infos, {} hints; {:?}",
+            gltf.display(),
+            issues["numErrors"],
+            issues["numWarnings"],
+            issues["numInfos"],
+            issues["numHints"],
+            issues["messages"]
+                .as_array()
+                .map(|m| m.iter().map(|m| m["code"].to_string()).collect::<Vec<_>>())
+        );
+    }
+    report
+}
+
+fn record(scene: &str, seconds: f64, dir: &Path) {
+    let options = RunOptions {
+        seconds: Some(seconds),
+        ..RunOptions::default()
+    };
+    let scene = here().join("../../scenes").join(scene);
+    let outcome = run_scene(&scene, &options, &CommandList::default(), Some(dir), |e| {
+        panic!("{e}")
+    })
+    .unwrap();
+    outcome.take.unwrap().unwrap();
+}
+
+#[test]
+fn exported_gltf_passes_the_khronos_validator_with_its_objects_animated() {
+    let Some(modules) = gltf_validator() else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    // A sphere on a rope and a capsule pole; a box and two glTF meshes (the stapler's base and
+    // arm); no objects at all.
+    for (scene, objects) in [
+        ("tetherball.ron", vec!["pole", "ball"]),
+        ("stapler.ron", vec!["plinth", "stapler", "stapler_top"]),
+        ("default.ron", vec![]),
+    ] {
+        let take = tmp.path().join(scene);
+        record(scene, 2.0, &take);
+        let gltf = take.join("objects.gltf");
+        let report = validate(&modules, &gltf);
+        let doc: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(&gltf).unwrap()).unwrap();
+        let nodes: Vec<&str> = doc["nodes"]
+            .as_array()
+            .map(|n| n.iter().map(|n| n["name"].as_str().unwrap()).collect())
+            .unwrap_or_default();
+        for name in &objects {
+            assert!(nodes.contains(name), "{scene}: {nodes:?}");
+        }
+        if scene == "default.ron" {
+            assert!(nodes.is_empty() && doc.get("animations").is_none());
+            continue;
+        }
+        // One animation, a translation and a rotation channel per object, 241 keys each.
+        let animation = &doc["animations"][0];
+        assert_eq!(
+            animation["channels"].as_array().unwrap().len(),
+            2 * nodes.len()
+        );
+        let input = animation["samplers"][0]["input"].as_u64().unwrap() as usize;
+        assert_eq!(doc["accessors"][input]["count"], 241, "{scene}");
+        assert_eq!(report["info"]["animationCount"], 1);
+    }
+}
