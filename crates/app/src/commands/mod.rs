@@ -11,6 +11,8 @@ mod mocap_preview;
 mod mocap_stream;
 mod mocap_synth;
 mod mocap_units;
+mod net_join;
+mod net_serve;
 mod run;
 mod soak;
 mod take;
@@ -28,12 +30,16 @@ pub enum Command {
     Run(run::RunArgs),
     /// Benchmark the controller, physics, full step, mocap frame and real-time capacity.
     Bench(bench::BenchArgs),
-    /// Cycle every scene and gain preset with faults injected; check for panics, NaN and
-    /// memory growth.
-    Soak(soak::SoakArgs),
     /// Re-simulate a take (`kdcap run --record`) from its recorded inputs, optionally with
     /// other gains or commands; bit-identical without changes.
     Replay(take::ReplayArgs),
+    /// Cycle every scene and gain preset with faults injected; check for panics, NaN and
+    /// memory growth.
+    Soak(soak::SoakArgs),
+    /// Host a networked session: the one simulation, remote actors drive its characters.
+    Serve(net_serve::ServeArgs),
+    /// Play a character of a `kdcap serve` session, streaming a local performance.
+    Join(net_join::JoinArgs),
 }
 
 /// Runs `command`; with none, opens the tool on the default scene (`gui`: the GUI's options).
@@ -41,8 +47,10 @@ pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
     match command {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
         Some(Command::Bench(args)) => bench::run(&args),
-        Some(Command::Soak(args)) => soak::run(&args),
         Some(Command::Replay(args)) => take::replay(&args),
+        Some(Command::Soak(args)) => soak::run(&args),
+        Some(Command::Serve(args)) => net_serve::run(&args),
+        Some(Command::Join(args)) => net_join::run(&args),
         Some(Command::Run(args)) => {
             let headless_shot = args.headless.then_some(gui.screenshot.as_deref()).flatten();
             run::run(&args, headless_shot, |scene, options| {

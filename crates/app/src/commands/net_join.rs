@@ -1,0 +1,126 @@
+//! `kdcap join ADDR --as CHARACTER --token T [--trust-fingerprint HEX] --source SRC --headless
+//! [--seconds S] [--report R]`: play a character of a `kdcap serve` session from here.
+
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use clap::Args;
+use kdcap_net::{ClientConfig, ClientSource, run_client, tls};
+
+use super::net_serve::parse_address;
+
+/// The options of `kdcap join`.
+#[derive(Args, Debug)]
+pub struct JoinArgs {
+    /// The server's address (HOST:PORT, as `kdcap serve` printed it).
+    #[arg(value_parser = parse_address)]
+    pub server: SocketAddr,
+    /// The character to play: its name in the scene, or its index.
+    #[arg(long = "as", value_name = "CHARACTER")]
+    pub character: String,
+    /// The session token the server printed.
+    #[arg(long, value_name = "TOKEN", default_value = "")]
+    pub token: String,
+    /// Trust the server certificate with this SHA-256 (the server prints it); remembered for
+    /// the address, so later joins may leave it out.
+    #[arg(long, value_name = "HEX")]
+    pub trust_fingerprint: Option<String>,
+    /// What to stream: clip:FILE (BVH), standin:NAME|FILE (stand-in performer), udp:PORT
+    /// (kdcap pose packets), vmc:PORT (VMC/OSC).
+    #[arg(long, value_name = "SOURCE", value_parser = parse_source)]
+    pub source: ClientSource,
+    /// No window: record what arrives and write a report (the only mode for now).
+    #[arg(long)]
+    pub headless: bool,
+    /// Wall-clock seconds to stay (default: until the server ends the session).
+    #[arg(long, value_name = "S")]
+    pub seconds: Option<f64>,
+    /// Write the report (JSON) to this file.
+    #[arg(long, value_name = "PATH")]
+    pub report: Option<PathBuf>,
+    /// Folder of the remembered server fingerprints (default `$XDG_DATA_HOME/kdcap`).
+    #[arg(long, value_name = "DIR")]
+    pub trust_dir: Option<PathBuf>,
+}
+
+fn parse_source(text: &str) -> Result<ClientSource, String> {
+    text.parse()
+}
+
+const KNOWN_SERVERS: &str = "known_servers";
+
+/// The fingerprint to trust for `server`: the one given (then remembered), or the one
+/// remembered for the address.
+fn trusted_fingerprint(
+    server: SocketAddr,
+    given: Option<&str>,
+    dir: &Path,
+) -> anyhow::Result<String> {
+    let path = dir.join(KNOWN_SERVERS);
+    let known = std::fs::read_to_string(&path).unwrap_or_default();
+    let remembered = known.lines().find_map(|line| {
+        let (addr, fingerprint) = line.split_once(' ')?;
+        (addr == server.to_string()).then(|| fingerprint.trim().to_owned())
+    });
+    let Some(given) = given else {
+        return remembered.ok_or_else(|| {
+            anyhow::anyhow!(
+                "the certificate of {server} is not known here: pass --trust-fingerprint HEX (kdcap serve prints it)"
+            )
+        });
+    };
+    let fingerprint = tls::parse_fingerprint(given)?;
+    if remembered.as_deref() != Some(fingerprint.as_str()) {
+        let mut lines: Vec<String> = known
+            .lines()
+            .filter(|l| {
+                l.split_once(' ')
+                    .is_none_or(|(a, _)| a != server.to_string())
+            })
+            .map(str::to_owned)
+            .collect();
+        lines.push(format!("{server} {fingerprint}"));
+        std::fs::create_dir_all(dir)
+            .and_then(|()| std::fs::write(&path, lines.join("\n") + "\n"))
+            .with_context(|| format!("remembering the fingerprint in {}", path.display()))?;
+    }
+    Ok(fingerprint)
+}
+
+/// Runs `kdcap join`.
+pub fn run(args: &JoinArgs) -> anyhow::Result<()> {
+    if !args.headless {
+        anyhow::bail!(
+            "the joining GUI (the shared scene in a window) is not available yet: pass --headless"
+        );
+    }
+    if let Some(s) = args.seconds
+        && !(s.is_finite() && s > 0.0)
+    {
+        anyhow::bail!("--seconds: {s} must be a positive number of seconds");
+    }
+    let dir = args.trust_dir.clone().unwrap_or_else(tls::default_cert_dir);
+    let fingerprint = trusted_fingerprint(args.server, args.trust_fingerprint.as_deref(), &dir)?;
+    let config = ClientConfig {
+        server: args.server,
+        character: args.character.clone(),
+        token: args.token.clone(),
+        fingerprint,
+        source: args.source.clone(),
+        seconds: args.seconds,
+    };
+    let report = run_client(&config)?;
+    let json = report.to_json();
+    match &args.report {
+        Some(path) => std::fs::write(path, format!("{json}\n"))
+            .with_context(|| format!("writing the report to {}", path.display()))?,
+        None => {
+            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
+            {
+                println!("{json}");
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,86 @@
+//! `kdcap serve SCENE --listen ADDR [--seconds S] [--report R]`: host a networked session — the
+//! one simulation of the scene, remote actors driving its characters (see
+//! `crates/net/PROTOCOL.md`).
+
+use std::io::Write as _;
+use std::net::{SocketAddr, ToSocketAddrs};
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use clap::Args;
+use kdcap_net::{Server, ServerConfig};
+
+/// The options of `kdcap serve`.
+#[derive(Args, Debug)]
+pub struct ServeArgs {
+    /// The scene file (RON); each of its characters can be taken by one remote actor.
+    pub scene: PathBuf,
+    /// Address to listen on (UDP, QUIC), e.g. 0.0.0.0:4433; port 0 picks a free one.
+    #[arg(long, value_name = "ADDR", value_parser = parse_address)]
+    pub listen: SocketAddr,
+    /// Accepted for symmetry with `kdcap run`: the server has no window and always runs headless.
+    #[arg(long)]
+    pub headless: bool,
+    /// Simulated seconds, in real time (default one hour).
+    #[arg(long, value_name = "S", default_value_t = 3600.0)]
+    pub seconds: f64,
+    /// Write the report (JSON: the scene report plus per-client link figures) to this file.
+    #[arg(long, value_name = "PATH")]
+    pub report: Option<PathBuf>,
+    /// Folder of the server certificate, made there on first run (default
+    /// `$XDG_DATA_HOME/kdcap`).
+    #[arg(long, value_name = "DIR")]
+    pub cert_dir: Option<PathBuf>,
+    /// The session token (default: a fresh random one, printed).
+    #[arg(long, value_name = "TOKEN")]
+    pub token: Option<String>,
+    /// Connections at once at most.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub max_clients: usize,
+    /// Samples per second accepted from one client at most.
+    #[arg(long, value_name = "HZ", default_value_t = 480.0)]
+    pub max_sample_rate: f64,
+    /// Send the state every this many physics steps (default: once per 120 Hz frame).
+    #[arg(long, value_name = "STEPS")]
+    pub state_every: Option<u16>,
+}
+
+pub(super) fn parse_address(text: &str) -> Result<SocketAddr, String> {
+    text.to_socket_addrs()
+        .map_err(|e| format!("expected HOST:PORT, got `{text}`: {e}"))?
+        .next()
+        .ok_or_else(|| format!("`{text}` resolves to no address"))
+}
+
+/// Runs `kdcap serve`.
+pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
+    let mut config = ServerConfig::new(args.scene.clone(), args.listen);
+    if let Some(dir) = &args.cert_dir {
+        config.cert_dir.clone_from(dir);
+    }
+    config.token.clone_from(&args.token);
+    config.max_connections = args.max_clients;
+    config.max_sample_rate_hz = args.max_sample_rate;
+    config.state_every_steps = args.state_every;
+    let server = Server::bind(&config)?;
+    {
+        let mut out = std::io::stdout().lock();
+        writeln!(out, "listening: {}", server.local_addr())?;
+        writeln!(out, "token: {}", server.token())?;
+        writeln!(out, "fingerprint: {}", server.fingerprint())?;
+        out.flush()?;
+    }
+    let report = server.run(args.seconds)?;
+    let json = report.to_json();
+    match &args.report {
+        Some(path) => std::fs::write(path, format!("{json}\n"))
+            .with_context(|| format!("writing the report to {}", path.display()))?,
+        None => {
+            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
+            {
+                println!("{json}");
+            }
+        }
+    }
+    Ok(())
+}
