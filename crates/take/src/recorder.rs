@@ -40,6 +40,35 @@ pub struct TakeSetup {
     pub sources: Vec<(f32, f64)>,
 }
 
+impl TakeSetup {
+    /// The setup of a run of the scene file `scene_file` (read again here for its copy) with
+    /// `options` for `seconds`, whose characters' sources are `sources` — call it before
+    /// [`kdcap_scene::World::from_scene_with_sources`] takes them (the GUI builds its world
+    /// this way to record a take from its start).
+    pub fn for_run(
+        scene_file: &Path,
+        options: &kdcap_scene::RunOptions,
+        seconds: f64,
+        sources: &[kdcap_scene::OpenedSource],
+    ) -> Result<Self, TakeError> {
+        let scene_text =
+            std::fs::read_to_string(scene_file).map_err(|e| TakeError::io(scene_file, e))?;
+        let base = scene_file.parent().unwrap_or(Path::new(""));
+        let base_dir = std::path::absolute(base).map_err(|e| TakeError::io(base, e))?;
+        Ok(Self {
+            scene_file: scene_file.to_owned(),
+            scene_text,
+            base_dir,
+            options: RecordedOptions::from_run(options),
+            seconds,
+            sources: sources
+                .iter()
+                .map(|s| (s.metres_per_unit, s.duration_s))
+                .collect(),
+        })
+    }
+}
+
 /// What a finished take holds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TakeSummary {

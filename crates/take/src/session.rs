@@ -8,10 +8,10 @@ use kdcap_scene::{
     run_world_observed,
 };
 
+use crate::TakeError;
 use crate::manifest::{RecordedCommand, TakeManifest, read_ron};
 use crate::recorder::{TakeRecorder, TakeSetup, TakeSummary};
 use crate::samples::{RecordedSource, SamplesFile};
-use crate::{RecordedOptions, TakeError};
 
 /// A finished run, with or without a take.
 #[derive(Debug)]
@@ -82,20 +82,14 @@ pub fn run_scene(
     record: Option<&Path>,
     on_error: impl FnMut(&TakeError) + Send + 'static,
 ) -> Result<RunOutcome, TakeError> {
-    let scene_text =
-        std::fs::read_to_string(scene_file).map_err(|e| TakeError::io(scene_file, e))?;
-    let base = scene_file.parent().unwrap_or(Path::new(""));
-    let base_dir = std::path::absolute(base).map_err(|e| TakeError::io(base, e))?;
-    let scene = Scene::parse_with(&scene_text, scene_file, &base_dir, options.path_rule)?;
+    let setup = TakeSetup::for_run(scene_file, options, 0.0, &[])?;
+    let scene = Scene::parse_with(
+        &setup.scene_text,
+        scene_file,
+        &setup.base_dir,
+        options.path_rule,
+    )?;
     let sources = open_scene_sources(&scene, options)?;
-    let setup = TakeSetup {
-        scene_file: scene_file.to_owned(),
-        scene_text,
-        base_dir,
-        options: RecordedOptions::from_run(options),
-        seconds: 0.0,
-        sources: Vec::new(),
-    };
     run_with_sources(
         &scene,
         setup,
