@@ -49,7 +49,10 @@ impl StandingCharacter {
             &mut world,
             spec,
             &targets.poses,
-            &CharacterOptions::default(),
+            &CharacterOptions {
+                joint_damping_in_solver: false,
+                ..CharacterOptions::default()
+            },
         );
         let controller =
             KdController::new(&character, Gains::default(), &ClassMultipliers::default());
@@ -98,6 +101,11 @@ impl StandingCharacter {
     pub fn full_step(&mut self) {
         self.controller_step();
         self.physics_step();
+    }
+
+    /// The character.
+    pub fn character(&self) -> &Character {
+        &self.character
     }
 
     /// The character's pelvis height, metres (a check that it still stands).

@@ -1,13 +1,14 @@
 //! The character inserted into a [`PhysicsWorld`]: one rapier body and capsule per segment,
 //! spherical impulse joints, state read-out and kinematic playback.
 
-use glam::{Quat, Vec3};
+use glam::{DMat3, Quat, Vec3};
 use rapier3d::prelude::{
     ColliderBuilder, ColliderHandle, ImpulseJointHandle, InteractionGroups, JointAxis,
     MassProperties, MotorModel, Pose, RigidBodyBuilder, RigidBodyHandle, RigidBodyType,
     SphericalJointBuilder,
 };
 
+use crate::body_inertia::CachedInertia;
 use crate::{CharacterSpec, PhysicsWorld, SegmentPoses, TargetVelocities};
 
 /// How a character takes part in the simulation.
@@ -34,6 +35,11 @@ pub struct CharacterOptions {
     /// about an axis through its joint and its ground contact (rapier has no torsional
     /// friction), and a ragdoll never comes to rest. 0 disables it.
     pub joint_damping_n_m_s_per_rad: f32,
+    /// Whether rapier applies the joint friction, as joint motors inside its solver (default
+    /// true). With false the owner applies it before every step with
+    /// [`Character::apply_joint_damping`] (the KD controller does): the same implicit viscous
+    /// torque without the motors' constraint rows, which cost about a fifth of the step.
+    pub joint_damping_in_solver: bool,
 }
 
 impl Default for CharacterOptions {
@@ -43,6 +49,7 @@ impl Default for CharacterOptions {
             friction: 0.9,
             joint_limit_rad: None,
             joint_damping_n_m_s_per_rad: 0.05,
+            joint_damping_in_solver: true,
         }
     }
 }
@@ -88,6 +95,12 @@ pub struct Character {
     colliders: Vec<ColliderHandle>,
     joints: Vec<Option<ImpulseJointHandle>>,
     role: CharacterRole,
+    /// Per segment, the inertia about the COM in the body frame and its inverse (f64; the
+    /// spec's capsules never change, so the servos need not rebuild them every step).
+    inertia_in_body: Vec<CachedInertia>,
+    /// Joint friction the owner applies ([`Character::apply_joint_damping`]); 0 when rapier's
+    /// motors do it.
+    caller_joint_damping_n_m_s_per_rad: f32,
 }
 
 impl Character {
@@ -143,7 +156,8 @@ impl Character {
                     if let Some(limit) = options.joint_limit_rad {
                         joint = joint.limits(axis, [-limit, limit]);
                     }
-                    if options.joint_damping_n_m_s_per_rad > 0.0 {
+                    if options.joint_damping_in_solver && options.joint_damping_n_m_s_per_rad > 0.0
+                    {
                         joint = joint
                             .motor_model(axis, MotorModel::ForceBased)
                             .motor_velocity(axis, 0.0, options.joint_damping_n_m_s_per_rad);
@@ -155,13 +169,43 @@ impl Character {
             colliders.push(collider);
             joints.push(joint);
         }
+        let inertia_in_body = spec.segments.iter().map(CachedInertia::new).collect();
         Self {
             spec,
             bodies,
             colliders,
             joints,
             role: options.role,
+            inertia_in_body,
+            caller_joint_damping_n_m_s_per_rad: if options.joint_damping_in_solver
+                || options.role == CharacterRole::Ghost
+            {
+                0.0
+            } else {
+                options.joint_damping_n_m_s_per_rad.max(0.0)
+            },
         }
+    }
+
+    /// Segment `segment`'s inertia about its COM in the body frame, kg·m² (cached
+    /// [`crate::SegmentSpec::inertia_in_body_kg_m2`]).
+    pub fn inertia_in_body_kg_m2(&self, segment: usize) -> &DMat3 {
+        &self.inertia_in_body[segment].body
+    }
+
+    /// The joint friction [`Character::apply_joint_damping`] applies, N·m·s/rad (0 when
+    /// rapier's joint motors apply it, or for a ghost).
+    pub fn joint_damping_by_caller_n_m_s_per_rad(&self) -> f32 {
+        self.caller_joint_damping_n_m_s_per_rad
+    }
+
+    /// The inverse of [`Character::inertia_in_body_kg_m2`], 1/(kg·m²).
+    pub fn inverse_inertia_in_body(&self, segment: usize) -> &DMat3 {
+        &self.inertia_in_body[segment].inverse_body
+    }
+
+    pub(crate) fn cached_inertia(&self, segment: usize) -> &CachedInertia {
+        &self.inertia_in_body[segment]
     }
 
     /// The character's description.

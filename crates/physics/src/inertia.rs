@@ -75,14 +75,12 @@ impl Character {
     /// The mass distribution of every segment now.
     pub fn body_masses(&self, world: &PhysicsWorld, out: &mut Vec<BodyMass>) {
         out.clear();
-        for (seg, handle) in self.spec().segments.iter().zip(self.bodies()) {
+        for (s, (seg, handle)) in self.spec().segments.iter().zip(self.bodies()).enumerate() {
             let body = &world.rapier.bodies[*handle];
-            let r = DMat3::from_quat(body.rotation().as_dquat());
-            let local = seg.inertia_in_body_kg_m2();
             out.push(BodyMass {
                 mass_kg: seg.mass_kg,
                 com_m: body.center_of_mass().as_dvec3(),
-                inertia_kg_m2: r * local * r.transpose(),
+                inertia_kg_m2: self.cached_inertia(s).world(*body.rotation()),
             });
         }
     }

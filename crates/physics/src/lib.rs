@@ -26,6 +26,9 @@
 //!   implicit step also bounds the torque by the two bodies' own inertia, see
 //!   [`joint_servo_acceleration`]). The pure formulas are [`servo_acceleration`] and
 //!   [`joint_servo_acceleration`].
+//! - Joint friction: rapier joint motors by default, or [`Character::apply_joint_damping`]
+//!   (the same implicit viscous torque applied by the owner, cheaper; see
+//!   [`CharacterOptions::joint_damping_in_solver`]).
 //! - Placement: [`CharacterSpec::lowest_point_y_m`] and [`Targets::translate`] put the feet
 //!   on the floor.
 //! - Kinematic playback: [`Character::set_kinematic`], [`Character::move_kinematic`],
@@ -54,8 +57,10 @@
 //! # let _ = (Character::insert, CharacterOptions::default(), PhysicsWorld::new(&WorldSettings::default()));
 //! ```
 
+mod body_inertia;
 mod builder;
 mod character;
+mod damping;
 mod inertia;
 mod mapping;
 mod segment;
@@ -67,6 +72,7 @@ mod world;
 pub use character::{
     Character, CharacterOptions, CharacterRole, CharacterState, JointState, SegmentState,
 };
+pub use damping::implicit_damping_torque;
 pub use inertia::{BodyMass, outboard_inertia_into};
 pub use mapping::{MappingError, SegmentMapping, StartJoints, detect_start_joints};
 pub use segment::{SegmentKind, Side, TOE_SHARE_OF_FOOT};

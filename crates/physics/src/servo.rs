@@ -174,15 +174,18 @@ impl Character {
         let error = parent_rotation * rotation_vector(target_rotation * current.inverse());
         let velocity_error =
             parent_rotation * target_angular_velocity_rad_per_s - (child_angvel - parent_angvel);
-        let inverse_inertia = |segment: usize, rotation: Quat| {
-            let r = DMat3::from_quat(rotation.as_dquat());
-            let local = self.spec().segments[segment].inertia_in_body_kg_m2();
-            (r * local * r.transpose()).inverse()
+        let alpha = match form {
+            ServoForm::Explicit => servo_acceleration(form, gains, error, velocity_error, dt),
+            ServoForm::Stable => {
+                let inverse_inertia = |segment: usize, rotation: Quat| {
+                    self.cached_inertia(segment).world(rotation).inverse()
+                };
+                let mobility = (inverse_inertia(joint, child_rotation)
+                    + inverse_inertia(parent, parent_rotation))
+                    * *outboard_inertia_kg_m2;
+                joint_servo_acceleration(form, gains, error, velocity_error, dt, &mobility)
+            }
         };
-        let mobility = (inverse_inertia(joint, child_rotation)
-            + inverse_inertia(parent, parent_rotation))
-            * *outboard_inertia_kg_m2;
-        let alpha = joint_servo_acceleration(form, gains, error, velocity_error, dt, &mobility);
         let torque = (*outboard_inertia_kg_m2 * alpha.as_dvec3()).as_vec3();
         if !torque.is_finite() {
             return Vec3::ZERO;

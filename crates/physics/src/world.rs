@@ -21,7 +21,7 @@ impl Default for WorldSettings {
         Self {
             dt_s: 1.0 / 480.0,
             gravity_m_per_s2: Vec3::new(0.0, -9.81, 0.0),
-            solver_iterations: 4,
+            solver_iterations: 2,
             ground_friction: Some(1.0),
         }
     }

@@ -159,8 +159,12 @@ impl World {
                         reason: e.to_string(),
                     })?;
             }
-            let character =
-                Character::insert(&mut physics, body, &layout, &CharacterOptions::default());
+            // The KD controller applies the joint friction (cheaper than rapier's motors).
+            let body_options = CharacterOptions {
+                joint_damping_in_solver: false,
+                ..CharacterOptions::default()
+            };
+            let character = Character::insert(&mut physics, body, &layout, &body_options);
             let lift = lift_onto_floor(character.lowest_point_y_m(&physics));
             for o in &mut layout.origins_m {
                 *o += lift;

@@ -1,0 +1,158 @@
+//! The hot path as a small binary, for instruction-level profiling with
+//! `valgrind --tool=callgrind` (instruction counts stay stable on a loaded machine, unlike
+//! times), and the accuracy-versus-cost table behind the rapier solver settings.
+//!
+//! ```text
+//! cargo build --release -p kdcap-bench --example profile_step
+//! valgrind --tool=callgrind --toggle-collect='*run_steps*' \
+//!     target/release/examples/profile_step [standing|controller|scene] [STEPS]
+//! target/release/examples/profile_step accuracy
+//! ```
+//!
+//! `standing`: [`StandingCharacter::full_step`] (controller + rapier step); `controller`: the
+//! controller step alone; `scene`: the default scene's whole step. Settling happens outside
+//! `run_steps`, so `--toggle-collect` counts the steady state only. Env
+//! `KDCAP_SOLVER_ITERATIONS` and `KDCAP_STABILIZATION_ITERATIONS` override rapier's settings
+//! of the standing character.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use glam::Vec3;
+use kdcap_bench::{SceneFixture, StandingCharacter};
+
+type Error = Box<dyn std::error::Error>;
+
+#[inline(never)]
+fn run_steps(
+    mode: &str,
+    steps: usize,
+    standing: &mut StandingCharacter,
+    scene: Option<&mut SceneFixture>,
+) {
+    match (mode, scene) {
+        ("controller", _) => {
+            for _ in 0..steps {
+                black_box(standing.controller_step());
+                standing.clear_forces();
+            }
+        }
+        ("scene", Some(f)) => {
+            for _ in 0..steps {
+                f.step();
+            }
+        }
+        _ => {
+            for _ in 0..steps {
+                standing.full_step();
+            }
+        }
+    }
+}
+
+fn env_usize(name: &str) -> Option<usize> {
+    std::env::var(name).ok().and_then(|v| v.parse().ok())
+}
+
+fn set_solver(standing: &mut StandingCharacter, iterations: usize, stabilization: usize) {
+    let p = &mut standing.world.rapier.integration_parameters;
+    p.num_solver_iterations = iterations;
+    p.num_internal_stabilization_iterations = stabilization;
+}
+
+fn main() -> Result<(), Error> {
+    let mut args = std::env::args().skip(1);
+    let mode = args.next().unwrap_or_else(|| "standing".to_owned());
+    if mode == "accuracy" {
+        return accuracy();
+    }
+    let steps: usize = args.next().map_or(Ok(480), |s| s.parse())?;
+    let mut standing = StandingCharacter::new(0.0)?;
+    let defaults = &standing.world.rapier.integration_parameters;
+    let iterations = env_usize("KDCAP_SOLVER_ITERATIONS").unwrap_or(defaults.num_solver_iterations);
+    let stabilization = env_usize("KDCAP_STABILIZATION_ITERATIONS")
+        .unwrap_or(defaults.num_internal_stabilization_iterations);
+    set_solver(&mut standing, iterations, stabilization);
+    let mut scene = if mode == "scene" {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let scene = kdcap_scene::Scene::load(&root.join("scenes/default.ron"))?;
+        Some(SceneFixture::new(&scene, 1)?)
+    } else {
+        None
+    };
+    run_steps(&mode, steps, &mut standing, scene.as_mut());
+    println!(
+        "{mode}: {steps} steps ({iterations} solver iterations, {stabilization} stabilization), pelvis at {:.4} m",
+        standing.pelvis_height_m()
+    );
+    Ok(())
+}
+
+/// One second of the standing character, pushed forward on the chest (250 N for 0.2 s),
+/// under the KD controller or as a ragdoll (joint friction only): every body's COM per step
+/// and the worst joint separation.
+fn pushed(
+    iterations: usize,
+    stabilization: usize,
+    ragdoll: bool,
+) -> Result<(Vec<Vec3>, f32), Error> {
+    let mut s = StandingCharacter::new(0.0)?;
+    set_solver(&mut s, iterations, stabilization);
+    let character = s.character().clone();
+    let chest = character.bodies()[2];
+    let mut scratch = Vec::new();
+    let mut coms = Vec::new();
+    let mut worst = 0.0_f32;
+    for step in 0..480 {
+        if ragdoll {
+            character.apply_joint_damping(&mut s.world, &mut scratch);
+        } else {
+            s.controller_step();
+        }
+        if step < 96 {
+            s.world.rapier.bodies[chest].add_force(Vec3::Z * 250.0, true);
+        }
+        s.physics_step();
+        worst = worst.max(character.max_joint_separation_m(&s.world));
+        coms.extend(
+            character
+                .bodies()
+                .iter()
+                .map(|h| s.world.rapier.bodies[*h].center_of_mass()),
+        );
+    }
+    Ok((coms, worst))
+}
+
+/// The accuracy of rapier's solver settings against a 32-iteration reference.
+fn accuracy() -> Result<(), Error> {
+    for ragdoll in [false, true] {
+        let what = if ragdoll {
+            "ragdoll falling"
+        } else {
+            "KD-controlled, pushed"
+        };
+        println!(
+            "{what}: iterations, stabilization | worst joint separation mm | max / rms COM deviation from 32 iterations mm"
+        );
+        let (reference, _) = pushed(32, 1, ragdoll)?;
+        for (iterations, stabilization) in [(1, 1), (2, 0), (2, 1), (3, 1), (4, 0), (4, 1), (8, 1)]
+        {
+            let (coms, separation) = pushed(iterations, stabilization, ragdoll)?;
+            let d: Vec<f32> = coms
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| a.distance(*b))
+                .collect();
+            let max = d.iter().copied().fold(0.0, f32::max);
+            let rms = (d.iter().map(|x| x * x).sum::<f32>() / d.len() as f32).sqrt();
+            println!(
+                "{iterations} {stabilization} | {:.3} | {:.2} / {:.2}",
+                separation * 1e3,
+                max * 1e3,
+                rms * 1e3
+            );
+        }
+    }
+    Ok(())
+}
