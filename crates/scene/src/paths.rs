@@ -53,7 +53,8 @@ pub fn outside_reason(path: &Path) -> Option<String> {
 }
 
 /// Finds the line of each string literal in a scene file's text, in the order the fields are
-/// checked: the `n`-th check of the same value finds its `n`-th occurrence.
+/// checked: the `n`-th check of the same value after the same key (`Clip(`, `StandIn(`,
+/// `mesh:`) finds its `n`-th occurrence there.
 #[derive(Debug)]
 pub struct LiteralLines<'a> {
     text: &'a str,
@@ -69,27 +70,40 @@ impl<'a> LiteralLines<'a> {
         }
     }
 
-    /// The line (from 1) of the next occurrence of the RON string literal of `value`, if
-    /// written plainly (no escapes, no raw string).
-    pub fn next_line(&mut self, value: &str) -> Option<usize> {
+    /// The line (from 1) of the next occurrence of the RON string literal of `value` written
+    /// right after `key` (a variant name with its `(`, or a field name with its `:`; spaces
+    /// between them allowed), if written plainly (no escapes, no raw string).
+    pub fn next_line(&mut self, key: &str, value: &str) -> Option<usize> {
         let needle = format!("\"{value}\"");
-        let nth = self.seen.entry(needle.clone()).or_insert(0);
-        let (offset, _) = self.text.match_indices(&needle).nth(*nth)?;
+        let nth = self.seen.entry(format!("{key}{needle}")).or_insert(0);
+        let (offset, _) = self
+            .text
+            .match_indices(&needle)
+            .filter(|(at, _)| {
+                let before = self.text[..*at].trim_end();
+                let before = before
+                    .strip_suffix('(')
+                    .or_else(|| before.strip_suffix(':'))
+                    .unwrap_or(before);
+                before.trim_end().ends_with(key)
+            })
+            .nth(*nth)?;
         *nth += 1;
         Some(self.text[..offset].matches('\n').count() + 1)
     }
 }
 
 /// Checks one asset path field against `rule`: `field` is its path in the file's structure
-/// (`characters[0].source`, `objects[2].mesh`), `origin` the scene file, `lines` its text.
+/// (`characters[0].source`, `objects[2].mesh`), `key` what precedes the path in the text
+/// (`Clip`, `mesh`; see [`LiteralLines::next_line`]), `origin` the scene file, `lines` its text.
 pub fn check_asset_path(
     rule: PathRule,
     lines: &mut LiteralLines<'_>,
     origin: &Path,
-    field: &str,
+    (field, key): (&str, &str),
     path: &Path,
 ) -> Result<(), SceneError> {
-    let line = lines.next_line(&path.to_string_lossy());
+    let line = lines.next_line(key, &path.to_string_lossy());
     if rule == PathRule::AllowOutside {
         return Ok(());
     }
@@ -121,11 +135,14 @@ impl Scene {
         for (i, c) in self.characters.iter().enumerate() {
             let field = format!("characters[{i}].source");
             match &c.source {
-                SourceSpec::Performance(p) | SourceSpec::Clip(p) => {
-                    check_asset_path(rule, &mut lines, origin, &field, p)?;
+                SourceSpec::Performance(p) => {
+                    check_asset_path(rule, &mut lines, origin, (&field, "Performance"), p)?;
+                }
+                SourceSpec::Clip(p) => {
+                    check_asset_path(rule, &mut lines, origin, (&field, "Clip"), p)?;
                 }
                 SourceSpec::StandIn(name) => {
-                    let line = lines.next_line(name);
+                    let line = lines.next_line("StandIn", name);
                     if kdcap_performer::builtin_script(name).is_none() {
                         return Err(SceneError::Field {
                             path: origin.to_owned(),
@@ -174,13 +191,15 @@ mod tests {
     }
 
     #[test]
-    fn lines_follow_the_order_of_checks() {
-        let text = "(\n a: \"x\",\n b: \"y\",\n c: \"x\",\n)";
+    fn lines_follow_the_order_of_checks_and_the_key() {
+        let text = "(\n name: \"x\",\n a: Clip(\"x\"),\n b: StandIn( \"y\" ),\n c: Clip (\"x\"),\n mesh :\n \"x\",\n)";
         let mut lines = LiteralLines::new(text);
-        assert_eq!(lines.next_line("x"), Some(2));
-        assert_eq!(lines.next_line("y"), Some(3));
-        assert_eq!(lines.next_line("x"), Some(4));
-        assert_eq!(lines.next_line("x"), None);
+        assert_eq!(lines.next_line("Clip", "x"), Some(3));
+        assert_eq!(lines.next_line("StandIn", "y"), Some(4));
+        assert_eq!(lines.next_line("Clip", "x"), Some(5));
+        assert_eq!(lines.next_line("Clip", "x"), None);
+        assert_eq!(lines.next_line("mesh", "x"), Some(7));
+        assert_eq!(lines.next_line("name", "x"), Some(2));
     }
 
     fn parse(text: &str, rule: PathRule) -> Result<Scene, SceneError> {
@@ -232,5 +251,13 @@ mod tests {
             err.contains("tetherball") && err.contains("tug_of_war"),
             "{err}"
         );
+        // The line is the source's, not that of the same string written earlier.
+        let err = parse(
+            "(characters: [(\n  name: \"giant2\",\n  source: StandIn(\"giant2\"))])",
+            PathRule::AllowOutside,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.starts_with("s/t.ron:3: characters[0].source:"), "{err}");
     }
 }
