@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 use clap::Args;
-use kdcap_net::{ClientConfig, ClientSource, run_client, tls};
+use kdcap_net::{ClientConfig, ClientSource, NetError, run_client, tls};
 
 use super::net_serve::parse_address;
 
@@ -50,42 +50,44 @@ fn parse_source(text: &str) -> Result<ClientSource, String> {
 
 const KNOWN_SERVERS: &str = "known_servers";
 
-/// The fingerprint to trust for `server`: the one given (then remembered), or the one
-/// remembered for the address.
+/// The fingerprint to trust for `server`: the one given, or the one remembered for the
+/// address in `dir`.
 fn trusted_fingerprint(
     server: SocketAddr,
     given: Option<&str>,
     dir: &Path,
 ) -> anyhow::Result<String> {
-    let path = dir.join(KNOWN_SERVERS);
-    let known = std::fs::read_to_string(&path).unwrap_or_default();
-    let remembered = known.lines().find_map(|line| {
-        let (addr, fingerprint) = line.split_once(' ')?;
-        (addr == server.to_string()).then(|| fingerprint.trim().to_owned())
-    });
-    let Some(given) = given else {
-        return remembered.ok_or_else(|| {
+    if let Some(given) = given {
+        return Ok(tls::parse_fingerprint(given)?);
+    }
+    let known = std::fs::read_to_string(dir.join(KNOWN_SERVERS)).unwrap_or_default();
+    known
+        .lines()
+        .find_map(|line| {
+            let (addr, fingerprint) = line.split_once(' ')?;
+            (addr == server.to_string()).then(|| fingerprint.trim().to_owned())
+        })
+        .ok_or_else(|| {
             anyhow::anyhow!(
                 "the certificate of {server} is not known here: pass --trust-fingerprint HEX (kdcap serve prints it)"
             )
-        });
-    };
-    let fingerprint = tls::parse_fingerprint(given)?;
-    if remembered.as_deref() != Some(fingerprint.as_str()) {
-        let mut lines: Vec<String> = known
-            .lines()
-            .filter(|l| {
-                l.split_once(' ')
-                    .is_none_or(|(a, _)| a != server.to_string())
-            })
-            .map(str::to_owned)
-            .collect();
-        lines.push(format!("{server} {fingerprint}"));
-        std::fs::create_dir_all(dir)
-            .and_then(|()| std::fs::write(&path, lines.join("\n") + "\n"))
-            .with_context(|| format!("remembering the fingerprint in {}", path.display()))?;
-    }
-    Ok(fingerprint)
+        })
+}
+
+/// Remembers `fingerprint` for `server` in `dir` (once the server proved it holds it).
+fn remember_fingerprint(server: SocketAddr, fingerprint: &str, dir: &Path) -> anyhow::Result<()> {
+    let path = dir.join(KNOWN_SERVERS);
+    let known = std::fs::read_to_string(&path).unwrap_or_default();
+    let address = server.to_string();
+    let mut lines: Vec<String> = known
+        .lines()
+        .filter(|l| l.split_once(' ').is_none_or(|(a, _)| a != address))
+        .map(str::to_owned)
+        .collect();
+    lines.push(format!("{address} {fingerprint}"));
+    std::fs::create_dir_all(dir)
+        .and_then(|()| std::fs::write(&path, lines.join("\n") + "\n"))
+        .with_context(|| format!("remembering the fingerprint in {}", path.display()))
 }
 
 /// Runs `kdcap join`.
@@ -110,7 +112,12 @@ pub fn run(args: &JoinArgs) -> anyhow::Result<()> {
         source: args.source.clone(),
         seconds: args.seconds,
     };
-    let report = run_client(&config)?;
+    let result = run_client(&config);
+    // A refusal comes after the handshake: the certificate was the trusted one.
+    if matches!(result, Ok(_) | Err(NetError::Refused(_))) && args.trust_fingerprint.is_some() {
+        remember_fingerprint(args.server, &config.fingerprint, &dir)?;
+    }
+    let report = result?;
     let json = report.to_json();
     match &args.report {
         Some(path) => std::fs::write(path, format!("{json}\n"))

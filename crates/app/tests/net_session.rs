@@ -1,0 +1,272 @@
+//! `kdcap serve` and `kdcap join` as real processes on loopback: two actors play the tug of
+//! war for 30 s and agree with the server on the state; a client killed mid-session comes
+//! back to its character; wrong, missing and untrusted credentials are refused.
+
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+
+use std::io::{BufRead as _, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+use serde_json::Value;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A running `kdcap serve` and what it printed.
+struct Served {
+    child: Child,
+    addr: String,
+    token: String,
+    fingerprint: String,
+    report: PathBuf,
+}
+
+fn serve(scene: &Path, seconds: f64, dir: &Path) -> Served {
+    let report = dir.join("server.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kdcap"))
+        .args([
+            "serve",
+            scene.to_str().unwrap(),
+            "--listen",
+            "127.0.0.1:0",
+            "--headless",
+        ])
+        .args([
+            "--seconds",
+            &seconds.to_string(),
+            "--report",
+            report.to_str().unwrap(),
+        ])
+        .args(["--cert-dir", dir.join("certs").to_str().unwrap()])
+        .current_dir(workspace())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let mut field = |name: &str| {
+        let line = lines.next().unwrap().unwrap();
+        line.strip_prefix(&format!("{name}: "))
+            .unwrap_or_else(|| panic!("{line}"))
+            .to_owned()
+    };
+    let (addr, token, fingerprint) = (field("listening"), field("token"), field("fingerprint"));
+    assert_eq!(fingerprint.len(), 64);
+    Served {
+        child,
+        addr,
+        token,
+        fingerprint,
+        report,
+    }
+}
+
+fn join(served: &Served, character: &str, source: &str, report: &Path, extra: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_kdcap"));
+    command
+        .args([
+            "join",
+            &served.addr,
+            "--as",
+            character,
+            "--source",
+            source,
+            "--headless",
+        ])
+        .args(["--report", report.to_str().unwrap()])
+        .args([
+            "--trust-dir",
+            report.parent().unwrap().join("trust").to_str().unwrap(),
+        ])
+        .args(extra)
+        .current_dir(workspace());
+    command
+}
+
+fn credentials(served: &Served) -> [&str; 4] {
+    [
+        "--token",
+        &served.token,
+        "--trust-fingerprint",
+        &served.fingerprint,
+    ]
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The client's last state hash is the one the server sent for that step.
+fn check_agrees(client: &Value, server: &Value) {
+    let step = client["last_state_step"].as_u64().unwrap();
+    let sent = server["recent_states"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["step"] == step)
+        .unwrap_or_else(|| panic!("step {step} not among the server's recent states"));
+    assert_eq!(client["last_state_hash"], sent["state_hash"], "{client}");
+    assert_eq!(client["end_reason"], "server ended the session", "{client}");
+    assert_eq!(client["session_end"]["step"], server["scene"]["steps"]);
+    assert_eq!(
+        client["session_end"]["state_hash"],
+        server["scene"]["state_hash"]
+    );
+}
+
+fn link<'a>(server: &'a Value, character: &str) -> &'a Value {
+    server["clients"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["character"] == character)
+        .unwrap()
+}
+
+#[test]
+fn two_remote_actors_play_the_tug_of_war_for_30_seconds() {
+    let dir = tempfile::tempdir().unwrap();
+    let served = serve(&workspace().join("scenes/tug_of_war.ron"), 30.0, dir.path());
+    let reports = [dir.path().join("red.json"), dir.path().join("blue.json")];
+    let creds = credentials(&served);
+    let mut red = join(&served, "red", "standin:tug_of_war", &reports[0], &creds)
+        .spawn()
+        .unwrap();
+    let mut blue = join(&served, "1", "standin:tug_of_war", &reports[1], &creds)
+        .spawn()
+        .unwrap();
+    assert!(red.wait().unwrap().success());
+    assert!(blue.wait().unwrap().success());
+    let mut child = served.child;
+    assert!(child.wait().unwrap().success());
+    let server = read_json(&served.report);
+    assert_eq!(server["scene"]["steps"], 30 * 480);
+    for (name, path) in ["red", "blue"].iter().zip(&reports) {
+        let client = read_json(path);
+        assert_eq!(client["character"], *name);
+        check_agrees(&client, &server);
+        // Two characters' states at 120 Hz for most of 30 s, nearly all of them arrive.
+        assert!(
+            client["states_received"].as_u64().unwrap() > 2 * 120 * 25,
+            "{client}"
+        );
+        assert!(
+            client["downlink_loss_fraction"].as_f64().unwrap() < 0.02,
+            "{client}"
+        );
+        let link = link(&server, name);
+        // Each character was fed by its own client: its link counted that client's samples.
+        let sent = client["samples_sent"].as_u64().unwrap();
+        let received = link["samples_received"].as_u64().unwrap();
+        assert!(
+            sent > 120 * 25 && received + 5 >= sent && received <= sent,
+            "{link} {client}"
+        );
+        assert!(
+            link["samples_accepted"].as_u64().unwrap() as f64 > 0.95 * received as f64,
+            "{link}"
+        );
+        assert_eq!(link["reconnects"], 0);
+        assert!(link["rtt_ms_p50"].as_f64().unwrap() > 0.0, "{link}");
+    }
+    for c in server["scene"]["characters"].as_array().unwrap() {
+        assert_eq!(c["nan_events"], 0, "{c}");
+    }
+}
+
+const TWO_CHARACTERS: &str = r#"(
+    characters: [
+        (name: "left", source: StandIn("default"), root: (offset_m: (-1.5, 0.0, 0.0))),
+        (name: "right", source: StandIn("default"), root: (offset_m: (1.5, 0.0, 0.0))),
+    ],
+)"#;
+
+#[test]
+fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("two.ron");
+    std::fs::write(&scene, TWO_CHARACTERS).unwrap();
+    let served = serve(&scene, 12.0, dir.path());
+    let creds = credentials(&served);
+    let report = dir.path().join("left.json");
+    let mut first = join(&served, "left", "standin:stroll", &report, &creds)
+        .spawn()
+        .unwrap();
+    // Refusals meanwhile: wrong token, none, an untrusted certificate.
+    let refused = |extra: &[&str], expect: &str| {
+        let out = join(
+            &served,
+            "right",
+            "standin:stroll",
+            &dir.path().join("r.json"),
+            extra,
+        )
+        .output()
+        .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains(expect), "{expect}: {stderr}");
+    };
+    refused(
+        &[
+            "--token",
+            "nope",
+            "--trust-fingerprint",
+            &served.fingerprint,
+        ],
+        "wrong token",
+    );
+    refused(&["--trust-fingerprint", &served.fingerprint], "no token");
+    refused(
+        &[
+            "--token",
+            &served.token,
+            "--trust-fingerprint",
+            &"ab".repeat(32),
+        ],
+        "fingerprint",
+    );
+    std::thread::sleep(Duration::from_secs(2));
+    first.kill().unwrap();
+    first.wait().unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    // The address is remembered with its fingerprint: the token is enough now.
+    let again = join(
+        &served,
+        "left",
+        "standin:stroll",
+        &report,
+        &["--token", &served.token],
+    )
+    .output()
+    .unwrap();
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let mut child = served.child;
+    assert!(child.wait().unwrap().success());
+    let server = read_json(&served.report);
+    let client = read_json(&report);
+    check_agrees(&client, &server);
+    assert!(
+        client["states_received"].as_u64().unwrap() > 500,
+        "{client}"
+    );
+    let left = link(&server, "left");
+    assert_eq!(left["joins"], 2, "{left}");
+    assert_eq!(left["reconnects"], 1, "{left}");
+    assert_eq!(left["connected_at_end"], true, "{left}");
+    assert!(
+        left["samples_accepted"].as_u64().unwrap() > 120 * 5,
+        "{left}"
+    );
+    assert_eq!(server["refused_joins"], 2, "{server}");
+    assert_eq!(link(&server, "right")["joins"], 0);
+    for c in server["scene"]["characters"].as_array().unwrap() {
+        assert_eq!(c["nan_events"], 0, "{c}");
+    }
+}
