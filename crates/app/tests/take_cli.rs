@@ -1,6 +1,7 @@
 //! Takes from the command line: `kdcap run --headless --record DIR` and `kdcap replay DIR`
 //! (byte-equal outputs without changes, other ones with `--set`), a take killed with
-//! SIGKILL reads back with at most a second missing, an unwritable take folder fails at once.
+//! SIGKILL reads back with at most a second missing (BVH, samples, glTF), an unwritable take
+//! folder fails at once.
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
@@ -108,7 +109,7 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_kdcap"))
         .args([
             "run",
-            "scenes/default.ron",
+            "scenes/tetherball.ron",
             "--headless",
             "--seconds",
             "100000",
@@ -147,6 +148,26 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
     );
     assert_eq!(clip.skeleton(), &contents.samples[0].header.skeleton);
     assert!(!take.join("report.json").exists(), "killed before the end");
+
+    // The glTF names no more bytes than its files hold, and its keys trail the BVH by at
+    // most a flush.
+    let gltf: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(take.join("objects.gltf")).unwrap()).unwrap();
+    for buffer in gltf["buffers"].as_array().unwrap() {
+        let file = take.join(buffer["uri"].as_str().unwrap());
+        let on_disk = std::fs::metadata(&file).unwrap().len();
+        assert!(
+            buffer["byteLength"].as_u64().unwrap() <= on_disk,
+            "{buffer}"
+        );
+    }
+    let animation = &gltf["animations"][0];
+    let input = animation["samplers"][0]["input"].as_u64().unwrap() as usize;
+    let keys = gltf["accessors"][input]["count"].as_u64().unwrap() as usize;
+    assert!(
+        keys <= frames && frames - keys <= 120,
+        "{keys} keys, {frames} frames"
+    );
 }
 
 #[test]
