@@ -250,3 +250,53 @@ fn a_take_with_objects_replays_to_the_same_gltf_bytes() {
     assert_eq!(bin.len(), 241 * 12);
     assert!(bin[..12] != bin[bin.len() - 12..], "the ball never moved");
 }
+
+#[test]
+fn replay_commands_replace_the_takes_and_are_recorded() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (take, other) = (tmp.path().join("take"), tmp.path().join("other"));
+    let recorded = record(&take);
+    let commands = CommandList::parse(
+        r#"[(at_s: 0.5, character: "actor", command: Gains("kp=10"))]"#,
+        Path::new("other.ron"),
+    )
+    .unwrap();
+    let replayed = replay(
+        &take,
+        &ReplayChanges {
+            commands: Some(commands),
+            record: Some(other.clone()),
+            ..ReplayChanges::default()
+        },
+    );
+    assert_ne!(replayed.report.state_hash, recorded.report.state_hash);
+    let listed = TakeContents::read(&other).unwrap().commands;
+    assert_eq!(listed.len(), 1);
+    assert_eq!(listed[0].step, 240);
+    assert_eq!(
+        listed[0].command,
+        kdcap_scene::Command::Gains("kp=10".into())
+    );
+}
+
+#[test]
+fn a_missing_or_damaged_take_is_an_error_naming_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let missing = replay_take(&tmp.path().join("none"), &ReplayChanges::default(), |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(missing.contains("run.ron"), "{missing}");
+    let take = tmp.path().join("take");
+    record(&take);
+    let samples = take.join("inputs/actor.samples");
+    let mut bytes = read(&samples);
+    bytes[3] = b'X';
+    std::fs::write(&samples, &bytes).unwrap();
+    let damaged = replay_take(&take, &ReplayChanges::default(), |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        damaged.contains("actor.samples") && damaged.contains("magic"),
+        "{damaged}"
+    );
+}
