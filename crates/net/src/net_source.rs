@@ -14,6 +14,18 @@ use kdcap_mocap::{
 /// at 120 Hz); more are dropped and counted.
 pub const UPLINK_QUEUE: usize = 512;
 
+/// Ages kept for the percentiles at most.
+const MAX_AGES_KEPT: usize = 200_000;
+
+/// What a [`NetSource`] tells the network side after every poll.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SourceStats {
+    /// Conditioning counts, cumulative over restarts.
+    pub(crate) conditioning: ConditionCounters,
+    /// Capture → the step that used the sample, seconds on the server's clock, per accepted sample.
+    pub(crate) step_ages_s: Vec<f64>,
+}
+
 /// What the network side sends a character's source.
 #[derive(Debug)]
 pub(crate) enum Uplink {
@@ -46,19 +58,19 @@ pub struct NetSource {
     receiver: Receiver<Uplink>,
     config: ConditioningConfig,
     conditioner: Conditioner,
-    counters: Arc<Mutex<ConditionCounters>>,
+    stats: Arc<Mutex<SourceStats>>,
     /// Counters of conditioners replaced at restarts.
     earlier: ConditionCounters,
 }
 
 impl NetSource {
-    /// A source for a character on `skeleton`, and the sender that feeds it; `counters`
-    /// receives the conditioning counts after every poll (cumulative over restarts).
+    /// A source for a character on `skeleton`, and the sender that feeds it; `stats`
+    /// receives the conditioning counts and sample ages after every poll.
     pub(crate) fn new(
         name: String,
         skeleton: Skeleton,
         config: ConditioningConfig,
-        counters: Arc<Mutex<ConditionCounters>>,
+        stats: Arc<Mutex<SourceStats>>,
     ) -> (Self, UplinkSender) {
         let (sender, receiver) = std::sync::mpsc::sync_channel(UPLINK_QUEUE);
         let conditioner = Conditioner::new(skeleton.joint_count(), config);
@@ -69,7 +81,7 @@ impl NetSource {
                 receiver,
                 config,
                 conditioner,
-                counters,
+                stats,
                 earlier: ConditionCounters::default(),
             },
             UplinkSender(sender),
@@ -109,6 +121,7 @@ impl LiveSource for NetSource {
     fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
         let wall_s = monotonic_now_s();
         let mut accepted = false;
+        let mut stats = self.stats.lock().unwrap_or_else(PoisonError::into_inner);
         while let Ok(uplink) = self.receiver.try_recv() {
             match uplink {
                 Uplink::Restart => {
@@ -119,6 +132,9 @@ impl LiveSource for NetSource {
                 Uplink::Sample(sample) => {
                     if let Ok(good) = self.conditioner.offer(&sample, wall_s) {
                         accepted = true;
+                        if stats.step_ages_s.len() < MAX_AGES_KEPT {
+                            stats.step_ages_s.push(wall_s - good.capture_time_s);
+                        }
                         out.push(Sample {
                             sequence: good.sequence,
                             capture_time_s: now_s - (wall_s - good.capture_time_s),
@@ -131,8 +147,7 @@ impl LiveSource for NetSource {
         if !accepted {
             self.conditioner.note_empty_poll();
         }
-        let total = self.total();
-        *self.counters.lock().unwrap_or_else(PoisonError::into_inner) = total;
+        stats.conditioning = self.total();
     }
 }
 
@@ -168,12 +183,12 @@ mod tests {
 
     #[test]
     fn fresh_samples_pass_on_the_simulation_clock_and_stale_ones_are_counted() {
-        let counters = Arc::new(Mutex::new(ConditionCounters::default()));
+        let stats = Arc::new(Mutex::new(SourceStats::default()));
         let config = ConditioningConfig {
             filter: None,
             ..ConditioningConfig::default()
         };
-        let (mut source, sender) = NetSource::new("n".into(), skeleton(), config, counters.clone());
+        let (mut source, sender) = NetSource::new("n".into(), skeleton(), config, stats.clone());
         let now = monotonic_now_s();
         assert!(sender.offer(sample(1, now - 0.01)));
         assert!(sender.offer(sample(2, now - 10.0)));
@@ -182,25 +197,29 @@ mod tests {
         assert_eq!(out.len(), 1);
         let age = 100.0 - out[0].capture_time_s;
         assert!(age > 0.009 && age < 0.5, "{age}");
-        assert_eq!(counters.lock().unwrap().stale, 1);
+        assert_eq!(stats.lock().unwrap().conditioning.stale, 1);
+        let ages = stats.lock().unwrap().step_ages_s.clone();
+        assert!(
+            ages.len() == 1 && ages[0] > 0.009 && ages[0] < 0.5,
+            "{ages:?}"
+        );
         // A restart accepts a new client's numbering from 0; the counts carry over.
         assert!(sender.offer(Uplink::Restart));
         assert!(sender.offer(sample(0, monotonic_now_s())));
         out.clear();
         source.poll(101.0, &mut out);
         assert_eq!(out.len(), 1);
-        let c = *counters.lock().unwrap();
+        let c = stats.lock().unwrap().conditioning;
         assert_eq!((c.accepted, c.stale, c.out_of_order), (2, 1, 0));
     }
 
     #[test]
     fn a_full_queue_refuses() {
-        let counters = Arc::new(Mutex::new(ConditionCounters::default()));
         let (_source, sender) = NetSource::new(
             "n".into(),
             skeleton(),
             ConditioningConfig::default(),
-            counters,
+            Arc::default(),
         );
         let refused = (0..UPLINK_QUEUE as u64 + 5)
             .filter(|&k| !sender.offer(sample(k, 0.0)))

@@ -77,6 +77,11 @@ pub struct ClientLinkReport {
     pub sample_age_ms_p50: f64,
     /// The same, 99th percentile.
     pub sample_age_ms_p99: f64,
+    /// Capture → the simulation step that used the sample (its state is the first to contain
+    /// it), milliseconds on the server's clock, median over accepted samples.
+    pub sample_to_step_ms_p50: f64,
+    /// The same, 99th percentile.
+    pub sample_to_step_ms_p99: f64,
 }
 
 /// What a client measured.

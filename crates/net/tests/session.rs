@@ -109,11 +109,12 @@ fn a_lossy_link_holds_and_the_reports_show_the_loss() {
     let link = &report.clients[0];
     assert!((0.05..0.2).contains(&link.uplink_loss_fraction), "{link:?}");
     // With 0–50 ms of jitter on 8 ms spacing many samples arrive behind a newer one: they are
-    // rejected (the newest wins); every sample is accounted for.
+    // rejected (the newest wins); every sample is accounted for (but those that arrived in
+    // the last moments, after the final step polled the queue).
     assert!(link.samples_accepted > 250, "{link:?}");
     assert!(link.samples_out_of_order > 50, "{link:?}");
     assert!(
-        link.samples_accepted + link.samples_rejected + 5 >= link.samples_received,
+        link.samples_accepted + link.samples_rejected + 30 >= link.samples_received,
         "{link:?}"
     );
     assert!(link.rtt_ms_p50 > 5.0, "{link:?}");

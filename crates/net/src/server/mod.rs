@@ -10,14 +10,14 @@ use std::sync::atomic::{AtomicU32, AtomicUsize};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use kdcap_mocap::{ConditionCounters, ConditioningConfig};
+use kdcap_mocap::ConditioningConfig;
 use kdcap_scene::{RunOptions, Scene, World, open_source};
 use tokio::sync::watch;
 
 use crate::NetError;
 use crate::clock::percentile;
 use crate::datagram::MAX_SEGMENTS;
-use crate::net_source::NetSource;
+use crate::net_source::{NetSource, SourceStats};
 use crate::report::{ClientLinkReport, ServerReport};
 use crate::tls::{ServerIdentity, random_token};
 use session::{SessionCounters, Shared, Slot, lock};
@@ -136,7 +136,7 @@ impl Server {
                     ),
                 });
             }
-            let counters = Arc::new(Mutex::new(ConditionCounters::default()));
+            let counters = Arc::new(Mutex::new(SourceStats::default()));
             let spec = &scene.characters[index];
             let metres_per_unit = if spec.root.is_identity() {
                 1.0
@@ -306,7 +306,7 @@ impl Server {
 fn swap_in_net_source(
     character: &mut kdcap_scene::DrivenCharacter,
     config: ConditioningConfig,
-    counters: &Arc<Mutex<ConditionCounters>>,
+    counters: &Arc<Mutex<SourceStats>>,
     wrap: impl FnOnce(Box<dyn kdcap_mocap::LiveSource>) -> Box<dyn kdcap_mocap::LiveSource>,
 ) -> (kdcap_mocap::Skeleton, crate::net_source::UplinkSender) {
     let name = format!("remote:{}", character.name);
@@ -327,7 +327,8 @@ fn swap_in_net_source(
 
 fn link_report(slot: &Slot, connected_at_end: bool) -> ClientLinkReport {
     let stats = lock(&slot.stats);
-    let conditioning = *lock(&slot.conditioning);
+    let source = lock(&slot.source);
+    let conditioning = source.conditioning;
     let ms = |v: &[f64], p: f64| percentile(v, p) * 1000.0;
     let rejected_by_conditioning = conditioning.rejected();
     let samples_rejected =
@@ -356,5 +357,7 @@ fn link_report(slot: &Slot, connected_at_end: bool) -> ClientLinkReport {
         rtt_ms_p99: ms(&stats.rtts_s, 99.0),
         sample_age_ms_p50: ms(&stats.ages_s, 50.0),
         sample_age_ms_p99: ms(&stats.ages_s, 99.0),
+        sample_to_step_ms_p50: ms(&source.step_ages_s, 50.0),
+        sample_to_step_ms_p99: ms(&source.step_ages_s, 99.0),
     }
 }

@@ -5,13 +5,13 @@ use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::Duration;
 
-use kdcap_mocap::{ConditionCounters, Pose, Sample, Skeleton, monotonic_now_s};
+use kdcap_mocap::{Pose, Sample, Skeleton, monotonic_now_s};
 use tokio::sync::{mpsc, watch};
 
 use crate::clock::ClockEstimator;
 use crate::control::{ControlMessage, Welcome, read_message, write_message};
 use crate::datagram::{Datagram, SampleDatagram, decode_datagram};
-use crate::net_source::{Uplink, UplinkSender};
+use crate::net_source::{SourceStats, Uplink, UplinkSender};
 
 /// How long a new connection has to open its control stream and join, seconds.
 const JOIN_TIMEOUT: Duration = Duration::from_secs(5);
@@ -61,7 +61,7 @@ pub(crate) struct Slot {
     pub(crate) holder: Mutex<Option<Holder>>,
     pub(crate) stats: Mutex<LinkStats>,
     /// Written by the character's [`NetSource`](crate::NetSource) after every poll.
-    pub(crate) conditioning: Arc<Mutex<ConditionCounters>>,
+    pub(crate) source: Arc<Mutex<SourceStats>>,
 }
 
 impl Slot {
@@ -70,7 +70,7 @@ impl Slot {
         index: u16,
         skeleton: Skeleton,
         uplink: UplinkSender,
-        conditioning: Arc<Mutex<ConditionCounters>>,
+        source: Arc<Mutex<SourceStats>>,
     ) -> Self {
         Self {
             name,
@@ -81,7 +81,7 @@ impl Slot {
             uplink,
             holder: Mutex::new(None),
             stats: Mutex::new(LinkStats::default()),
-            conditioning,
+            source,
         }
     }
 }
