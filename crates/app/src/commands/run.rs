@@ -120,12 +120,11 @@ pub fn run(
         Some(path) => CommandList::load(path)?,
         None => CommandList::default(),
     };
-    let (world, report, take_error) = match &args.record {
-        Some(dir) => super::take::run_recorded(&args.scene, &options, &commands, dir)?,
-        None => {
-            let (world, report) = run_headless_keeping_world(&scene, &options, &commands)?;
-            (world, report, None)
-        }
+    let (world, report, take_error) = if let Some(dir) = &args.record {
+        super::take::run_recorded(&args.scene, &options, &commands, dir)?
+    } else {
+        let (world, report) = run_headless_keeping_world(&scene, &options, &commands)?;
+        (world, report, None)
     };
     if let Some(path) = screenshot {
         let mut snap = Snapshot::default();
