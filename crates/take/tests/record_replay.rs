@@ -88,6 +88,21 @@ fn a_take_replays_bit_for_bit_and_other_gains_change_it() {
     let last = clip.pose(clip.frame_count() - 1).root_translation();
     assert!(first.is_finite() && last.is_finite());
 
+    // Recording does not touch the simulation: a plain run ends in the same state.
+    let plain = run_scene(
+        &default_scene(),
+        &RunOptions {
+            seconds: Some(SECONDS),
+            ..RunOptions::default()
+        },
+        &commands(),
+        None,
+        |_| {},
+    )
+    .unwrap();
+    assert!(plain.take.is_none());
+    assert_eq!(plain.report.state_hash, recorded.report.state_hash);
+
     // Replay without changes: the same state and the same bytes.
     let replayed = replay(
         &take,
