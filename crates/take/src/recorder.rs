@@ -251,16 +251,19 @@ impl TakeRecorder {
         });
     }
 
-    /// Writes everything still queued and `report.json`; returns what the take holds, or the
-    /// error that stopped the recording.
-    pub fn finish(mut self, report: &Report) -> Result<TakeSummary, TakeError> {
+    /// Writes everything still queued and, given a report, `report.json` (the GUI, stopping
+    /// a recording mid-run, may have none); returns what the take holds, or the error that
+    /// stopped the recording.
+    pub fn finish(mut self, report: Option<&Report>) -> Result<TakeSummary, TakeError> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
         self.flush_now(true)?;
-        let path = self.dir.join("report.json");
-        std::fs::write(&path, format!("{}\n", report.to_json()))
-            .map_err(|e| TakeError::io(&path, e))?;
+        if let Some(report) = report {
+            let path = self.dir.join("report.json");
+            std::fs::write(&path, format!("{}\n", report.to_json()))
+                .map_err(|e| TakeError::io(&path, e))?;
+        }
         Ok(TakeSummary {
             dir: self.dir.clone(),
             frames: self
