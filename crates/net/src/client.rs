@@ -25,7 +25,7 @@ const INITIAL_PROBES: u32 = 8;
 /// Clock probes while streaming, one per this interval.
 const PROBE_INTERVAL: Duration = Duration::from_millis(250);
 /// How often the streaming thread polls its source.
-const SOURCE_POLL: Duration = Duration::from_millis(1);
+const SOURCE_POLL: Duration = Duration::from_micros(500);
 
 /// Settings of a client.
 #[derive(Debug, Clone)]

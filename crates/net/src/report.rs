@@ -23,6 +23,9 @@ pub struct ServerReport {
     pub states_sent: u64,
     /// State datagrams that could not be sent (connection gone, too large).
     pub state_send_errors: u64,
+    /// Wall-clock seconds the simulation let go because it fell more than 0.1 s behind real
+    /// time (0 when it kept up throughout).
+    pub lag_seconds: f64,
     /// The last states sent: step and state hash (hex), oldest first (at most 512).
     pub recent_states: Vec<StepHash>,
 }

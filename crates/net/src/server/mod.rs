@@ -294,6 +294,7 @@ impl Server {
             states_sent: outcome.states_sent,
             state_send_errors: outcome.state_send_errors,
             recent_states: outcome.recent_states.into(),
+            lag_seconds: outcome.lag_s,
         };
         drop(counters);
         runtime.shutdown_timeout(Duration::from_millis(500));

@@ -24,6 +24,7 @@ pub(crate) struct SimOutcome {
     pub(crate) state_send_errors: u64,
     pub(crate) recent_states: VecDeque<StepHash>,
     pub(crate) last_step_hash: (u64, u64),
+    pub(crate) lag_s: f64,
 }
 
 /// Runs `world` in real time for `seconds` of simulated time through the scene's runner,
@@ -45,6 +46,7 @@ pub(crate) fn run_simulation(mut world: World, shared: &Arc<Shared>, seconds: f6
         states_sent: pacer.broadcaster.sent,
         state_send_errors: pacer.broadcaster.errors,
         recent_states: pacer.broadcaster.recent,
+        lag_s: pacer.dropped_s,
     }
 }
 

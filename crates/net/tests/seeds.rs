@@ -1,0 +1,72 @@
+//! The fuzz seeds, written by hand from the byte layouts in `crates/net/PROTOCOL.md`, decode:
+//! the document and the code agree.
+
+use std::path::Path;
+
+use kdcap_net::control::{ControlMessage, decode_control};
+use kdcap_net::datagram::{Datagram, decode_datagram};
+
+fn seeds(kind: &str) -> Vec<(String, Vec<u8>)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/seeds")
+        .join(kind);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("seed folder")
+        .map(|e| {
+            let path = e.expect("entry").path();
+            let name = path
+                .file_name()
+                .expect("name")
+                .to_string_lossy()
+                .into_owned();
+            (name, std::fs::read(&path).expect("seed"))
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn datagram_seeds_decode_as_documented() {
+    let files = seeds("datagram");
+    assert_eq!(files.len(), 2);
+    for (name, bytes) in files {
+        match decode_datagram(&bytes).unwrap_or_else(|e| panic!("{name}: {e}")) {
+            Datagram::Sample(s) => {
+                assert_eq!(
+                    (s.client_id, s.sequence, s.capture_time_s),
+                    (7, 5, 1.5),
+                    "{name}"
+                );
+                assert_eq!(s.rotations.len(), 2);
+            }
+            Datagram::State(s) => {
+                assert_eq!(
+                    (s.character, s.step, s.state_hash),
+                    (1, 960, 0x0123_4567_89ab_cdef)
+                );
+                assert_eq!(s.segments.len(), 2);
+            }
+        }
+    }
+}
+
+#[test]
+fn control_seeds_decode_as_documented() {
+    let files = seeds("control");
+    assert_eq!(files.len(), 6);
+    for (name, bytes) in files {
+        let message = decode_control(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
+        if let ControlMessage::Welcome(w) = &message {
+            assert_eq!((w.client_id, w.state_every_steps), (7, 4));
+            assert_eq!(w.skeleton.joints[1].parent, Some(0));
+            assert_eq!(w.skeleton.joints[0].channels.len(), 6);
+            assert!(w.skeleton.joints[1].end_site.is_some());
+        }
+        assert_eq!(
+            &message.encode().expect("encodes")[4..],
+            &bytes[..],
+            "{name}"
+        );
+    }
+}
