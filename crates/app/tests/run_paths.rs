@@ -1,8 +1,6 @@
 //! `kdcap run` and the scene path rule: a scene naming a file above its folder fails with exit
 //! code 2 and a message naming the file, line and field; `--allow-outside-paths` lets it run.
 
-#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
-
 use std::process::Command;
 
 #[test]
