@@ -37,7 +37,7 @@ impl RunObserver for Watch {
 
     fn stepped(&mut self, world: &World) {
         self.recorder.record_step(world);
-        if world.physics.step_count() % 8 == 0 {
+        if world.physics.step_count().is_multiple_of(8) {
             // Frame k (from 0) is the state at k / 120 s.
             let frames = self.frames_on_disk();
             let reached_s = frames.saturating_sub(1) as f64 / 120.0;
