@@ -114,7 +114,11 @@ fn objects_are_built_registered_graspable_and_reported() {
         "",
     );
     assert_eq!(
-        world.objects.iter().map(|o| o.name()).collect::<Vec<_>>(),
+        world
+            .objects
+            .iter()
+            .map(kdcap_scene::SceneObject::name)
+            .collect::<Vec<_>>(),
         ["table", "ball", "stapler"]
     );
     for name in ["table", "ball", "stapler"] {
@@ -156,7 +160,11 @@ fn object_commands_move_add_remove_and_refusals_are_recorded() {
     );
     let report = run(&mut world, 0.5);
     assert_eq!(
-        world.objects.iter().map(|o| o.name()).collect::<Vec<_>>(),
+        world
+            .objects
+            .iter()
+            .map(kdcap_scene::SceneObject::name)
+            .collect::<Vec<_>>(),
         ["box"]
     );
     assert!(world.grasp_target("ball").is_err());

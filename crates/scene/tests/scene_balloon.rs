@@ -1,8 +1,6 @@
 //! scenes/balloon.ron: the stand-in holds the balloon's string; the scripted inflation lifts
 //! the character off the ground.
 
-#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
-
 use std::path::Path;
 
 use kdcap_scene::{RunOptions, Scene, World, run_world};

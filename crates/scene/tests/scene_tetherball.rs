@@ -1,7 +1,5 @@
 //! scenes/tetherball.ron: the ball hangs still until the stand-in swings at it, then flies.
 
-#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
-
 use std::path::Path;
 
 use kdcap_scene::{CommandList, Report, RunOptions, Scene, World, run_world_with_commands};
