@@ -230,6 +230,17 @@ impl Server {
     /// Runs the session: accepts clients and steps the simulation in real time for
     /// `seconds` of simulated time, then tells every client the session is over and reports.
     pub fn run(self, seconds: f64) -> Result<ServerReport, NetError> {
+        self.run_with_status(seconds, Duration::MAX, |_| {})
+    }
+
+    /// [`Server::run`], calling `status` with every character's link figures so far every
+    /// `every` of wall-clock time (for a status line).
+    pub fn run_with_status(
+        self,
+        seconds: f64,
+        every: Duration,
+        mut status: impl FnMut(&[ClientLinkReport]),
+    ) -> Result<ServerReport, NetError> {
         if !(seconds.is_finite() && seconds > 0.0) {
             return Err(NetError::BadOption {
                 field: "--seconds".into(),
@@ -261,6 +272,19 @@ impl Server {
                 what: "starting the simulation thread".into(),
                 source,
             })?;
+        let mut last_status = std::time::Instant::now();
+        while !sim.is_finished() {
+            std::thread::sleep(Duration::from_millis(20));
+            if last_status.elapsed() >= every {
+                last_status = std::time::Instant::now();
+                let links: Vec<ClientLinkReport> = shared
+                    .slots
+                    .iter()
+                    .map(|slot| link_report(slot, lock(&slot.holder).is_some()))
+                    .collect();
+                status(&links);
+            }
+        }
         let outcome = sim
             .join()
             .map_err(|_| NetError::Protocol("the simulation thread panicked".into()))?;
