@@ -169,7 +169,12 @@ fn bad_tokens_unknown_characters_and_garbage_are_refused_and_counted() {
     let right = &report.clients[1];
     // The garbage client held `right`: every one of its datagrams was counted and dropped.
     assert_eq!(right.datagrams_malformed, garbage_sent, "{right:?}");
-    assert_eq!(right.samples_received, 0, "{right:?}");
+    // The flood arrived (QUIC datagrams on loopback) and was cut to the rate limit.
+    assert!(right.samples_received > FLOOD * 9 / 10, "{right:?}");
+    assert!(
+        right.samples_rate_limited > right.samples_received - 100,
+        "{right:?}"
+    );
     // The good session went on untouched.
     assert_eq!(left.joins, 1);
     assert_eq!(left.datagrams_malformed, 0);
@@ -184,8 +189,12 @@ fn bad_tokens_unknown_characters_and_garbage_are_refused_and_counted() {
     }
 }
 
+/// Well-formed samples the garbage client floods the server with.
+const FLOOD: u64 = 400;
+
 /// Joins `right` properly, then sends garbage datagrams (random bytes, truncated samples,
-/// samples with another client's id, a state) and leaves; returns how many.
+/// samples with another client's id, a state) and a flood of samples, and leaves; returns how
+/// many garbage datagrams it sent.
 fn garbage_client(server: &common::RunningServer) -> u64 {
     use kdcap_net::control::{ControlMessage, decode_control};
     use kdcap_net::datagram::{SampleDatagram, SegmentPose, StateDatagram};
@@ -262,6 +271,21 @@ fn garbage_client(server: &common::RunningServer) -> u64 {
                 .unwrap();
             sent += 1;
             tokio::time::sleep(Duration::from_millis(2)).await;
+        }
+        // A flood of well-formed samples, far over the 480/s limit (bursts of 32).
+        for k in 0..FLOOD {
+            SampleDatagram {
+                client_id: welcome.client_id,
+                sequence: k,
+                rotations: vec![glam::Quat::IDENTITY; joints],
+                ..Default::default()
+            }
+            .encode_into(&mut bytes)
+            .unwrap();
+            connection
+                .send_datagram_wait(bytes::Bytes::copy_from_slice(&bytes))
+                .await
+                .unwrap();
         }
         // Let the last ones arrive before leaving.
         tokio::time::sleep(Duration::from_millis(300)).await;
