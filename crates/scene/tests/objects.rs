@@ -357,3 +357,63 @@ fn same_scene_same_run_bit_for_bit() {
     assert_eq!(hash_a, hash_b);
     assert_eq!(objects_a, objects_b);
 }
+
+#[test]
+fn removing_a_grasped_object_leaves_the_hand_free() {
+    let mut world = world("", "");
+    let actor = &world.characters[0];
+    let hand = actor
+        .character
+        .spec()
+        .find(kdcap_physics::SegmentKind::RightHand)
+        .unwrap();
+    let palm = world.physics.rapier.bodies[actor.character.bodies()[hand]].center_of_mass();
+    let add = CommandList::parse(
+        &format!(
+            r#"[(at_s: 0.0, command: Object(Add((name: "cup", shape: Sphere(radius_m: 0.05),
+                body: Dynamic(mass_kg: 0.2), position: ({}, {}, {})))))]"#,
+            palm.x,
+            palm.y - 0.09,
+            palm.z
+        ),
+        Path::new("c.ron"),
+    )
+    .unwrap();
+    world.try_command(&add.commands[0]).unwrap();
+    for mode in ["Soft", "Hard"] {
+        let grasp = CommandList::parse(
+            &format!(
+                r#"[(at_s: 0.0, character: "actor", command: Grasp(hand: Right, target: "cup", mode: {mode}))]"#
+            ),
+            Path::new("c.ron"),
+        )
+        .unwrap();
+        world.try_command(&grasp.commands[0]).unwrap();
+        world.step();
+        world
+            .try_command(&TimedCommand {
+                at_s: 0.0,
+                character: "actor".into(),
+                command: Command::Release {
+                    hand: kdcap_physics::Side::Right,
+                },
+            })
+            .unwrap();
+    }
+    world.try_command(&CommandList::parse(
+        r#"[(at_s: 0.0, character: "actor", command: Grasp(hand: Right, target: "cup", mode: Soft))]"#,
+        Path::new("c.ron"),
+    )
+    .unwrap()
+    .commands[0])
+    .unwrap();
+    world
+        .object_command(&ObjectCommand::Remove {
+            object: "cup".into(),
+        })
+        .unwrap();
+    let report = run(&mut world, 0.5);
+    assert!(report.objects.iter().any(|o| o.name == "cup"));
+    assert_eq!(report.characters[0].nan_events, 0);
+    assert!(world.grasp_target("cup").is_err());
+}
