@@ -10,10 +10,10 @@
 //! - `inputs/<character>.samples` — every sample each source delivered, poll by poll
 //!   ([`SamplesWriter`], [`SamplesFile`]);
 //! - `commands.ron` — every command applied, with its step ([`RecordedCommand`]);
-//! - `<character>.bvh` — the simulated motion on the input skeleton, one frame per poll that
-//!   delivered samples ([`MotionConverter`], [`BvhStream`]);
+//! - `<character>.bvh` — the simulated motion on the input skeleton, at the source's frame
+//!   rate on the simulation clock ([`MotionConverter`], [`BvhStream`]);
 //! - `objects.gltf` with `objects/*.bin` — the scene objects as glTF nodes with meshes and
-//!   one animation (translation, rotation) at the first character's frame instants
+//!   one animation (translation, rotation) keyed with the first character's BVH frames
 //!   ([`ObjectsGltf`], [`ShapeMesh`]);
 //! - `report.json` — the run's [`kdcap_scene::Report`], written at the end.
 //!
@@ -43,6 +43,7 @@
 
 mod bvh_stream;
 mod error;
+mod frame_grid;
 mod gltf_out;
 mod manifest;
 mod motion;
@@ -53,6 +54,7 @@ mod shapes;
 
 pub use bvh_stream::{BvhStream, FRAMES_FIELD_DIGITS};
 pub use error::TakeError;
+pub use frame_grid::{FALLBACK_FRAME_TIME_S, FRAME_TIME_WAIT_S};
 pub use gltf_out::ObjectsGltf;
 pub use manifest::{RecordedCommand, RecordedOptions, TAKE_FORMAT, TakeCharacter, TakeManifest};
 pub use motion::MotionConverter;

@@ -5,9 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use kdcap_mocap::{Pose, monotonic_now_s};
+use kdcap_physics::CharacterSpec;
 use kdcap_scene::{Report, RunObserver, TimedCommand, World};
 
 use crate::bvh_stream::BvhStream;
+use crate::frame_grid::FrameGrid;
 use crate::gltf_out::ObjectsGltf;
 use crate::manifest::{
     RecordedCommand, TAKE_FORMAT, TakeCharacter, TakeManifest, file_stem, to_ron, write_atomically,
@@ -90,8 +92,10 @@ struct CharacterTake {
     converter: MotionConverter,
     /// The latest good input pose (for the joints no segment drives).
     input: Pose,
-    last_capture_s: Option<f64>,
+    grid: FrameGrid,
     out: Pose,
+    /// The character's build (for the backlog written at the end).
+    spec: CharacterSpec,
 }
 
 /// Writes a take folder incrementally; see the crate documentation for its layout.
@@ -105,6 +109,8 @@ pub struct TakeRecorder {
     objects: ObjectsGltf,
     commands: Vec<RecordedCommand>,
     commands_written: Option<usize>,
+    /// Object keys due so far on the first character's grid.
+    object_keys: u64,
     dt_s: f64,
     last_flush_sim_s: f64,
     last_flush_wall_s: f64,
@@ -174,8 +180,9 @@ impl TakeRecorder {
                 bvh: BvhStream::create(&bvh_path, &spec.skeleton)?,
                 converter: MotionConverter::new(spec),
                 input: kdcap_mocap::Pose::rest(&spec.skeleton),
-                last_capture_s: None,
+                grid: FrameGrid::new(world.dt_s()),
                 out: kdcap_mocap::Pose::rest(&spec.skeleton),
+                spec: spec.clone(),
             });
         }
         let mut recorder = Self {
@@ -184,6 +191,7 @@ impl TakeRecorder {
             objects: ObjectsGltf::create(dir)?,
             commands: Vec::new(),
             commands_written: None,
+            object_keys: 0,
             dt_s: world.dt_s(),
             last_flush_sim_s: world.time_s(),
             last_flush_wall_s: monotonic_now_s(),
@@ -258,6 +266,7 @@ impl TakeRecorder {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
+        self.close_grids();
         self.flush_now(true)?;
         if let Some(report) = report {
             let path = self.dir.join("report.json");
@@ -288,46 +297,78 @@ impl TakeRecorder {
         }
     }
 
-    /// Records every character's latest poll; where the first character got samples, a
-    /// keyframe of the objects too.
+    /// Records every character's latest poll and the frames due on its grid; the objects
+    /// at time 0 and then on the first character's grid.
     fn record_polls(&mut self, world: &World) -> Result<(), TakeError> {
-        if world
-            .characters
-            .first()
-            .is_some_and(|c| !c.last_poll().1.is_empty())
-        {
-            self.objects.record(world)?;
-        }
+        let time_s = world.time_s();
         for (take, c) in self.characters.iter_mut().zip(&world.characters) {
-            let (time_s, samples) = c.last_poll();
-            take.samples.record_poll(time_s, samples);
-            if samples.is_empty() {
-                continue;
-            }
+            let (poll_s, samples) = c.last_poll();
+            take.samples.record_poll(poll_s, samples);
             let joints = take.input.rotations.len();
             for s in samples {
                 let good = s.pose.is_finite()
                     && s.pose.rotations.len() == joints
                     && s.pose.translations.len() == joints
                     && s.capture_time_s.is_finite();
-                if !good {
-                    continue;
+                if good {
+                    take.input.clone_from(&s.pose);
+                    take.grid.note_sample(s);
                 }
-                take.input.clone_from(&s.pose);
-                if let Some(last) = take.last_capture_s
-                    && s.capture_time_s > last
-                {
-                    take.bvh.set_frame_time(s.capture_time_s - last);
-                }
-                take.last_capture_s = Some(s.capture_time_s);
             }
-            let spec = c.character.spec();
-            let bodies = c.character.poses(&world.physics);
-            take.converter
-                .convert_into(spec, &bodies, &take.input, &mut take.out);
-            take.bvh.push(&take.out);
+            if take.grid.wants(time_s) {
+                let bodies = c.character.poses(&world.physics);
+                let spec = c.character.spec();
+                let CharacterTake {
+                    grid,
+                    converter,
+                    bvh,
+                    out,
+                    input,
+                    ..
+                } = take;
+                grid.offer(time_s, &bodies, input, &mut |b, i| {
+                    converter.convert_into(spec, b, i, out);
+                    bvh.push(out);
+                });
+                if let Some(t) = grid.frame_time_s() {
+                    bvh.set_frame_time(t);
+                }
+            }
+        }
+        let grid = self.characters.first().and_then(|c| c.grid.frame_time_s());
+        let due = |k: u64| match grid {
+            _ if k == 0 => true,
+            Some(t) => k as f64 * t - 0.5 * self.dt_s <= time_s,
+            None => false,
+        };
+        if due(self.object_keys) {
+            while due(self.object_keys) {
+                self.object_keys += 1;
+            }
+            self.objects.record(world)?;
         }
         Ok(())
+    }
+
+    /// Settles every grid and writes its backlog (the end of a take).
+    fn close_grids(&mut self) {
+        for take in &mut self.characters {
+            let CharacterTake {
+                grid,
+                converter,
+                bvh,
+                out,
+                spec,
+                ..
+            } = take;
+            grid.close(&mut |b, i| {
+                converter.convert_into(spec, b, i, out);
+                bvh.push(out);
+            });
+            if let Some(t) = grid.frame_time_s() {
+                bvh.set_frame_time(t);
+            }
+        }
     }
 
     fn flush_now(&mut self, closing: bool) -> Result<(), TakeError> {

@@ -315,3 +315,52 @@ fn a_missing_or_damaged_take_is_an_error_naming_the_file() {
         "{damaged}"
     );
 }
+
+#[test]
+fn two_characters_get_their_own_inputs_and_bvh_and_replay_bit_for_bit() {
+    let tmp = tempfile::tempdir().unwrap();
+    for scene in ["tug_of_war.ron", "giant.ron"] {
+        let (take, again) = (
+            tmp.path().join(scene),
+            tmp.path().join(format!("{scene}.again")),
+        );
+        let file = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../scenes")
+            .join(scene);
+        let options = RunOptions {
+            seconds: Some(1.0),
+            ..RunOptions::default()
+        };
+        let recorded = run_scene(&file, &options, &CommandList::default(), Some(&take), |e| {
+            panic!("{e}")
+        })
+        .unwrap();
+        recorded.take.unwrap().unwrap();
+        let replayed = replay(
+            &take,
+            &ReplayChanges {
+                record: Some(again.clone()),
+                ..ReplayChanges::default()
+            },
+        );
+        assert_eq!(
+            replayed.report.state_hash, recorded.report.state_hash,
+            "{scene}"
+        );
+        let contents = TakeContents::read(&take).unwrap();
+        assert_eq!(contents.manifest.characters.len(), 2, "{scene}");
+        for c in &contents.manifest.characters {
+            for file in [
+                format!("{}.bvh", c.file_stem),
+                format!("inputs/{}.samples", c.file_stem),
+            ] {
+                assert!(
+                    read(take.join(&file)) == read(again.join(&file)),
+                    "{scene}: {file}"
+                );
+            }
+            let clip = read_bvh_file(take.join(format!("{}.bvh", c.file_stem))).unwrap();
+            assert_eq!(clip.frame_count(), 121, "{scene}: {}", c.name);
+        }
+    }
+}
