@@ -161,7 +161,7 @@ mod tests {
                     rotations: vec![],
                 };
                 grid.offer(t, &state, &pose, &mut |b, _| {
-                    out.push(b.origins_m[0].x as u64)
+                    out.push(b.origins_m[0].x as u64);
                 });
             }
         }
