@@ -12,7 +12,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use glam::Vec3;
-use kdcap::sim::{GraspKind, SceneSim, SimHandle, SimOptions, Snapshot};
+use kdcap::sim::{GraspKind, SceneSim, SimHandle, SimOptions, Snapshot, TakeConfig};
 use kdcap::ui::panel::OperatorPanel;
 use kdcap::ui::shortcuts;
 use kdcap_physics::SegmentKind;
@@ -62,12 +62,19 @@ fn harness() -> Harness<'static, State> {
 }
 
 fn harness_on(world: World) -> Harness<'static, State> {
+    harness_on_sim(start_sim(world))
+}
+
+fn harness_on_sim(sim: SimHandle) -> Harness<'static, State> {
     let state = State {
-        sim: start_sim(world),
+        sim,
         panel: OperatorPanel::default(),
     };
     Harness::builder()
         .with_size([520.0, 1900.0])
+        // The panel follows a live simulation: a new object or grid row can take a few
+        // frames to settle.
+        .with_max_steps(16)
         .build_ui_state(
             |ui, state: &mut State| {
                 let snap = state.sim.latest();
@@ -319,6 +326,67 @@ fn objects_are_listed_edited_added_removed_and_the_car_drives_from_the_arrow_key
         object(s, "car").is_some_and(|c| c.controls.car.unwrap().throttle == 0.0)
     });
     assert_eq!(snap.stats.last_command_error, None);
+}
+
+#[test]
+fn r_records_a_take_from_the_scene_start_that_replays_bit_for_bit() {
+    let takes = tempfile::tempdir().unwrap();
+    let scene_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
+    let config = TakeConfig {
+        scene_file: scene_file.clone(),
+        options: RunOptions::default(),
+        takes_dir: takes.path().to_owned(),
+    };
+    let sim = SceneSim::new(default_world(), "default").with_takes(config);
+    let mut harness = harness_on_sim(
+        SimHandle::spawn(sim, SimOptions::default()).expect("the simulation thread starts"),
+    );
+    harness.run();
+    wait_for(&harness.state().sim, |s| s.sim_time_s > 0.3);
+    harness.key_press(egui::Key::R);
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| s.take.recording.is_some());
+    let dir = takes.path().join("default-001");
+    assert_eq!(snap.take.recording, Some(dir.display().to_string()));
+    assert!(
+        snap.sim_time_s < 0.3,
+        "the scene restarted: t = {}",
+        snap.sim_time_s
+    );
+    harness.run();
+    harness.get_by_label_contains("recording to");
+    // A gain change while recording is a recorded command.
+    harness
+        .get_by_role_and_label(Role::Slider, "kp")
+        .set_value_accesskit(300.0);
+    harness.run();
+    wait_for(&harness.state().sim, |s| {
+        s.characters[0].gains.kp == 300.0 && s.sim_time_s > 0.5
+    });
+    harness.key_press(egui::Key::R);
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| s.take.recording.is_none());
+    let message = snap.take.message.clone().unwrap();
+    assert!(message.starts_with("take written to"), "{message}");
+    for file in [
+        "scene.ron",
+        "run.ron",
+        "commands.ron",
+        "report.json",
+        "actor.bvh",
+    ] {
+        assert!(dir.join(file).is_file(), "{file} missing");
+    }
+    let recorded: kdcap_scene::Report =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert!(recorded.sim_seconds > 0.5);
+    let commands = std::fs::read_to_string(dir.join("commands.ron")).unwrap();
+    assert!(commands.contains("kp=300"), "{commands}");
+    // The take re-simulates to the very state the GUI reached.
+    let replay =
+        kdcap_take::replay_take(&dir, &kdcap_take::ReplayChanges::default(), |_| {}).unwrap();
+    assert_eq!(replay.report.steps, recorded.steps);
+    assert_eq!(replay.report.state_hash, recorded.state_hash);
 }
 
 #[test]

@@ -90,7 +90,26 @@ pub fn run_world_observed(
         observer.stepped(world);
     }
     let wall_seconds = monotonic_now_s() - start;
-    let sim_seconds = steps as f64 * dt;
+    world_report(
+        world,
+        steps,
+        wall_seconds,
+        &mut controller_us,
+        &mut physics_us,
+    )
+}
+
+/// The report of `world` after `steps` steps that took `wall_seconds`, with the steps'
+/// controller and physics times (microseconds; sorted in place for their medians). The GUI's
+/// takes end with this report too.
+pub fn world_report(
+    world: &World,
+    steps: u64,
+    wall_seconds: f64,
+    controller_us: &mut [f64],
+    physics_us: &mut [f64],
+) -> Report {
+    let sim_seconds = steps as f64 * world.dt_s();
     Report {
         characters: world
             .characters
@@ -98,7 +117,7 @@ pub fn run_world_observed(
             .map(crate::DrivenCharacter::report)
             .collect(),
         sim_seconds,
-        physics_dt: dt,
+        physics_dt: world.dt_s(),
         steps,
         wall_seconds,
         realtime_factor: if wall_seconds > 0.0 {
@@ -106,8 +125,8 @@ pub fn run_world_observed(
         } else {
             0.0
         },
-        controller_us_median: median(&mut controller_us),
-        physics_us_median: median(&mut physics_us),
+        controller_us_median: median(controller_us),
+        physics_us_median: median(physics_us),
         state_hash: world.state_hash(),
         objects: world.objects.report(),
         object_refusals: world.objects.refusals().to_vec(),

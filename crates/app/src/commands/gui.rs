@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use kdcap::sim::{SceneSim, SimHandle, SimOptions};
+use kdcap::sim::{SceneSim, SimHandle, SimOptions, TakeConfig};
 use kdcap::ui::app::run_gui;
 use kdcap::ui::gui_args::GuiArgs;
 use kdcap_scene::{RunOptions, Scene, World};
@@ -32,7 +32,11 @@ pub fn open(scene_path: &Path, options: &RunOptions, gui: &GuiArgs) -> anyhow::R
     let name = scene_path
         .file_stem()
         .map_or_else(|| "scene".to_owned(), |s| s.to_string_lossy().into_owned());
-    let sim = SceneSim::new(world, &name);
+    let sim = SceneSim::new(world, &name).with_takes(TakeConfig {
+        scene_file: scene_path.to_owned(),
+        options: options.clone(),
+        takes_dir: PathBuf::from("takes"),
+    });
     let handle =
         SimHandle::spawn(sim, SimOptions::default()).context("starting the simulation thread")?;
     run_gui(handle, &format!("kdcap — {name}"), unattended).context("the GUI failed")

@@ -162,6 +162,10 @@ pub enum SimCommand {
     /// A scene object command (move, add, remove, buoyancy, drive, thrust, car), applied
     /// through the scene's own command path.
     Object(ObjectCommand),
+    /// Restart the scene and record a take from its start.
+    RecordStart,
+    /// End the take being recorded (its report is written).
+    RecordStop,
 }
 
 /// A command as it was applied: simulation time and step it took effect at.

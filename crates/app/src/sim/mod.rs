@@ -7,6 +7,7 @@ mod pacer;
 pub mod priority;
 mod scene_world;
 mod snapshot;
+mod take_session;
 mod thread;
 mod transport;
 mod world_view;
@@ -14,11 +15,12 @@ mod world_view;
 pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
-pub use scene_world::{RECORD_UNAVAILABLE, SceneSim};
+pub use scene_world::SceneSim;
 pub use snapshot::{
     BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
-    SimStats, Snapshot, SnapshotSlot, TransportView,
+    SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,
 };
+pub use take_session::TakeConfig;
 pub use thread::{SimHandle, SimOptions, SimWorld, StepTiming};
 pub use transport::{TransportSource, TransportState};
 pub use world_view::fill_world_view;

@@ -10,13 +10,10 @@ use kdcap_scene::{Command, TimedCommand, World};
 
 use super::command::SimCommand;
 use super::snapshot::Snapshot;
+use super::take_session::{ActiveTake, TakeConfig};
 use super::thread::{SimWorld, StepTiming};
 use super::transport::{TransportSource, TransportState};
 use super::world_view::fill_world_view;
-
-/// Why the record controls are off in this build.
-pub const RECORD_UNAVAILABLE: &str =
-    "takes are not in this build yet (they come with the scenes and takes crate)";
 
 /// A scene world run by the GUI.
 pub struct SceneSim {
@@ -26,6 +23,10 @@ pub struct SceneSim {
     classes: Vec<Vec<LimbClass>>,
     timing: StepTiming,
     nan_scratch: Vec<bool>,
+    takes: Option<TakeConfig>,
+    take: Option<ActiveTake>,
+    /// What the last take did (where it went, or why it failed).
+    take_message: Option<String>,
 }
 
 impl std::fmt::Debug for SceneSim {
@@ -53,24 +54,7 @@ impl SceneSim {
     /// Wraps `world` (built from the scene called `scene_name`): every character's source goes
     /// behind a transport that starts playing and looping at speed 1.
     pub fn new(mut world: World, scene_name: &str) -> Self {
-        let duration = world.longest_source_s();
-        let mut transports = Vec::new();
-        let mut classes = Vec::new();
-        for c in &mut world.characters {
-            let state = Arc::new(Mutex::new(TransportState::new(c.source_name(), duration)));
-            let detached = Box::new(Detached(Skeleton { joints: Vec::new() }));
-            let inner = c.replace_source(detached);
-            c.replace_source(Box::new(TransportSource::new(inner, Arc::clone(&state))));
-            transports.push(state);
-            classes.push(
-                c.character
-                    .spec()
-                    .segments
-                    .iter()
-                    .map(|s| limb_class(s.kind))
-                    .collect(),
-            );
-        }
+        let (transports, classes) = behind_transports(&mut world);
         Self {
             world,
             scene_name: scene_name.to_owned(),
@@ -78,7 +62,47 @@ impl SceneSim {
             classes,
             timing: StepTiming::default(),
             nan_scratch: Vec::new(),
+            takes: None,
+            take: None,
+            take_message: None,
         }
+    }
+
+    /// Lets the operator record takes of the scene (see [`TakeConfig`]).
+    #[must_use]
+    pub fn with_takes(mut self, takes: TakeConfig) -> Self {
+        self.takes = Some(takes);
+        self
+    }
+
+    /// Restarts the scene and records a take from its start.
+    fn start_take(&mut self) -> Result<(), String> {
+        if self.take.is_some() {
+            return Err("a take is being recorded already".to_owned());
+        }
+        let config = self
+            .takes
+            .as_ref()
+            .ok_or("this simulation was started without a scene file to record takes of")?;
+        let (mut world, take) = config.start(&self.scene_name)?;
+        let (transports, classes) = behind_transports(&mut world);
+        self.world = world;
+        self.transports = transports;
+        self.classes = classes;
+        self.take_message = Some(format!("recording to {}", take.dir().display()));
+        self.take = Some(take);
+        Ok(())
+    }
+
+    /// Ends the take being recorded, writing its report.
+    fn stop_take(&mut self) -> Result<(), String> {
+        let take = self.take.take().ok_or("no take is being recorded")?;
+        let outcome = take.finish(&self.world);
+        self.take_message = Some(match &outcome {
+            Ok(message) => message.clone(),
+            Err(why) => format!("the take failed: {why}"),
+        });
+        outcome.map(|_| ())
     }
 
     /// The world (tests read the controller's settings from it).
@@ -100,12 +124,21 @@ impl SceneSim {
     /// path (as `kdcap run --commands` does); the error says why it was refused.
     fn scene_command(&mut self, index: usize, command: Command) -> Result<(), String> {
         let character = self.character_mut(index)?.name.clone();
+        self.apply_scene_command(character, command)
+    }
+
+    /// Applies a scene command now and records it in the take, if one is being recorded.
+    fn apply_scene_command(&mut self, character: String, command: Command) -> Result<(), String> {
         let command = TimedCommand {
             at_s: self.world.time_s(),
             character,
             command,
         };
-        self.world.try_command(&command)
+        let result = self.world.try_command(&command);
+        if let Some(take) = &mut self.take {
+            take.command(&self.world, &command);
+        }
+        result
     }
 }
 
@@ -127,6 +160,13 @@ impl SimWorld for SceneSim {
             controller_us: controller_s * 1e6,
             physics_us: physics_s * 1e6,
         };
+        if let Some(take) = &mut self.take {
+            take.stepped(
+                &self.world,
+                self.timing.controller_us,
+                self.timing.physics_us,
+            );
+        }
         self.timing
     }
 
@@ -134,7 +174,12 @@ impl SimWorld for SceneSim {
         match *command {
             SimCommand::SetGains { character, gains } => {
                 gains.validate().map_err(|e| e.to_string())?;
-                self.character_mut(character)?.controller.gains = gains;
+                // As a scene command, so a take records it (`{}` writes f32s exactly).
+                let set = format!(
+                    "kp={},dp={},kq={},dq={}",
+                    gains.kp, gains.dp, gains.kq, gains.dq
+                );
+                self.scene_command(character, Command::Gains(set))?;
             }
             SimCommand::SetMultiplier {
                 character,
@@ -160,10 +205,7 @@ impl SimWorld for SceneSim {
                 );
             }
             SimCommand::SetKinematic { character, on } => {
-                self.character_mut(character)?
-                    .controller
-                    .blend
-                    .set_kinematic_enabled(on);
+                self.scene_command(character, Command::Kinematic(on))?;
             }
             SimCommand::SetDamping { character, mode } => {
                 self.character_mut(character)?.controller.damping = mode;
@@ -200,19 +242,20 @@ impl SimWorld for SceneSim {
                 self.scene_command(character, Command::Release { hand: hand.side() })?;
             }
             SimCommand::Object(ref object) => {
-                self.world.try_command(&TimedCommand {
-                    at_s: self.world.time_s(),
-                    character: String::new(),
-                    command: Command::Object(object.clone()),
-                })?;
+                self.apply_scene_command(String::new(), Command::Object(object.clone()))?;
             }
+            SimCommand::RecordStart => self.start_take()?,
+            SimCommand::RecordStop => self.stop_take()?,
         }
         Ok(())
     }
 
     fn fill_snapshot(&self, out: &mut Snapshot) {
         out.scene.clone_from(&self.scene_name);
-        out.record_unavailable = Some(RECORD_UNAVAILABLE.to_owned());
+        out.take.available = self.takes.is_some();
+        out.take.recording = self.take.as_ref().map(|t| t.dir().display().to_string());
+        out.take.error = self.take.as_ref().and_then(ActiveTake::error);
+        out.take.message.clone_from(&self.take_message);
         fill_world_view(&self.world, out);
         out.transport.clear();
         let mut newest: Option<f64> = None;
@@ -225,4 +268,28 @@ impl SimWorld for SceneSim {
         }
         out.newest_capture_s = newest;
     }
+}
+
+/// Puts every character's source behind a transport that starts playing and looping at speed
+/// 1; returns the transports and each character's limb classes.
+fn behind_transports(world: &mut World) -> (Vec<Arc<Mutex<TransportState>>>, Vec<Vec<LimbClass>>) {
+    let duration = world.longest_source_s();
+    let mut transports = Vec::new();
+    let mut classes = Vec::new();
+    for c in &mut world.characters {
+        let state = Arc::new(Mutex::new(TransportState::new(c.source_name(), duration)));
+        let detached = Box::new(Detached(Skeleton { joints: Vec::new() }));
+        let inner = c.replace_source(detached);
+        c.replace_source(Box::new(TransportSource::new(inner, Arc::clone(&state))));
+        transports.push(state);
+        classes.push(
+            c.character
+                .spec()
+                .segments
+                .iter()
+                .map(|s| limb_class(s.kind))
+                .collect(),
+        );
+    }
+    (transports, classes)
 }

@@ -181,6 +181,19 @@ pub struct TransportView {
     pub source_time_s: f64,
 }
 
+/// The take recorder, as the panel shows it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TakeView {
+    /// Whether this simulation can record takes (it knows its scene file).
+    pub available: bool,
+    /// The folder being recorded to, while recording.
+    pub recording: Option<String>,
+    /// The write error that stopped the recording (the simulation goes on).
+    pub error: Option<String>,
+    /// What the last take did: where it went, or why it failed.
+    pub message: Option<String>,
+}
+
 /// Per-step timings and the pipeline's health figures.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SimStats {
@@ -226,8 +239,8 @@ pub struct Snapshot {
     pub objects: Vec<ObjectView>,
     /// Performance sources' transport.
     pub transport: Vec<TransportView>,
-    /// Why takes cannot be recorded, when they cannot.
-    pub record_unavailable: Option<String>,
+    /// Takes: whether they can be recorded, the one being recorded, the last outcome.
+    pub take: TakeView,
     /// Timings and counters.
     pub stats: SimStats,
 }

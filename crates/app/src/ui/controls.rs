@@ -290,14 +290,53 @@ pub fn transport(ui: &mut Ui, snap: &Snapshot, out: &mut Vec<SimCommand>) {
     }
 }
 
-/// Record take start/stop, disabled with the reason while takes are unavailable.
-pub fn record(ui: &mut Ui, snap: &Snapshot) {
-    let button = ui.add_enabled(
-        snap.record_unavailable.is_none(),
-        egui::Button::new("Record take (R)"),
-    );
-    if let Some(why) = &snap.record_unavailable {
+/// Record take start/stop (R), showing where it goes; the last take's outcome.
+pub fn record(ui: &mut Ui, snap: &Snapshot, out: &mut Vec<SimCommand>) {
+    let take = &snap.take;
+    let text = if take.recording.is_some() {
+        "Stop recording (R)"
+    } else {
+        "Record take (R)"
+    };
+    let button = ui.add_enabled(take.available, egui::Button::new(text));
+    if button.clicked() {
+        out.extend(record_toggle(snap));
+    }
+    if !take.available {
+        let why = "takes need the scene file: start the GUI with `kdcap run SCENE`";
         button.on_disabled_hover_text(why);
         ui.colored_label(ui.visuals().warn_fg_color, format!("Recording: {why}"));
+        return;
+    }
+    match &take.recording {
+        Some(dir) => {
+            ui.colored_label(
+                ui.visuals().error_fg_color,
+                format!("REC: recording to {dir}"),
+            );
+        }
+        None => {
+            ui.label("Recording restarts the scene and records from its start.");
+        }
+    }
+    if let Some(e) = &take.error {
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            format!("recording stopped: {e}"),
+        );
+    }
+    if let (None, Some(message)) = (&take.recording, &take.message) {
+        ui.label(message);
+    }
+    ui.label("Multiplier, damping and servo changes are not recorded in takes.");
+}
+
+/// The command the record button or R issues now: stop while recording, else start.
+pub fn record_toggle(snap: &Snapshot) -> Option<SimCommand> {
+    let take = &snap.take;
+    if take.recording.is_some() {
+        Some(SimCommand::RecordStop)
+    } else {
+        take.available.then_some(SimCommand::RecordStart)
     }
 }

@@ -72,7 +72,7 @@ impl OperatorPanel {
             .show(ui, |ui| controls::transport(ui, snap, &mut out));
         CollapsingHeader::new("Take")
             .default_open(true)
-            .show(ui, |ui| controls::record(ui, snap));
+            .show(ui, |ui| controls::record(ui, snap, &mut out));
         CollapsingHeader::new("Plots")
             .default_open(true)
             .show(ui, |ui| self.plots.show(ui));
@@ -85,8 +85,8 @@ impl OperatorPanel {
         out
     }
 
-    /// Turns this frame's panel-level shortcuts into commands (space, K, G, H, Backspace, F1);
-    /// returns the rest for the window to handle (F11, F, C, R).
+    /// Turns this frame's panel-level shortcuts into commands (space, K, G, H, R, Backspace,
+    /// F1); returns the rest for the window to handle (F11, F, C).
     pub fn shortcuts(
         &mut self,
         pressed: &[Shortcut],
@@ -131,6 +131,7 @@ impl OperatorPanel {
                     };
                     out.extend(controls::grasp_toggle(snap, character, hand, choice));
                 }
+                Shortcut::Record => out.extend(controls::record_toggle(snap)),
                 Shortcut::ToggleHelp => self.show_help = !self.show_help,
                 other => rest.push(other),
             }
