@@ -259,10 +259,19 @@ impl TakeRecorder {
         });
     }
 
-    /// Writes everything still queued and, given a report, `report.json` (the GUI, stopping
-    /// a recording mid-run, may have none); returns what the take holds, or the error that
-    /// stopped the recording.
-    pub fn finish(mut self, report: Option<&Report>) -> Result<TakeSummary, TakeError> {
+    /// Writes everything still queued and `report.json`; returns what the take holds, or the
+    /// error that stopped the recording.
+    pub fn finish(self, report: &Report) -> Result<TakeSummary, TakeError> {
+        self.finish_with(Some(report))
+    }
+
+    /// [`TakeRecorder::finish`] without a report (a recording stopped mid-run, where no
+    /// report was made): no `report.json`.
+    pub fn finish_without_report(self) -> Result<TakeSummary, TakeError> {
+        self.finish_with(None)
+    }
+
+    fn finish_with(mut self, report: Option<&Report>) -> Result<TakeSummary, TakeError> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }

@@ -186,7 +186,7 @@ fn run_with_sources(
     let mut recorder = TakeRecorder::create(dir, &setup, &world)?;
     recorder.set_error_handler(on_error);
     let report = run_world_observed(&mut world, seconds, commands, &mut recorder);
-    let take = recorder.finish(Some(&report));
+    let take = recorder.finish(&report);
     Ok(RunOutcome {
         world,
         report,

@@ -73,7 +73,7 @@ fn the_take_on_disk_lags_the_simulation_by_at_most_the_flush_interval() {
         "{} s behind (bound {bound} s)",
         watch.worst_lag_s
     );
-    let summary = watch.recorder.finish(Some(&report)).unwrap();
+    let summary = watch.recorder.finish(&report).unwrap();
     assert_eq!(summary.frames, [361]);
     assert!(summary.flushes >= 6, "{} flushes in 3 s", summary.flushes);
 }
