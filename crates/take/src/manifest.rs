@@ -21,7 +21,8 @@ pub struct TakeManifest {
     pub scene_file: PathBuf,
     /// The folder the scene's relative paths resolve against.
     pub base_dir: PathBuf,
-    /// Simulated seconds the run was asked for.
+    /// Simulated seconds recorded so far (rewritten at each flush: a killed take's is up to
+    /// its last flush; a replay runs this long).
     pub seconds: f64,
     /// The run options in effect.
     pub options: RecordedOptions,

@@ -109,6 +109,10 @@ pub struct TakeRecorder {
     objects: ObjectsGltf,
     commands: Vec<RecordedCommand>,
     commands_written: Option<usize>,
+    /// `run.ron`; its `seconds` follow the recording (rewritten at each flush).
+    manifest: TakeManifest,
+    /// Simulated time of the last step recorded, seconds.
+    recorded_s: f64,
     /// Object keys due so far on the first character's grid.
     object_keys: u64,
     dt_s: f64,
@@ -126,6 +130,11 @@ impl std::fmt::Debug for TakeRecorder {
             .field("error", &self.error)
             .finish_non_exhaustive()
     }
+}
+
+fn write_manifest(dir: &Path, manifest: &TakeManifest) -> Result<(), TakeError> {
+    let path = dir.join("run.ron");
+    write_atomically(&path, &to_ron(manifest, &path)?)
 }
 
 fn create_dir(path: &Path) -> Result<(), TakeError> {
@@ -158,8 +167,7 @@ impl TakeRecorder {
             options: setup.options.clone(),
             characters: names.clone(),
         };
-        let run = dir.join("run.ron");
-        write_atomically(&run, &to_ron(&manifest, &run)?)?;
+        write_manifest(dir, &manifest)?;
         let mut characters = Vec::with_capacity(world.characters.len());
         for ((c, name), &(metres_per_unit, duration_s)) in
             world.characters.iter().zip(&names).zip(&setup.sources)
@@ -191,6 +199,8 @@ impl TakeRecorder {
             objects: ObjectsGltf::create(dir)?,
             commands: Vec::new(),
             commands_written: None,
+            manifest,
+            recorded_s: world.time_s(),
             object_keys: 0,
             dt_s: world.dt_s(),
             last_flush_sim_s: world.time_s(),
@@ -230,6 +240,7 @@ impl TakeRecorder {
         if self.error.is_some() {
             return;
         }
+        self.recorded_s = world.time_s();
         let result = self.record_polls(world);
         self.note(result);
         if self.error.is_some() {
@@ -390,6 +401,10 @@ impl TakeRecorder {
             let path = self.dir.join("commands.ron");
             write_atomically(&path, &to_ron(&self.commands, &path)?)?;
             self.commands_written = Some(self.commands.len());
+        }
+        if self.manifest.seconds != self.recorded_s {
+            self.manifest.seconds = self.recorded_s;
+            write_manifest(&self.dir, &self.manifest)?;
         }
         self.flushes += 1;
         Ok(())
