@@ -168,6 +168,24 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
         keys <= frames && frames - keys <= 120,
         "{keys} keys, {frames} frames"
     );
+
+    // The killed take replays what it recorded (run.ron's length is up to its last flush).
+    let recorded_s = contents.manifest.seconds;
+    assert!(
+        recorded_s >= last_poll_s - 0.5 - 1e-9 && recorded_s <= last_poll_s + 0.5,
+        "{recorded_s} s for polls up to {last_poll_s} s"
+    );
+    let report_path = tmp.path().join("replay.json");
+    ok(&kdcap(&[
+        "replay",
+        text(&take),
+        "--report",
+        text(&report_path),
+    ]));
+    let replayed = report(&report_path);
+    let sim = replayed["sim_seconds"].as_f64().unwrap();
+    assert!((sim - recorded_s).abs() < 1e-6, "{sim} vs {recorded_s}");
+    assert_eq!(replayed["characters"][0]["nan_events"], 0);
 }
 
 #[test]
