@@ -216,3 +216,35 @@ fn an_unwritable_take_folder_fails_before_the_run() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--record needs --headless"));
 }
+
+#[cfg(unix)]
+#[test]
+fn a_write_error_mid_run_is_printed_and_the_run_finishes_with_status_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let take = tmp.path().join("take");
+    std::fs::create_dir(&take).unwrap();
+    // Writes to /dev/full fail with ENOSPC, as on a full disk; the BVH is first written at
+    // the first flush, after the run has started.
+    std::os::unix::fs::symlink("/dev/full", take.join("actor.bvh")).unwrap();
+    let report_path = tmp.path().join("r.json");
+    let out = kdcap(&[
+        "run",
+        "scenes/default.ron",
+        "--headless",
+        "--seconds",
+        "2",
+        "--record",
+        text(&take),
+        "--report",
+        text(&report_path),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("take recording stopped") && stderr.contains("actor.bvh"),
+        "{stderr}"
+    );
+    // The simulation ran to its end and reported.
+    let report = report(&report_path);
+    assert!((report["sim_seconds"].as_f64().unwrap() - 2.0).abs() < 0.01);
+}
