@@ -8,12 +8,12 @@ use std::path::PathBuf;
 pub enum TakeError {
     /// A take file or folder could not be created, written or read (unwritable folder, full
     /// disk, missing file).
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file or folder.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (in the message, not chained: printed once).
+        error: std::io::Error,
     },
     /// A take file holds something it should not (bad magic, truncated header, bad RON).
     #[error("{}: {reason}", path.display())]
@@ -29,10 +29,10 @@ pub enum TakeError {
 }
 
 impl TakeError {
-    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub(crate) fn io(path: impl Into<PathBuf>, error: std::io::Error) -> Self {
         Self::Io {
             path: path.into(),
-            source,
+            error,
         }
     }
 
