@@ -8,7 +8,7 @@ mod common;
 
 use std::time::Duration;
 
-use common::{LossyRelay, client, server_hash_at, start_server};
+use common::{LossyRelay, client, server_hash_at, start_server, start_server_for};
 use kdcap_net::{ClientReport, NetError, run_client};
 
 fn distance(a: [f32; 3], b: [f32; 3]) -> f32 {
@@ -324,5 +324,38 @@ fn a_client_that_leaves_and_comes_back_gets_its_character_again() {
     assert_eq!(report.clients[1].reconnects, 0);
     for c in &report.scene.characters {
         assert_eq!(c.nan_events, 0, "{c:?}");
+    }
+}
+
+#[test]
+fn the_paper_scenes_are_playable_by_two_remote_actors() {
+    let scenes = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    for (scene, scripts) in [
+        ("tug_of_war.ron", ["tug_of_war", "tug_of_war"]),
+        ("giant.ron", ["giant", "default"]),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let server = start_server_for(&scenes.join(scene), dir.path(), 6.0);
+        let clients: Vec<_> = scripts
+            .iter()
+            .enumerate()
+            .map(|(i, script)| {
+                let config = client(&server, &i.to_string(), script);
+                std::thread::spawn(move || run_client(&config).unwrap())
+            })
+            .collect();
+        let clients: Vec<ClientReport> = clients.into_iter().map(|c| c.join().unwrap()).collect();
+        let report = server.thread.join().unwrap();
+        for (c, link) in clients.iter().zip(&report.clients) {
+            check_hash_agrees(c, &report);
+            assert_eq!(c.character, link.character);
+            assert!(
+                link.samples_accepted as f64 > 0.95 * c.samples_sent as f64,
+                "{scene}: {link:?}"
+            );
+        }
+        for c in &report.scene.characters {
+            assert_eq!(c.nan_events, 0, "{scene}: {c:?}");
+        }
     }
 }

@@ -35,9 +35,15 @@ pub struct RunningServer {
     pub thread: JoinHandle<ServerReport>,
 }
 
-/// Binds a server for the scene in `dir` on loopback and runs it for `seconds`.
+/// Binds a server for the two-character scene (written into `dir`) on loopback and runs it
+/// for `seconds`.
 pub fn start_server(dir: &Path, seconds: f64) -> RunningServer {
-    let mut config = ServerConfig::new(scene_file(dir), "127.0.0.1:0".parse().unwrap());
+    start_server_for(&scene_file(dir), dir, seconds)
+}
+
+/// Binds a server for `scene` on loopback (certificates in `dir`) and runs it for `seconds`.
+pub fn start_server_for(scene: &Path, dir: &Path, seconds: f64) -> RunningServer {
+    let mut config = ServerConfig::new(scene.to_owned(), "127.0.0.1:0".parse().unwrap());
     config.cert_dir = dir.join("certs");
     let server = Server::bind(&config).unwrap();
     let running = (
