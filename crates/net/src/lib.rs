@@ -32,6 +32,7 @@ mod error;
 mod net_source;
 mod report;
 mod server;
+mod skeleton_codec;
 pub mod tls;
 mod wire;
 
