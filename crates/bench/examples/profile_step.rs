@@ -100,13 +100,10 @@ fn pushed(
     set_solver(&mut s, iterations, stabilization);
     let character = s.character().clone();
     let chest = character.bodies()[2];
-    let mut scratch = Vec::new();
     let mut coms = Vec::new();
     let mut worst = 0.0_f32;
     for step in 0..480 {
-        if ragdoll {
-            character.apply_joint_damping(&mut s.world, &mut scratch);
-        } else {
+        if !ragdoll {
             s.controller_step();
         }
         if step < 96 {

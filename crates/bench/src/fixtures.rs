@@ -92,8 +92,10 @@ impl StandingCharacter {
         }
     }
 
-    /// One rapier step of the world (dt 1/480 s).
+    /// One physics step of the world (dt 1/480 s): the character's joint friction, then
+    /// rapier's step.
     pub fn physics_step(&mut self) {
+        self.character.apply_joint_damping(&mut self.world);
         self.world.step();
     }
 

@@ -43,6 +43,9 @@ static GLOBAL: Counting = Counting;
 
 const STEPS: u64 = 480;
 
+/// The counter is global: tests that count hold this lock so that they don't run at once.
+static COUNTING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn allocations_during(mut step: impl FnMut()) -> u64 {
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     for _ in 0..STEPS {
@@ -57,6 +60,9 @@ fn allocations_during(mut step: impl FnMut()) -> u64 {
 // so the whole step is not asserted here; BENCHMARKS.md has the measured counts.
 #[test]
 fn kd_controller_step_allocates_nothing() {
+    let _counting = COUNTING
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let mut standing = kdcap_bench::StandingCharacter::new(0.0).unwrap();
     let allocations = allocations_during(|| {
         assert_eq!(standing.controller_step().non_finite_outputs, 0);
@@ -72,4 +78,68 @@ fn kd_controller_step_allocates_nothing() {
         standing.full_step();
     }
     assert!(standing.pelvis_height_m() > 0.7, "the character fell");
+}
+
+/// Allocations per part of the default scene's whole step over [`STEPS`] steps (control:
+/// sources, targets, KD controller, objects; rapier's step with the joint friction before
+/// it; observe: metrics, contacts, balance), and the number of steps whose control part
+/// allocated.
+fn scene_step_allocations(fixture: &mut kdcap_bench::SceneFixture) -> ([u64; 3], u64) {
+    let mut nan_met = Vec::with_capacity(4);
+    let mut parts = [0_u64; 3];
+    let mut allocating_control_steps = 0;
+    for _ in 0..STEPS {
+        let mut marks = [0_u64; 2];
+        let mut calls = 0;
+        let start = ALLOCATIONS.load(Ordering::Relaxed);
+        fixture.world.step_timed(&mut nan_met, &mut || {
+            // Called before the control part, before the physics step and after it.
+            if calls > 0 {
+                marks[calls - 1] = ALLOCATIONS.load(Ordering::Relaxed);
+            }
+            calls += 1;
+            0.0
+        });
+        let end = ALLOCATIONS.load(Ordering::Relaxed);
+        parts[0] += marks[0] - start;
+        parts[1] += marks[1] - marks[0];
+        parts[2] += end - marks[1];
+        allocating_control_steps += u64::from(marks[0] > start);
+    }
+    (parts, allocating_control_steps)
+}
+
+// The default scene's step: outside rapier, only the arrival of a 120 Hz sample allocates (the
+// stand-in performer's `LiveSource::poll` hands out an owned `Pose` per sample; conditioning
+// copies it); the observe part only grows its run-long series. rapier's own step allocates every
+// step (its modified-body set is taken and regrown, the island solver and step bookkeeping
+// allocate): printed, not asserted (BENCHMARKS.md has the counts).
+#[test]
+fn scene_step_allocates_only_per_sample_outside_rapier() {
+    let _counting = COUNTING
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let scene = kdcap_scene::Scene::load(&root.join("scenes/default.ron"))
+        .expect("the default scene loads");
+    let mut fixture = kdcap_bench::SceneFixture::new(&scene, 1).expect("the default scene builds");
+    // Warm-up: buffers grow to their steady-state sizes.
+    for _ in 0..3 {
+        scene_step_allocations(&mut fixture);
+    }
+    let ([control, physics, observe], allocating) = scene_step_allocations(&mut fixture);
+    println!(
+        "default scene, {STEPS} steps: control {control} (in {allocating} steps), rapier step {physics}, observe {observe} allocations"
+    );
+    let samples = STEPS / 4;
+    assert!(
+        allocating <= samples + 1,
+        "the control part allocated in {allocating} of {STEPS} steps ({samples} samples)"
+    );
+    // Only the doubling growth of the run-long series the report takes medians of (a few
+    // reallocations per window, fewer as the run goes on), never per step.
+    assert!(
+        observe <= 4,
+        "the observe part allocated {observe} times in {STEPS} steps"
+    );
 }

@@ -1,7 +1,7 @@
 //! The KD controller: every step, `u_K` on every body and `u_D` on every non-root joint of one
 //! character, through `kdcap-physics`'s servo primitives.
 
-use glam::{DMat3, DVec3, Mat3, Vec3};
+use glam::{DMat3, DVec3, Vec3};
 use kdcap_physics::{
     BodyMass, Character, PdGains, PhysicsWorld, SegmentKind, ServoForm, TargetVelocities, Targets,
     outboard_inertia_into,
@@ -74,7 +74,6 @@ pub struct KdController {
     inertia_scratch: Vec<DMat3>,
     outboard: Vec<DMat3>,
     loads: Vec<f64>,
-    damping_scratch: Vec<Mat3>,
 }
 
 impl KdController {
@@ -95,7 +94,6 @@ impl KdController {
             inertia_scratch: Vec::with_capacity(n),
             outboard: Vec::with_capacity(n),
             loads: Vec::with_capacity(n),
-            damping_scratch: Vec::with_capacity(n),
         }
     }
 
@@ -142,9 +140,7 @@ impl KdController {
     }
 
     /// Computes and applies `u_K` and `u_D` for the next physics step toward `targets`
-    /// (with `velocities` for relative damping) and the character's passive joint friction
-    /// where rapier's motors do not apply it ([`Character::apply_joint_damping`]), then
-    /// advances the blend ramps by one step.
+    /// (with `velocities` for relative damping), then advances the blend ramps by one step.
     pub fn apply(
         &mut self,
         world: &mut PhysicsWorld,
@@ -234,9 +230,6 @@ impl KdController {
                 outcome.dynamic_torque_nm += torque.length();
             }
         }
-
-        // The character's passive joint friction, where rapier's motors do not apply it.
-        character.apply_joint_damping(world, &mut self.damping_scratch);
 
         self.blend.advance(world.dt_s());
         outcome

@@ -85,7 +85,11 @@ mod tests {
         let q = Quat::from_euler(glam::EulerRot::YXZ, 0.7, -1.1, 2.3);
         let (fast, general) = (capsule_like(false), capsule_like(true));
         let difference = fast.world(q) - general.world(q);
-        let worst = difference.abs().to_cols_array().into_iter().fold(0.0, f64::max);
+        let worst = difference
+            .abs()
+            .to_cols_array()
+            .into_iter()
+            .fold(0.0, f64::max);
         // The axis is rotated in f32: agreement to f32 precision of the 0.02 kg·m² moment.
         assert!(worst < 0.02 * 1e-6, "{worst}");
         let inverse = fast.world_inverse(q) - general.world_inverse(q);

@@ -36,8 +36,8 @@ pub struct CharacterOptions {
     /// friction), and a ragdoll never comes to rest. 0 disables it.
     pub joint_damping_n_m_s_per_rad: f32,
     /// Whether rapier applies the joint friction, as joint motors inside its solver (default
-    /// true). With false the owner applies it before every step with
-    /// [`Character::apply_joint_damping`] (the KD controller does): the same implicit viscous
+    /// true). With false the owner applies it right before every step with
+    /// [`Character::apply_joint_damping`] (kdcap-scene's world does): the same implicit viscous
     /// torque without the motors' constraint rows, which cost about a fifth of the step.
     pub joint_damping_in_solver: bool,
 }

@@ -28,31 +28,33 @@ pub fn implicit_damping_torque(
 impl Character {
     /// Applies the passive joint friction of [`crate::CharacterOptions`] as torques for the
     /// next step, when the character was inserted with `joint_damping_in_solver: false`
-    /// (otherwise rapier's joint motors do it and this does nothing). Call it once before every
-    /// [`PhysicsWorld::step`]; the KD controller does. `scratch` keeps the bodies' world
-    /// inverse inertias between calls.
-    pub fn apply_joint_damping(&self, world: &mut PhysicsWorld, scratch: &mut Vec<Mat3>) {
+    /// (otherwise rapier's joint motors do it and this does nothing). Call it once right
+    /// before every [`PhysicsWorld::step`] (kdcap-scene's world does): it is part of the
+    /// physics step, like the motors it replaces.
+    pub fn apply_joint_damping(&self, world: &mut PhysicsWorld) {
         let c = self.joint_damping_by_caller_n_m_s_per_rad();
         if c <= 0.0 {
             return;
         }
         let dt = world.dt_s();
         let bodies = &mut world.rapier.bodies;
-        scratch.clear();
-        for (s, handle) in self.bodies().iter().enumerate() {
-            let body = &bodies[*handle];
-            let inverse = if body.is_dynamic() {
+        let inverse_inertia = |s: usize, body: &rapier3d::prelude::RigidBody| {
+            if body.is_dynamic() {
                 self.cached_inertia(s).world_inverse(*body.rotation())
             } else {
                 Mat3::ZERO
-            };
-            scratch.push(inverse);
-        }
+            }
+        };
         for (j, seg) in self.spec().segments.iter().enumerate() {
             let Some(p) = seg.parent else { continue };
             let (child, parent) = (self.bodies()[j], self.bodies()[p]);
-            let omega = bodies[child].angvel() - bodies[parent].angvel();
-            let mobility = scratch[j] + scratch[p];
+            let (omega, mobility) = {
+                let (c_body, p_body) = (&bodies[child], &bodies[parent]);
+                (
+                    c_body.angvel() - p_body.angvel(),
+                    inverse_inertia(j, c_body) + inverse_inertia(p, p_body),
+                )
+            };
             let torque = implicit_damping_torque(c, omega, &mobility, dt);
             if torque.is_finite() {
                 bodies[child].add_torque(torque, true);

@@ -159,7 +159,7 @@ impl World {
                         reason: e.to_string(),
                     })?;
             }
-            // The KD controller applies the joint friction (cheaper than rapier's motors).
+            // The joint friction is applied before each step (cheaper than rapier's motors).
             let body_options = CharacterOptions {
                 joint_damping_in_solver: false,
                 ..CharacterOptions::default()
@@ -284,6 +284,9 @@ impl World {
         self.objects
             .drive(&mut self.physics, &self.characters, dt_s);
         let t1 = clock();
+        for c in &self.characters {
+            c.character.apply_joint_damping(&mut self.physics);
+        }
         self.physics.step();
         let t2 = clock();
         self.observe(nan_met);
