@@ -214,3 +214,63 @@ fn exported_gltf_passes_the_khronos_validator_with_its_objects_animated() {
         assert_eq!(report["info"]["animationCount"], 1);
     }
 }
+
+#[test]
+fn a_cmu_clip_take_exports_its_31_joint_skeleton_to_pybvh_and_replays_bit_for_bit() {
+    let Some(clip_path) = kdcap_mocap::testdata::shared_data("mocap/cmu/131_02.bvh") else {
+        return;
+    };
+    if !available("pybvh", "python3", &["-c", "import pybvh"]) {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let (take, again) = (tmp.path().join("take"), tmp.path().join("again"));
+    let options = RunOptions {
+        seconds: Some(2.0),
+        clips: vec![clip_path.clone()],
+        ..RunOptions::default()
+    };
+    let scene = here().join("../../scenes/default.ron");
+    let recorded = run_scene(
+        &scene,
+        &options,
+        &CommandList::default(),
+        Some(&take),
+        |e| panic!("{e}"),
+    )
+    .unwrap();
+    recorded.take.unwrap().unwrap();
+    let input = read_bvh_file(&clip_path).unwrap();
+    let out = Command::new("python3")
+        .arg(here().join("tests/pybvh_check.py"))
+        .arg(take.join("actor.bvh"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The input skeleton, exactly: CMU's joints, its offsets and channels; at its 120 Hz.
+    let exported = read_bvh_file(take.join("actor.bvh")).unwrap();
+    assert_eq!(input.skeleton().joint_count(), 31);
+    assert_eq!(exported.skeleton(), input.skeleton());
+    assert_eq!(read["joints"], input.skeleton().joint_count());
+    assert_eq!(read["frames"], 241);
+    assert!((exported.frame_time_s() - input.frame_time_s()).abs() < 1e-9);
+    let replayed = kdcap_take::replay_take(
+        &take,
+        &kdcap_take::ReplayChanges {
+            record: Some(again.clone()),
+            ..kdcap_take::ReplayChanges::default()
+        },
+        |e| panic!("{e}"),
+    )
+    .unwrap();
+    assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
+    assert!(
+        std::fs::read(take.join("actor.bvh")).unwrap()
+            == std::fs::read(again.join("actor.bvh")).unwrap()
+    );
+}
