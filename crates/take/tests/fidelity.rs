@@ -1,7 +1,6 @@
 //! The exported BVH is the simulated motion, close to the performance it tracked: joint
 //! positions relative to the root, exported frame against input sample at the same time.
 
-#![expect(clippy::unwrap_used, reason = "tests panic on broken fixtures")]
 
 use std::path::Path;
 
