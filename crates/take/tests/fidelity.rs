@@ -1,7 +1,6 @@
 //! The exported BVH is the simulated motion, close to the performance it tracked: joint
 //! positions relative to the root, exported frame against input sample at the same time.
 
-
 use std::path::Path;
 
 use kdcap_mocap::read_bvh_file;
@@ -51,10 +50,7 @@ fn exported_joints_follow_the_performance_within_tracking_error() {
         }
     }
     let rms = (sum / f64::from(n)).sqrt();
-    #[expect(clippy::print_stderr, reason = "the figure, for the record")]
-    {
-        eprintln!("exported vs input joints (root-relative): rms {rms:.4} m, max {worst:.4} m");
-    }
+    eprintln!("exported vs input joints (root-relative): rms {rms:.4} m, max {worst:.4} m");
     assert!(rms < 0.04, "rms {rms} m");
     assert!(worst < 0.1, "max {worst} m");
     assert!(rms > 1e-4, "the export is the input, not the simulation");
