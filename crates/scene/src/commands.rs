@@ -73,14 +73,14 @@ pub struct CommandList {
 impl CommandList {
     /// Parses a command file's `text`; `origin` names it in errors.
     pub fn parse(text: &str, origin: &Path) -> Result<Self, SceneError> {
-        let options = ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        crate::file_limits::check_size(text.len(), origin)?;
+        let options = crate::file_limits::ron_options();
         let commands: Vec<TimedCommand> =
             options.from_str(text).map_err(|e| SceneError::Syntax {
                 path: origin.to_owned(),
                 line: e.position.line,
                 col: e.position.col,
-                message: e.code.to_string(),
+                message: crate::file_limits::syntax_message(&e.code),
             })?;
         validate_times(&commands, "").map_err(|(field, reason)| SceneError::Invalid {
             path: origin.to_owned(),
@@ -101,10 +101,7 @@ impl CommandList {
 
     /// Reads and parses the command file at `path`.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = crate::file_limits::read_scene_text(path)?;
         Self::parse(&text, path)
     }
 

@@ -49,8 +49,8 @@ pub enum SceneError {
         /// Why it was rejected.
         reason: String,
     },
-    /// The scene file is larger than a scene can be.
-    #[error("{}: larger than the {limit_bytes} bytes a scene file may have", path.display())]
+    /// The scene or command file is larger than such a file can be.
+    #[error("{}: larger than the {limit_bytes} bytes a scene or command file may have", path.display())]
     TooLarge {
         /// The file.
         path: PathBuf,

@@ -103,6 +103,18 @@ mod tests {
     }
 
     #[test]
+    fn command_files_have_the_same_limits() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("commands.ron");
+        std::fs::write(&path, " ".repeat(MAX_SCENE_BYTES + 1)).unwrap();
+        let err = crate::CommandList::load(&path).unwrap_err();
+        assert!(matches!(err, SceneError::TooLarge { .. }), "{err}");
+        let deep = format!("[{}]", "(".repeat(100_000));
+        let err = crate::CommandList::parse(&deep, Path::new("c.ron")).unwrap_err();
+        assert!(err.to_string().starts_with("c.ron:1:"), "{err}");
+    }
+
+    #[test]
     fn binary_files_say_they_are_not_text() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bin.ron");
