@@ -39,7 +39,8 @@
 //!
 //! # Why impulse joints
 //! See ARCHITECTURE.md: rapier's impulse joints cost about 1/30 of its multibody joints for
-//! the same ragdoll and keep joint separation below 0.05 mm at 1/480 s (measured).
+//! the same ragdoll and keep joint separation below 0.05 mm at 1/480 s with 4 solver iterations
+//! (0.22 mm at the default 2 iterations under the KD servos and a push; measured).
 //!
 //! ```
 //! use glam::Vec3;
