@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use clap::Args;
-use kdcap_net::{Server, ServerConfig};
+use kdcap_net::{ClientLinkReport, Server, ServerConfig};
 
 /// The options of `kdcap serve`.
 #[derive(Args, Debug)]
@@ -40,6 +40,9 @@ pub struct ServeArgs {
     /// Samples per second accepted from one client at most.
     #[arg(long, value_name = "HZ", default_value_t = 480.0)]
     pub max_sample_rate: f64,
+    /// Seconds between status lines on stderr (per client: round trip, latency, loss, counts).
+    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    pub status_every: f64,
     /// Send the state every this many physics steps (default: once per 120 Hz frame).
     #[arg(long, value_name = "STEPS")]
     pub state_every: Option<u16>,
@@ -50,6 +53,27 @@ pub(super) fn parse_address(text: &str) -> Result<SocketAddr, String> {
         .map_err(|e| format!("expected HOST:PORT, got `{text}`: {e}"))?
         .next()
         .ok_or_else(|| format!("`{text}` resolves to no address"))
+}
+
+/// One character's part of the status line.
+fn status_of(link: &ClientLinkReport) -> String {
+    if link.joins == 0 {
+        return format!("{}: nobody", link.character);
+    }
+    format!(
+        "{}: {} rtt {:.1}/{:.1} ms, latency {:.1}/{:.1} ms, loss {:.1} %, accepted {}, rejected {}, malformed {}, reconnects {}",
+        link.character,
+        if link.connected_at_end { "on" } else { "away" },
+        link.rtt_ms_p50,
+        link.rtt_ms_p99,
+        link.sample_to_step_ms_p50,
+        link.sample_to_step_ms_p99,
+        100.0 * link.uplink_loss_fraction,
+        link.samples_accepted,
+        link.samples_rejected,
+        link.datagrams_malformed,
+        link.reconnects,
+    )
 }
 
 /// Runs `kdcap serve`.
@@ -70,7 +94,14 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
         writeln!(out, "fingerprint: {}", server.fingerprint())?;
         out.flush()?;
     }
-    let report = server.run(args.seconds)?;
+    let every = std::time::Duration::from_secs_f64(args.status_every.max(0.1));
+    let report = server.run_with_status(args.seconds, every, |links| {
+        let line: Vec<String> = links.iter().map(status_of).collect();
+        #[expect(clippy::print_stderr, reason = "the server's status line")]
+        {
+            eprintln!("status: {}", line.join(" | "));
+        }
+    })?;
     let json = report.to_json();
     match &args.report {
         Some(path) => std::fs::write(path, format!("{json}\n"))
