@@ -217,8 +217,8 @@ pub struct SimStats {
     pub commands_applied: u64,
     /// The last command the simulation refused, and why.
     pub last_command_error: Option<String>,
-    /// Whether the simulation thread runs at raised priority (see `SimOptions`).
-    pub priority_raised: bool,
+    /// The simulation thread's scheduling priority (see `SimOptions::raise_priority`).
+    pub sim_priority: String,
 }
 
 /// Everything the UI shows about one instant of the simulation.

@@ -163,14 +163,13 @@ impl<W: SimWorld> Runner<W> {
     }
 
     fn run(mut self) -> Vec<TimedCommand> {
-        let priority_raised = self.options.raise_priority
-            && match priority::raise_current_thread() {
-                Ok(()) => true,
-                Err(why) => {
-                    tracing::info!("{why}; steps may start late while the renderer is busy");
-                    false
-                }
-            };
+        let sim_priority = if self.options.raise_priority {
+            priority::raise_current_thread()
+        } else {
+            priority::Priority::Normal("not asked to raise it".to_owned())
+        };
+        tracing::info!("simulation thread priority: {sim_priority}");
+        let sim_priority = sim_priority.to_string();
         let dt = self.world.dt_s();
         let mut pacer = Pacer::new(dt, self.options.max_catch_up, self.now_s());
         let mut log = Vec::new();
@@ -236,7 +235,7 @@ impl<W: SimWorld> Runner<W> {
                 stats.capture_to_publish_p99_s = summary.p99_s;
                 stats.commands_applied = commands_applied;
                 stats.last_command_error.clone_from(&last_error);
-                stats.priority_raised = priority_raised;
+                stats.sim_priority.clone_from(&sim_priority);
                 snap.published_at_s = now;
                 spare = Some(self.slot.publish(next));
             }

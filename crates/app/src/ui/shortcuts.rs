@@ -49,13 +49,21 @@ pub const SHORTCUTS: [(Key, Shortcut, &str); 10] = [
         Shortcut::GraspRight,
         "grasp with the right hand / release",
     ),
-    (Key::R, Shortcut::Record, "record a take / stop"),
+    (
+        Key::R,
+        Shortcut::Record,
+        "record a take (restarts the scene) / stop",
+    ),
     (
         Key::F11,
         Shortcut::FullScreen,
         "actor projection full screen",
     ),
-    (Key::F, Shortcut::ToggleForces, "force arrows on / off"),
+    (
+        Key::F,
+        Shortcut::ToggleForces,
+        "contact force arrows on / off",
+    ),
     (
         Key::C,
         Shortcut::ToggleActorCamera,
@@ -79,11 +87,25 @@ pub fn pressed(ctx: &Context) -> Vec<Shortcut> {
     })
 }
 
+/// Keys read while held (not on press), with what they do; listed after [`SHORTCUTS`].
+pub const HELD_KEYS: [(&str, &str); 2] = [
+    (
+        "Up / Down",
+        "car throttle forward / reverse (the selected car, else the first)",
+    ),
+    ("Left / Right", "car steering left / right"),
+];
+
 /// Shows the shortcut list.
 pub fn help(ui: &mut egui::Ui) {
     egui::Grid::new("shortcuts").num_columns(2).show(ui, |ui| {
         for (key, _, what) in SHORTCUTS {
             ui.monospace(key.name());
+            ui.label(what);
+            ui.end_row();
+        }
+        for (keys, what) in HELD_KEYS {
+            ui.monospace(keys);
             ui.label(what);
             ui.end_row();
         }

@@ -21,14 +21,7 @@ pub fn show(ui: &mut Ui, snap: &Snapshot, presented: LatencySummary) {
         ui.label(format!("{:.2} s", s.slipped_s));
         ui.end_row();
         ui.label("simulation thread");
-        ui.label(if s.priority_raised {
-            format!(
-                "raised priority (nice {})",
-                crate::sim::priority::SIMULATION_NICE
-            )
-        } else {
-            "normal priority (raising it was not permitted)".to_owned()
-        });
+        ui.label(format!("priority {}", s.sim_priority));
         ui.end_row();
         ui.label("physics / controller");
         ui.label(format!(
