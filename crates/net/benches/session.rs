@@ -3,7 +3,8 @@
 //! latency (the step whose state first contains the sample), arrival age, round trips, drops
 //! for lack of capacity, the server's step time against its budget and the time it lost.
 //!
-//! `cargo bench -p kdcap-net --bench session [-- --quick]`
+//! `cargo bench -p kdcap-net --bench session [-- --quick]` (15 s or 4 s per session; under
+//! `cargo test` 1.5 s).
 
 use std::path::Path;
 
@@ -100,8 +101,15 @@ fn print(label: &str, report: &ServerReport, clients: &[kdcap_net::ClientReport]
 }
 
 fn main() {
-    let quick = std::env::args().any(|a| a == "--quick");
-    let seconds = if quick { 4.0 } else { 15.0 };
+    let args: Vec<String> = std::env::args().collect();
+    // `cargo bench` passes `--bench`; without it (`cargo test --all-targets`) this is a smoke run.
+    let seconds = if !args.iter().any(|a| a == "--bench") {
+        1.5
+    } else if args.iter().any(|a| a == "--quick") {
+        4.0
+    } else {
+        15.0
+    };
     let (report, clients) = session(1, seconds);
     print(&format!("1 client, {seconds} s"), &report, &clients);
     let (report, clients) = session(8, seconds);
