@@ -194,9 +194,11 @@ fn unknown_model() -> ModelId {
     let Some(mut other) = offscreen(1) else {
         unreachable!()
     };
-    let model =
-        kdcap_render::Model::load_gltf(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/stapler.gltf"))
-            .expect("the stapler loads");
+    let model = kdcap_render::Model::load_gltf(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/stapler.gltf"
+    ))
+    .expect("the stapler loads");
     other.renderer_mut().upload_model(&model);
     other.renderer_mut().upload_model(&model)
 }

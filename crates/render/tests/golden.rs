@@ -38,7 +38,10 @@ fn gltf_model() {
     };
     let model = offscreen
         .renderer_mut()
-        .load_gltf(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/stapler.gltf"))
+        .load_gltf(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../assets/stapler.gltf"
+        ))
         .unwrap();
     let image = offscreen
         .render_to_image(
