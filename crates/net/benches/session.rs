@@ -39,6 +39,7 @@ fn session(clients: usize, seconds: f64) -> (ServerReport, Vec<kdcap_net::Client
         fingerprint: server.fingerprint().to_owned(),
         source: ClientSource::Standin("default".into()),
         seconds: None,
+        view: None,
     };
     let threads: Vec<_> = (0..clients)
         .map(|i| {

@@ -42,6 +42,18 @@ pub struct ClientConfig {
     pub source: ClientSource,
     /// Wall-clock seconds to stay; `None`: until the server ends the session.
     pub seconds: Option<f64>,
+    /// Where to hand the welcome and every state received (a viewer); `None`: only count.
+    pub view: Option<ViewFeed>,
+}
+
+/// The channels a viewer of the shared scene reads: the welcome once (the scene text and the
+/// character), then every state as it arrives.
+#[derive(Debug, Clone)]
+pub struct ViewFeed {
+    /// Receives the welcome.
+    pub welcome: std::sync::mpsc::Sender<Welcome>,
+    /// Receives every state datagram; dropping its receiver makes the client leave.
+    pub states: std::sync::mpsc::Sender<crate::datagram::StateDatagram>,
 }
 
 /// What the downlink task counts.
@@ -176,6 +188,11 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
         .map_err(|e| NetError::Connection(e.to_string()))?;
     let welcome = join(config, &mut send, &mut recv).await?;
     tracing::info!(character = %welcome.character_name, client_id = welcome.client_id, "joined");
+    let states_feed = config.view.as_ref().map(|view| {
+        // A viewer that went away does not stop the session.
+        let _ = view.welcome.send(welcome.clone());
+        view.states.clone()
+    });
     let (source, clock) =
         config
             .source
@@ -204,7 +221,11 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
             })?
     };
     let downlink = Arc::new(Mutex::new(Downlink::default()));
-    let receiver = tokio::spawn(receive_states(connection.clone(), downlink.clone()));
+    let receiver = tokio::spawn(receive_states(
+        connection.clone(),
+        downlink.clone(),
+        states_feed,
+    ));
     let (end_reason, session_end) =
         control_loop(config, &mut send, recv, &mut estimator, &offset, started_s).await;
     stop.store(true, Ordering::Relaxed);
@@ -324,7 +345,11 @@ async fn control_loop(
     (reason, session_end)
 }
 
-async fn receive_states(connection: quinn::Connection, downlink: Arc<Mutex<Downlink>>) {
+async fn receive_states(
+    connection: quinn::Connection,
+    downlink: Arc<Mutex<Downlink>>,
+    feed: Option<std::sync::mpsc::Sender<crate::datagram::StateDatagram>>,
+) {
     while let Ok(bytes) = connection.read_datagram().await {
         let mut d = lock(&downlink);
         let Ok(Datagram::State(state)) = decode_datagram(&bytes) else {
@@ -367,6 +392,14 @@ async fn receive_states(connection: quinn::Connection, downlink: Arc<Mutex<Downl
         if state.step >= d.last_step {
             d.last_step = state.step;
             d.last_hash = state.state_hash;
+        }
+        if let Some(feed) = &feed
+            && feed.send(state).is_err()
+        {
+            // The viewer was closed: leave the session.
+            drop(d);
+            connection.close(0_u32.into(), b"viewer closed");
+            return;
         }
     }
 }

@@ -50,7 +50,7 @@ pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
         Some(Command::Replay(args)) => take::replay(&args),
         Some(Command::Soak(args)) => soak::run(&args),
         Some(Command::Serve(args)) => net_serve::run(&args),
-        Some(Command::Join(args)) => net_join::run(&args),
+        Some(Command::Join(args)) => net_join::run(&args, gui),
         Some(Command::Run(args)) => {
             let headless_shot = args.headless.then_some(gui.screenshot.as_deref()).flatten();
             run::run(&args, headless_shot, |scene, options| {

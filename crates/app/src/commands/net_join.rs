@@ -6,7 +6,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 use clap::Args;
-use kdcap_net::{ClientConfig, ClientSource, NetError, run_client, tls};
+use kdcap::sim::{RemoteView, SimHandle, SimOptions};
+use kdcap::ui::app::run_gui;
+use kdcap::ui::gui_args::GuiArgs;
+use kdcap_net::{ClientConfig, ClientReport, ClientSource, NetError, ViewFeed, run_client, tls};
 
 use super::net_serve::parse_address;
 
@@ -30,7 +33,8 @@ pub struct JoinArgs {
     /// (kdcap pose packets), vmc:PORT (VMC/OSC).
     #[arg(long, value_name = "SOURCE", value_parser = parse_source)]
     pub source: ClientSource,
-    /// No window: record what arrives and write a report (the only mode for now).
+    /// No window: record what arrives and write a report. Without it the shared scene opens in
+    /// the GUI (characters posed from the received states) until the window closes.
     #[arg(long)]
     pub headless: bool,
     /// Wall-clock seconds to stay (default: until the server ends the session).
@@ -49,6 +53,39 @@ fn parse_source(text: &str) -> Result<ClientSource, String> {
 }
 
 const KNOWN_SERVERS: &str = "known_servers";
+
+/// Runs the client on a thread and shows what it receives in the GUI until the window closes
+/// (then the client leaves) or the session ends.
+fn run_with_view(config: &mut ClientConfig, gui: &GuiArgs) -> Result<ClientReport, NetError> {
+    let unattended = gui.unattended().map_err(|reason| NetError::BadOption {
+        field: "--screenshot".into(),
+        reason,
+    })?;
+    let (welcome_tx, welcome_rx) = std::sync::mpsc::channel();
+    let (states_tx, states_rx) = std::sync::mpsc::channel();
+    config.view = Some(ViewFeed {
+        welcome: welcome_tx,
+        states: states_tx,
+    });
+    let client_config = config.clone();
+    let client = std::thread::spawn(move || run_client(&client_config));
+    let client_result = |client: std::thread::JoinHandle<Result<ClientReport, NetError>>| {
+        client
+            .join()
+            .unwrap_or_else(|_| Err(NetError::Protocol("the client thread panicked".into())))
+    };
+    // No welcome: the join failed; its error says why.
+    let Ok(welcome) = welcome_rx.recv() else {
+        return client_result(client);
+    };
+    let gui_error = |e: String| NetError::Source(format!("the view: {e}"));
+    let view = RemoteView::new(&welcome, states_rx).map_err(|e| gui_error(e.to_string()))?;
+    let handle =
+        SimHandle::spawn(view, SimOptions::default()).map_err(|e| gui_error(e.to_string()))?;
+    let title = format!("kdcap — {} (remote)", welcome.character_name);
+    run_gui(handle, &title, unattended).map_err(|e| gui_error(e.to_string()))?;
+    client_result(client)
+}
 
 /// The fingerprint to trust for `server`: the one given, or the one remembered for the
 /// address in `dir`.
@@ -90,13 +127,8 @@ fn remember_fingerprint(server: SocketAddr, fingerprint: &str, dir: &Path) -> an
         .with_context(|| format!("remembering the fingerprint in {}", path.display()))
 }
 
-/// Runs `kdcap join`.
-pub fn run(args: &JoinArgs) -> anyhow::Result<()> {
-    if !args.headless {
-        anyhow::bail!(
-            "the joining GUI (the shared scene in a window) is not available yet: pass --headless"
-        );
-    }
+/// Runs `kdcap join`: headless, or with the shared scene in the GUI (`gui`: its options).
+pub fn run(args: &JoinArgs, gui: &GuiArgs) -> anyhow::Result<()> {
     if let Some(s) = args.seconds
         && !(s.is_finite() && s > 0.0)
     {
@@ -104,15 +136,20 @@ pub fn run(args: &JoinArgs) -> anyhow::Result<()> {
     }
     let dir = args.trust_dir.clone().unwrap_or_else(tls::default_cert_dir);
     let fingerprint = trusted_fingerprint(args.server, args.trust_fingerprint.as_deref(), &dir)?;
-    let config = ClientConfig {
+    let mut config = ClientConfig {
         server: args.server,
         character: args.character.clone(),
         token: args.token.clone(),
         fingerprint,
         source: args.source.clone(),
         seconds: args.seconds,
+        view: None,
     };
-    let result = run_client(&config);
+    let result = if args.headless {
+        run_client(&config)
+    } else {
+        run_with_view(&mut config, gui)
+    };
     // A refusal comes after the handshake: the certificate was the trusted one.
     if matches!(result, Ok(_) | Err(NetError::Refused(_))) && args.trust_fingerprint.is_some() {
         remember_fingerprint(args.server, &config.fingerprint, &dir)?;

@@ -5,6 +5,7 @@ mod command;
 mod latency;
 mod pacer;
 pub mod priority;
+mod remote_view;
 mod scene_world;
 mod snapshot;
 mod take_session;
@@ -15,6 +16,7 @@ mod world_view;
 pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
+pub use remote_view::RemoteView;
 pub use scene_world::SceneSim;
 pub use snapshot::{
     BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,

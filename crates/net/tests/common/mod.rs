@@ -69,6 +69,7 @@ pub fn client(server: &RunningServer, character: &str, script: &str) -> ClientCo
         fingerprint: server.fingerprint.clone(),
         source: ClientSource::Standin(script.into()),
         seconds: None,
+        view: None,
     }
 }
 

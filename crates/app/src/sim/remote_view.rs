@@ -1,0 +1,162 @@
+//! The shared scene of a networked session as a client sees it: the scene the server sent,
+//! its characters posed from the states that arrive. Nothing is simulated here; the server
+//! owns the one simulation (scene objects stay where the scene puts them: states carry the
+//! characters only).
+
+use std::path::Path;
+use std::sync::mpsc::Receiver;
+
+use glam::Vec3;
+use kdcap_net::control::Welcome;
+use kdcap_net::datagram::StateDatagram;
+use kdcap_scene::{RunOptions, Scene, SceneError, World};
+
+use super::{SimCommand, SimWorld, Snapshot, StepTiming, fill_world_view};
+
+/// A [`SimWorld`] that shows the received states instead of simulating.
+pub struct RemoteView {
+    world: World,
+    states: Receiver<StateDatagram>,
+    latest: Vec<Option<StateDatagram>>,
+    time_s: f64,
+}
+
+impl std::fmt::Debug for RemoteView {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RemoteView")
+            .field("time_s", &self.time_s)
+            .finish_non_exhaustive()
+    }
+}
+
+impl RemoteView {
+    /// Builds the scene of `welcome` (its sources must open here: built-in stand-in scripts
+    /// do anywhere) to draw its characters, posed from `states`.
+    pub fn new(welcome: &Welcome, states: Receiver<StateDatagram>) -> Result<Self, SceneError> {
+        let scene = Scene::parse(
+            &welcome.scene_text,
+            Path::new("scene from the server"),
+            Path::new("."),
+        )?;
+        let world = World::from_scene(&scene, &RunOptions::default())?;
+        let latest = vec![None; world.characters.len()];
+        Ok(Self {
+            world,
+            states,
+            latest,
+            time_s: 0.0,
+        })
+    }
+}
+
+impl SimWorld for RemoteView {
+    fn dt_s(&self) -> f64 {
+        self.world.dt_s()
+    }
+
+    fn sim_time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    fn step(&mut self, _session_now_s: f64) -> StepTiming {
+        while let Ok(state) = self.states.try_recv() {
+            let Some(slot) = self.latest.get_mut(state.character as usize) else {
+                continue;
+            };
+            // Reordered states are older than what is shown: skip them.
+            if slot.as_ref().is_none_or(|s| s.step < state.step) {
+                self.time_s = self.time_s.max(state.time_s);
+                *slot = Some(state);
+            }
+        }
+        StepTiming::default()
+    }
+
+    fn apply(&mut self, _command: &SimCommand) -> Result<(), String> {
+        Err("a remote view: the scene is commanded on the server".into())
+    }
+
+    fn fill_snapshot(&self, out: &mut Snapshot) {
+        fill_world_view(&self.world, out);
+        out.sim_time_s = self.time_s;
+        let characters = out.characters.iter_mut().zip(&self.world.characters);
+        for ((view, character), state) in characters.zip(&self.latest) {
+            let Some(state) = state else { continue };
+            let segments = character.character.spec().segments.iter();
+            for ((body, segment), pose) in view.bodies.iter_mut().zip(segments).zip(&state.segments)
+            {
+                if !(pose.origin_m.is_finite() && pose.rotation.is_finite()) {
+                    continue;
+                }
+                body.position = pose.origin_m + pose.rotation * segment.com_in_body_m;
+                body.rotation = pose.rotation;
+                body.bone = segment
+                    .bone_in_body_m
+                    .map(|p| pose.origin_m + pose.rotation * p);
+                body.force = Vec3::ZERO;
+            }
+            // The targets are the remote actor's, not known here.
+            view.ghost_bones.clear();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Quat;
+    use kdcap_net::datagram::SegmentPose;
+
+    use super::*;
+
+    #[test]
+    fn characters_take_the_newest_received_pose() {
+        let welcome = Welcome {
+            client_id: 1,
+            character: 0,
+            character_name: "left".into(),
+            scene_text: r#"(characters: [
+                (name: "left", source: StandIn("default")),
+                (name: "right", source: StandIn("default"), root: (offset_m: (2.0, 0.0, 0.0))),
+            ])"#
+            .into(),
+            skeleton: kdcap_mocap::Skeleton { joints: Vec::new() },
+            skeleton_id: 0,
+            physics_dt_s: 1.0 / 480.0,
+            state_every_steps: 4,
+        };
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mut view = RemoteView::new(&welcome, rx).unwrap();
+        let segments = view.world.characters[1].character.spec().segments.len();
+        let at = |step, origin_m| StateDatagram {
+            character: 1,
+            step,
+            time_s: step as f64 / 480.0,
+            state_hash: 0,
+            segments: vec![
+                SegmentPose {
+                    origin_m,
+                    rotation: Quat::from_rotation_y(0.5),
+                };
+                segments
+            ],
+        };
+        tx.send(at(8, Vec3::new(5.0, 1.0, 0.0))).unwrap();
+        tx.send(at(4, Vec3::new(-5.0, 1.0, 0.0))).unwrap(); // late: ignored
+        view.step(0.0);
+        let mut snap = Snapshot::default();
+        view.fill_snapshot(&mut snap);
+        assert_eq!(snap.sim_time_s, 8.0 / 480.0);
+        let spec = &view.world.characters[1].character.spec().segments[0];
+        let body = &snap.characters[1].bodies[0];
+        let expected = Vec3::new(5.0, 1.0, 0.0) + Quat::from_rotation_y(0.5) * spec.com_in_body_m;
+        assert!(body.position.distance(expected) < 1e-5, "{body:?}");
+        // The other character, with no state yet, stays where the scene put it.
+        assert!(snap.characters[0].bodies[0].position.x.abs() < 0.5);
+        let command = SimCommand::SetMultiplier {
+            character: 0,
+            body: 0,
+            value: 1.0,
+        };
+        assert!(view.apply(&command).unwrap_err().contains("server"));
+    }
+}
