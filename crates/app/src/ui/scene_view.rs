@@ -176,9 +176,9 @@ fn push_balance(c: &CharacterView, out: &mut DrawList) {
         }),
     }
     let ground = Vec3::new(com.x, ground_y, com.z);
-    out.push_marker(com, color, 10.0, DepthMode::OnTop);
     out.push_marker(ground, color, 10.0, DepthMode::OnTop);
-    out.push_line(com, ground, color, 2.0, DepthMode::OnTop);
+    // Depth-tested: the drop line shows between the legs, not across the pelvis in front.
+    out.push_line(com, ground, color, 2.0, DepthMode::Tested);
 }
 
 #[cfg(test)]
