@@ -270,3 +270,84 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
         assert_eq!(c["nan_events"], 0, "{c}");
     }
 }
+
+fn xvfb_run_available() -> bool {
+    Command::new("sh")
+        .args(["-c", "command -v xvfb-run"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn a_joining_gui_shows_the_shared_scene() {
+    if !xvfb_run_available() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "xvfb-run is missing under CI (install the xvfb package)"
+        );
+        eprintln!("skipped: xvfb-run is not installed (apt-get install xvfb)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("two.ron");
+    std::fs::write(&scene, TWO_CHARACTERS).unwrap();
+    let served = serve(&scene, 10.0, dir.path());
+    let creds = credentials(&served);
+    let report = dir.path().join("left.json");
+    let shot = dir.path().join("shot.png");
+    let trust = dir.path().join("trust");
+    let join_args = [
+        "join",
+        &served.addr,
+        "--as",
+        "left",
+        "--source",
+        "standin:stroll",
+        "--report",
+        report.to_str().unwrap(),
+        "--trust-dir",
+        trust.to_str().unwrap(),
+    ];
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1600x1000x24"])
+        .arg(env!("CARGO_BIN_EXE_kdcap"))
+        .args([
+            "--screenshot-after",
+            "4",
+            "--screenshot",
+            shot.to_str().unwrap(),
+            "--exit-after",
+            "5",
+        ])
+        .args(join_args)
+        .args(creds)
+        .current_dir(workspace())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut child = served.child;
+    assert!(child.wait().unwrap().success());
+    let client = read_json(&report);
+    // The window closed after 5 s and the client left then, having shown what it received.
+    assert!(
+        client["states_received"].as_u64().unwrap() > 2 * 120 * 3,
+        "{client}"
+    );
+    assert!(client["wall_seconds"].as_f64().unwrap() < 9.0, "{client}");
+    let server = read_json(&served.report);
+    assert_eq!(link(&server, "left")["joins"], 1);
+    for path in [shot.clone(), dir.path().join("shot-actor.png")] {
+        let image = image::open(&path).unwrap().to_rgba8();
+        let colours: std::collections::HashSet<_> = image.pixels().map(|p| p.0).collect();
+        assert!(
+            colours.len() > 50,
+            "{}: {} colours",
+            path.display(),
+            colours.len()
+        );
+    }
+}
