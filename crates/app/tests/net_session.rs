@@ -338,6 +338,7 @@ fn a_joining_gui_shows_the_shared_scene() {
         "{client}"
     );
     assert!(client["wall_seconds"].as_f64().unwrap() < 9.0, "{client}");
+    assert_eq!(client["end_reason"], "viewer closed", "{client}");
     let server = read_json(&served.report);
     assert_eq!(link(&server, "left")["joins"], 1);
     for path in [shot.clone(), dir.path().join("shot-actor.png")] {

@@ -228,6 +228,15 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
     ));
     let (end_reason, session_end) =
         control_loop(config, &mut send, recv, &mut estimator, &offset, started_s).await;
+    // Closed here before the session ended: the viewer went away (see `receive_states`).
+    let end_reason = if matches!(
+        connection.close_reason(),
+        Some(quinn::ConnectionError::LocallyClosed)
+    ) {
+        "viewer closed".to_owned()
+    } else {
+        end_reason
+    };
     stop.store(true, Ordering::Relaxed);
     let _ = streamer.join();
     receiver.abort();
