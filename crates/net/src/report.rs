@@ -127,8 +127,8 @@ pub struct ClientReport {
     pub clock_offset_s: f64,
     /// Wall-clock seconds connected.
     pub wall_seconds: f64,
-    /// Why the session ended for this client (`seconds elapsed`, `server ended the session`, `viewer closed`,
-    /// or the connection's error).
+    /// Why the session ended for this client (`seconds elapsed`, `server ended the session`,
+    /// `viewer closed`, or the connection's error).
     pub end_reason: String,
 }
 
