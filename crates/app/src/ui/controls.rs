@@ -303,7 +303,7 @@ pub fn record(ui: &mut Ui, snap: &Snapshot, out: &mut Vec<SimCommand>) {
         out.extend(record_toggle(snap));
     }
     if !take.available {
-        let why = "takes need the scene file: start the GUI with `kdcap run SCENE`";
+        let why = "this simulation was started without its scene file, so it cannot record takes";
         button.on_disabled_hover_text(why);
         ui.colored_label(ui.visuals().warn_fg_color, format!("Recording: {why}"));
         return;

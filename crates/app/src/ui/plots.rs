@@ -1,4 +1,5 @@
-//! Live plots: tracking error and step times over the last seconds of simulated time.
+//! Live plots: tracking error, balance margin, contact force and step times over the last
+//! seconds of simulated time (the first character's).
 
 use std::collections::VecDeque;
 
@@ -14,6 +15,8 @@ const HISTORY_S: f64 = 10.0;
 #[derive(Debug, Clone, Default)]
 pub struct PlotHistory {
     tracking_mm: VecDeque<[f64; 2]>,
+    margin_mm: VecDeque<[f64; 2]>,
+    contact_n: VecDeque<[f64; 2]>,
     physics_us: VecDeque<[f64; 2]>,
     controller_us: VecDeque<[f64; 2]>,
     last_time_s: Option<f64>,
@@ -38,6 +41,12 @@ impl PlotHistory {
                 t,
                 f64::from(c.tracking_error_m) * 1000.0,
             );
+            // No support: no margin (a gap in the line, not a zero).
+            if let Some(m) = c.balance_margin_m {
+                push(&mut self.margin_mm, t, f64::from(m) * 1000.0);
+            }
+            let total: f32 = c.contacts.iter().map(|p| p.force.length()).sum();
+            push(&mut self.contact_n, t, f64::from(total));
         }
         push(&mut self.physics_us, t, snap.stats.physics_us);
         push(&mut self.controller_us, t, snap.stats.controller_us);
@@ -71,7 +80,20 @@ impl PlotHistory {
                 plot.line(Line::new("physics", series(&self.physics_us)));
                 plot.line(Line::new("controller", series(&self.controller_us)));
             });
-        ui.label("Balance margin and contact force: shown once contacts report them.");
+        ui.label("Balance margin (mm; negative: COM outside the support)");
+        Plot::new("balance margin")
+            .height(90.0)
+            .allow_scroll(false)
+            .show(ui, |plot| {
+                plot.line(Line::new("margin", series(&self.margin_mm)));
+            });
+        ui.label("Contact force, all contacts (N)");
+        Plot::new("contact force")
+            .height(90.0)
+            .allow_scroll(false)
+            .show(ui, |plot| {
+                plot.line(Line::new("contact force", series(&self.contact_n)));
+            });
     }
 }
 
@@ -107,6 +129,8 @@ mod tests {
             h.record(&snap);
         }
         assert_eq!(h.len(), 41, "49.75 s back to 39.75 s in steps of 0.25 s");
+        assert!(h.margin_mm.is_empty(), "no support, no margin");
+        assert_eq!(h.contact_n.len(), 41);
         snap.sim_time_s = 0.0;
         h.record(&snap);
         assert_eq!(h.len(), 1);
