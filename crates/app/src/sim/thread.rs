@@ -181,7 +181,11 @@ impl<W: SimWorld> Runner<W> {
         let mut last_capture: Option<f64> = None;
         let mut rate = RateMeter::new(self.now_s());
         let mut summary = LatencySummary::default();
+        let mut overloaded = false;
         while !self.stop.load(Ordering::Relaxed) {
+            if std::mem::take(&mut overloaded) {
+                std::thread::sleep(Duration::from_millis(1));
+            }
             let due = pacer.due(self.now_s());
             if due == 0 {
                 let wait = pacer.next_due_s() - self.now_s();
@@ -189,6 +193,12 @@ impl<W: SimWorld> Runner<W> {
                     std::thread::sleep(Duration::from_secs_f64(wait.min(0.01)));
                 }
                 continue;
+            }
+            if due >= self.options.max_catch_up.max(1) {
+                // Behind by a whole catch-up batch: the machine cannot keep up. Leave the CPU
+                // to the UI for a moment after this batch (the thread may run real-time), and
+                // let simulated time slip instead.
+                overloaded = true;
             }
             for _ in 0..due {
                 while let Ok(command) = self.receiver.try_recv() {
