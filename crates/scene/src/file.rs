@@ -86,6 +86,16 @@ pub enum SourceSpec {
     Performance(PathBuf),
     /// A BVH clip replayed as a live source on the simulation clock, looping.
     Clip(PathBuf),
+    /// A live kdcap UDP pose stream received on `port` (all interfaces), for the skeleton of
+    /// the BVH file `skeleton` (what the sender streams, e.g. `kdcap mocap stream FILE.bvh`).
+    /// For real-time runs (the GUI); the character holds the file's first frame until the
+    /// first good sample arrives.
+    Udp {
+        /// The UDP port.
+        port: u16,
+        /// The BVH file whose skeleton the stream is on, relative to the scene folder.
+        skeleton: PathBuf,
+    },
 }
 
 impl SourceSpec {
@@ -96,6 +106,10 @@ impl SourceSpec {
             Self::Performance(p) => Self::Performance(base.join(p)),
             Self::Clip(p) => Self::Clip(base.join(p)),
             Self::StandIn(name) => Self::StandIn(name.clone()),
+            Self::Udp { port, skeleton } => Self::Udp {
+                port: *port,
+                skeleton: base.join(skeleton),
+            },
         }
     }
 }

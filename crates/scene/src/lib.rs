@@ -28,6 +28,7 @@ mod error;
 mod faults;
 mod file;
 mod file_limits;
+mod live_source;
 pub mod objects;
 pub mod paths;
 mod report;

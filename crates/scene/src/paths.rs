@@ -141,6 +141,9 @@ impl Scene {
                 SourceSpec::Clip(p) => {
                     check_asset_path(rule, &mut lines, origin, (&field, "Clip"), p)?;
                 }
+                SourceSpec::Udp { skeleton, .. } => {
+                    check_asset_path(rule, &mut lines, origin, (&field, "skeleton"), skeleton)?;
+                }
                 SourceSpec::StandIn(name) => {
                     let line = lines.next_line("StandIn", name);
                     if kdcap_performer::builtin_script(name).is_none() {

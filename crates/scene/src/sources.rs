@@ -29,7 +29,8 @@ pub(crate) fn file_source_conditioning() -> ConditioningConfig {
     }
 }
 
-/// Opens `spec` (paths already resolved), conditioned with [`file_source_conditioning`];
+/// Opens `spec` (paths already resolved): file sources conditioned with every counting check
+/// but no filter and no angular-speed limit, a `Udp` stream with the live defaults;
 /// `unit_scale` overrides a clip's detected scale.
 pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedSource, SceneError> {
     match spec {
@@ -45,6 +46,9 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
             file_name(path),
             unit_scale,
         ),
+        SourceSpec::Udp { port, skeleton } => {
+            crate::live_source::open_udp(*port, skeleton, unit_scale)
+        }
         SourceSpec::Clip(path) => {
             let clip = read_bvh_file(path).map_err(|e| SceneError::Source {
                 path: path.clone(),
@@ -70,7 +74,9 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
 /// The path a source's errors name: its file, or `StandIn("name")`.
 fn spec_path(spec: &SourceSpec) -> std::path::PathBuf {
     match spec {
-        SourceSpec::Performance(path) | SourceSpec::Clip(path) => path.clone(),
+        SourceSpec::Performance(path)
+        | SourceSpec::Clip(path)
+        | SourceSpec::Udp { skeleton: path, .. } => path.clone(),
         SourceSpec::StandIn(name) => format!("StandIn(\"{name}\")").into(),
     }
 }

@@ -369,3 +369,72 @@ fn a_skeleton_change_mid_stream_is_refused_and_the_old_skeleton_kept() {
     assert!(status.contains("another skeleton"), "{status}");
     rig.recover(0.5);
 }
+
+#[test]
+fn a_scene_file_drives_a_character_from_a_udp_stream() {
+    let Some(clip_path) = kdcap_mocap::testdata::shared_data("mocap/cmu/131_01.bvh") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(&clip_path, dir.path().join("skeleton.bvh")).unwrap();
+    let port = UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let path = dir.path().join("live.ron");
+    std::fs::write(
+        &path,
+        format!(
+            r#"(characters: [(name: "live", source: Udp(port: {port}, skeleton: "skeleton.bvh"))])"#
+        ),
+    )
+    .unwrap();
+    let scene = Scene::load(&path).unwrap();
+    let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
+    assert_eq!(world.characters[0].source_name(), format!("udp:{port}"));
+    // Until the stream starts the character holds the file's first frame.
+    let clip = kdcap_mocap::read_bvh_file(&clip_path).unwrap();
+    let mut sender = UdpSender::connect(("127.0.0.1", port), clip.skeleton()).unwrap();
+    let dt = world.dt_s();
+    let frames = (1.0 * RATE_HZ) as usize;
+    for frame in 1..=frames {
+        let t = frame as f64 / RATE_HZ;
+        sender
+            .send_pose(t + SENDER_CLOCK_OFFSET_S, &clip.pose(frame))
+            .unwrap();
+        // Loopback delivers at once; a moment's grace keeps the test from racing it.
+        std::thread::sleep(Duration::from_micros(300));
+        while world.time_s() + dt <= t + 1e-9 {
+            world.step();
+        }
+    }
+    let c = &world.characters[0];
+    assert!(!c.is_source_stale(), "{:?}", c.source_status());
+    assert_eq!(
+        c.samples_rejected().total(),
+        0,
+        "{:?}",
+        c.samples_rejected()
+    );
+    // The targets are the stream's latest frame: its pelvis moved with the clip.
+    let first_root = clip.pose(0).translations[0];
+    let last_root = clip.pose(frames).translations[0];
+    assert!(
+        first_root.distance(last_root) > 1.0,
+        "the clip's root hardly moves"
+    );
+    let target_pelvis = c.targets().com_m[0];
+    let pelvis = c.state().segments[0].com_m;
+    assert!(
+        pelvis.distance(target_pelvis) < 0.1,
+        "{pelvis} vs {target_pelvis}"
+    );
+    assert_eq!(c.watchdog.resets(), 0);
+    // A path outside the scene's folder is refused like any asset path.
+    let outside = format!(
+        r#"(characters: [(name: "live", source: Udp(port: {port}, skeleton: "/etc/x.bvh"))])"#
+    );
+    let err = Scene::parse(&outside, Path::new("o.ron"), dir.path()).unwrap_err();
+    assert!(err.to_string().contains("characters[0].source"), "{err}");
+}

@@ -1,0 +1,87 @@
+//! A scene character driven live over the network: `Udp(port: …, skeleton: "…")` opens a
+//! conditioned kdcap UDP receiver for the skeleton of a BVH file.
+//!
+//! The receiver puts the sender's timestamps on the simulation clock (offset estimation), so a
+//! live source is meant for real-time runs (the GUI); a headless run, faster than real time,
+//! sees it stale. Until the stream's first good sample arrives the character holds the BVH
+//! file's first frame.
+
+use std::path::Path;
+
+use kdcap_mocap::udp::UdpReceiver;
+use kdcap_mocap::{
+    ClockSync, ConditionCounters, Conditioned, ConditioningConfig, LiveSource, Pose, Sample,
+    Skeleton, SourceCounters, UnitScale, read_bvh_file,
+};
+
+use crate::{OpenedSource, SceneError};
+
+/// A live source that yields a start pose at its first poll if the stream has nothing yet.
+struct WithStartPose {
+    inner: Conditioned<UdpReceiver>,
+    start: Option<Pose>,
+}
+
+impl LiveSource for WithStartPose {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    fn skeleton(&self) -> &Skeleton {
+        self.inner.skeleton()
+    }
+
+    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+        let before = out.len();
+        self.inner.poll(now_s, out);
+        if let Some(pose) = self.start.take()
+            && out.len() == before
+        {
+            out.push(Sample {
+                sequence: 0,
+                capture_time_s: now_s,
+                pose,
+            });
+        }
+    }
+
+    fn source_counters(&self) -> SourceCounters {
+        self.inner.source_counters()
+    }
+
+    fn condition_counters(&self) -> Option<ConditionCounters> {
+        self.inner.condition_counters()
+    }
+}
+
+/// Opens a UDP receiver on `port` (all interfaces) for the skeleton of the BVH file
+/// `skeleton` (path resolved); `unit_scale` overrides the detected metres per unit.
+pub(crate) fn open_udp(
+    port: u16,
+    skeleton: &Path,
+    unit_scale: Option<f32>,
+) -> Result<OpenedSource, SceneError> {
+    let source_error = |reason: String| SceneError::Source {
+        path: skeleton.to_owned(),
+        reason,
+    };
+    let clip = read_bvh_file(skeleton).map_err(|e| source_error(e.to_string()))?;
+    let metres_per_unit =
+        unit_scale.unwrap_or_else(|| UnitScale::detect(clip.skeleton()).metres_per_unit as f32);
+    let start = clip.pose(0);
+    let receiver = UdpReceiver::bind(
+        ("0.0.0.0", port),
+        clip.skeleton().clone(),
+        ClockSync::EstimateOffset,
+    )
+    .map_err(|e| source_error(format!("cannot receive on UDP port {port}: {e}")))?;
+    Ok(OpenedSource {
+        source: Box::new(WithStartPose {
+            inner: Conditioned::new(receiver, ConditioningConfig::default()),
+            start: Some(start),
+        }),
+        metres_per_unit,
+        // A live stream has no end; one pass is the skeleton file's length (the default run).
+        duration_s: clip.frame_time_s() * clip.frame_count().saturating_sub(1) as f64,
+    })
+}
