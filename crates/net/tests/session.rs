@@ -8,7 +8,10 @@ mod common;
 
 use std::time::Duration;
 
-use common::{LossyRelay, client, server_hash_at, start_server, start_server_for};
+use common::{
+    LossyRelay, client, scene_file, server_hash_at, start_configured, start_server,
+    start_server_for,
+};
 use kdcap_net::{ClientReport, NetError, run_client};
 
 fn distance(a: [f32; 3], b: [f32; 3]) -> f32 {
@@ -358,4 +361,25 @@ fn the_paper_scenes_are_playable_by_two_remote_actors() {
             assert_eq!(c.nan_events, 0, "{scene}: {c:?}");
         }
     }
+}
+
+#[test]
+fn connections_beyond_the_limit_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start_configured(&scene_file(dir.path()), dir.path(), 4.0, |c| {
+        c.max_connections = 1;
+    });
+    let first = client(&server, "left", "tug_of_war");
+    let first = std::thread::spawn(move || run_client(&first).unwrap());
+    std::thread::sleep(Duration::from_millis(1000));
+    match run_client(&client(&server, "right", "stroll")) {
+        Err(NetError::Connection(reason)) => assert!(reason.contains("refused"), "{reason}"),
+        other => panic!("a second connection over the limit of one: {other:?}"),
+    }
+    let first = first.join().unwrap();
+    let report = server.thread.join().unwrap();
+    assert_eq!(report.refused_joins, 1, "{:?}", report.refusals);
+    assert!(report.refusals[0].contains("too many connections"));
+    check_hash_agrees(&first, &report);
+    assert_eq!(report.clients[1].joins, 0);
 }

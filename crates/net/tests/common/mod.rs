@@ -43,8 +43,19 @@ pub fn start_server(dir: &Path, seconds: f64) -> RunningServer {
 
 /// Binds a server for `scene` on loopback (certificates in `dir`) and runs it for `seconds`.
 pub fn start_server_for(scene: &Path, dir: &Path, seconds: f64) -> RunningServer {
+    start_configured(scene, dir, seconds, |_| {})
+}
+
+/// [`start_server_for`] with the configuration changed by `change`.
+pub fn start_configured(
+    scene: &Path,
+    dir: &Path,
+    seconds: f64,
+    change: impl FnOnce(&mut ServerConfig),
+) -> RunningServer {
     let mut config = ServerConfig::new(scene.to_owned(), "127.0.0.1:0".parse().unwrap());
     config.cert_dir = dir.join("certs");
+    change(&mut config);
     let server = Server::bind(&config).unwrap();
     let running = (
         server.local_addr(),
