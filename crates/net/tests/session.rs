@@ -371,7 +371,7 @@ fn connections_beyond_the_limit_are_refused() {
     });
     let first = client(&server, "left", "tug_of_war");
     let first = std::thread::spawn(move || run_client(&first).unwrap());
-    std::thread::sleep(Duration::from_millis(1000));
+    std::thread::sleep(Duration::from_secs(1));
     match run_client(&client(&server, "right", "stroll")) {
         Err(NetError::Connection(reason)) => assert!(reason.contains("refused"), "{reason}"),
         other => panic!("a second connection over the limit of one: {other:?}"),
