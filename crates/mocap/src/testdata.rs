@@ -22,18 +22,10 @@ pub fn shared_data_dir() -> Option<PathBuf> {
     if dir.is_dir() {
         return Some(dir);
     }
-    let reason = format!(
+    skip(&format!(
         "shared test data not found at {} (set {SHARED_DATA_ENV} to its folder)",
         dir.display()
-    );
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "{reason}; CI is set, so this is a failure"
-    );
-    #[expect(clippy::print_stderr, reason = "tests report why they skip")]
-    {
-        eprintln!("skipping: {reason}");
-    }
+    ));
     None
 }
 
@@ -45,7 +37,21 @@ pub fn shared_data(relative: &str) -> Option<PathBuf> {
     if path.exists() {
         return Some(path);
     }
-    let reason = format!("shared test data file {} is missing", path.display());
+    skip(&format!(
+        "shared test data file {} is missing",
+        path.display()
+    ));
+    None
+}
+
+/// Prints why the calling test skips (`skipping: {reason}`) — or, when the environment
+/// variable `CI` is set, fails it: CI must not skip. For any missing prerequisite of a test
+/// (shared data, an external tool).
+///
+/// # Panics
+/// When `CI` is set.
+#[track_caller]
+pub fn skip(reason: &str) {
     assert!(
         std::env::var_os("CI").is_none(),
         "{reason}; CI is set, so this is a failure"
@@ -54,7 +60,6 @@ pub fn shared_data(relative: &str) -> Option<PathBuf> {
     {
         eprintln!("skipping: {reason}");
     }
-    None
 }
 
 /// Every file in the shared data sub-folder `relative` (recursively) whose name ends with
