@@ -169,29 +169,29 @@ mod tests {
         (out, grid.frame_time_s())
     }
 
+    /// One second at 120 Hz: 121 frames, frame k from step 4k (480 Hz steps).
+    fn assert_a_second_at_120_hz(frames: &[u64], frame_time_s: Option<f64>) {
+        assert_eq!(frame_time_s, Some(1.0 / 120.0));
+        assert_eq!(frames.len(), 121);
+        assert!(
+            frames.iter().enumerate().all(|(k, s)| *s == 4 * k as u64),
+            "{frames:?}"
+        );
+    }
+
     #[test]
     fn frames_follow_the_clock_at_the_sources_rate() {
         // 120 Hz samples, 480 Hz steps: a frame every fourth step, frame 0 at step 0.
         let (f, t) = frames(1.0 / 480.0, 480, 4, 0);
-        assert_eq!(t, Some(1.0 / 120.0));
-        assert_eq!(f.len(), 121);
-        assert!(
-            f.iter().enumerate().all(|(k, s)| *s == 4 * k as u64),
-            "{f:?}"
-        );
+        assert_a_second_at_120_hz(&f, t);
     }
 
     #[test]
     fn a_late_source_still_gets_frames_for_the_time_it_was_silent() {
         // Only the time-0 sample, then silence until step 300 (0.625 s).
         let (f, t) = frames(1.0 / 480.0, 480, 4, 300);
-        assert_eq!(t, Some(1.0 / 120.0));
-        assert_eq!(f.len(), 121);
         // The backlog went out on the grid: frame k from step 4k.
-        assert!(
-            f.iter().enumerate().all(|(k, s)| *s == 4 * k as u64),
-            "{f:?}"
-        );
+        assert_a_second_at_120_hz(&f, t);
         // A source that never tells its rate: the fallback, after the wait.
         let (f, t) = frames(1.0 / 480.0, 960, 1_000_000, 2000);
         assert_eq!(t, Some(FALLBACK_FRAME_TIME_S));

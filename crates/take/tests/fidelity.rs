@@ -1,30 +1,17 @@
 //! The exported BVH is the simulated motion, close to the performance it tracked: joint
 //! positions relative to the root, exported frame against input sample at the same time.
 
-use std::path::Path;
+#[expect(dead_code, reason = "this test uses only some of the shared helpers")]
+mod common;
 
 use kdcap_mocap::read_bvh_file;
-use kdcap_scene::{CommandList, RunOptions};
-use kdcap_take::{TakeContents, run_scene};
+use kdcap_take::TakeContents;
 
 #[test]
 fn exported_joints_follow_the_performance_within_tracking_error() {
     let tmp = tempfile::tempdir().unwrap();
     let take = tmp.path().join("take");
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
-    let options = RunOptions {
-        seconds: Some(3.0),
-        ..RunOptions::default()
-    };
-    let outcome = run_scene(
-        &scene,
-        &options,
-        &CommandList::default(),
-        Some(&take),
-        |e| panic!("{e}"),
-    )
-    .unwrap();
-    outcome.take.unwrap().unwrap();
+    common::record("default.ron", 3.0, &take);
     let clip = read_bvh_file(take.join("actor.bvh")).unwrap();
     let contents = TakeContents::read(&take).unwrap();
     let samples: Vec<_> = contents.samples[0]

@@ -3,18 +3,17 @@
 
 #![expect(clippy::unwrap_used, reason = "tests panic on broken fixtures")]
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
+use common::{for_seconds, replay, replay_into};
 use kdcap_mocap::read_bvh_file;
-use kdcap_scene::{CommandList, RunOptions};
+use kdcap_scene::CommandList;
 use kdcap_take::{ReplayChanges, RunOutcome, TakeContents, replay_take, run_scene};
 
 const SECONDS: f64 = 3.0;
-
-fn default_scene() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron")
-}
 
 fn commands() -> CommandList {
     CommandList::parse(
@@ -27,19 +26,9 @@ fn commands() -> CommandList {
     .unwrap()
 }
 
+/// The default scene with [`commands`] for [`SECONDS`], recorded into `dir`.
 fn record(dir: &Path) -> RunOutcome {
-    let options = RunOptions {
-        seconds: Some(SECONDS),
-        ..RunOptions::default()
-    };
-    run_scene(&default_scene(), &options, &commands(), Some(dir), |e| {
-        panic!("write error: {e}")
-    })
-    .unwrap()
-}
-
-fn replay(dir: &Path, changes: &ReplayChanges) -> RunOutcome {
-    replay_take(dir, changes, |e| panic!("write error: {e}")).unwrap()
+    common::record_with("default.ron", &for_seconds(SECONDS), &commands(), dir)
 }
 
 fn read(path: impl AsRef<Path>) -> Vec<u8> {
@@ -81,7 +70,10 @@ fn a_take_replays_bit_for_bit_and_other_gains_change_it() {
     let report: kdcap_scene::Report =
         serde_json::from_slice(&read(take.join("report.json"))).unwrap();
     assert_eq!(report.state_hash, recorded.report.state_hash);
-    assert_eq!(read(take.join("scene.ron")), read(default_scene()));
+    assert_eq!(
+        read(take.join("scene.ron")),
+        read(common::scene("default.ron"))
+    );
 
     // The simulated motion, not the input: the BVH's root follows the pelvis body.
     let first = clip.pose(0).root_translation();
@@ -90,11 +82,8 @@ fn a_take_replays_bit_for_bit_and_other_gains_change_it() {
 
     // Recording does not touch the simulation: a plain run ends in the same state.
     let plain = run_scene(
-        &default_scene(),
-        &RunOptions {
-            seconds: Some(SECONDS),
-            ..RunOptions::default()
-        },
+        &common::scene("default.ron"),
+        &for_seconds(SECONDS),
         &commands(),
         None,
         |_| {},
@@ -104,13 +93,7 @@ fn a_take_replays_bit_for_bit_and_other_gains_change_it() {
     assert_eq!(plain.report.state_hash, recorded.report.state_hash);
 
     // Replay without changes: the same state and the same bytes.
-    let replayed = replay(
-        &take,
-        &ReplayChanges {
-            record: Some(again.clone()),
-            ..ReplayChanges::default()
-        },
-    );
+    let replayed = replay_into(&take, &again);
     assert!(replayed.take.unwrap().is_ok());
     assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
     assert_eq!(replayed.report.steps, recorded.report.steps);
@@ -155,13 +138,9 @@ fn an_unwritable_take_folder_fails_at_once_naming_it() {
     let file = tmp.path().join("a-file");
     std::fs::write(&file, "not a folder").unwrap();
     let dir = file.join("take");
-    let options = RunOptions {
-        seconds: Some(0.1),
-        ..RunOptions::default()
-    };
     let err = run_scene(
-        &default_scene(),
-        &options,
+        &common::scene("default.ron"),
+        &for_seconds(0.1),
         &CommandList::default(),
         Some(&dir),
         |_| {},
@@ -181,13 +160,9 @@ fn a_full_disk_stops_the_recording_at_once_and_the_run_goes_on() {
     std::os::unix::fs::symlink("/dev/full", dir.join("actor.bvh")).unwrap();
     let errors = Arc::new(Mutex::new(Vec::new()));
     let heard = Arc::clone(&errors);
-    let options = RunOptions {
-        seconds: Some(1.5),
-        ..RunOptions::default()
-    };
     let outcome = run_scene(
-        &default_scene(),
-        &options,
+        &common::scene("default.ron"),
+        &for_seconds(1.5),
         &CommandList::default(),
         Some(&dir),
         move |e| {
@@ -216,27 +191,8 @@ fn a_full_disk_stops_the_recording_at_once_and_the_run_goes_on() {
 fn a_take_with_objects_replays_to_the_same_gltf_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     let (take, again) = (tmp.path().join("take"), tmp.path().join("again"));
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/tetherball.ron");
-    let options = RunOptions {
-        seconds: Some(2.0),
-        ..RunOptions::default()
-    };
-    let recorded = run_scene(
-        &scene,
-        &options,
-        &CommandList::default(),
-        Some(&take),
-        |e| panic!("{e}"),
-    )
-    .unwrap();
-    recorded.take.unwrap().unwrap();
-    let replayed = replay(
-        &take,
-        &ReplayChanges {
-            record: Some(again.clone()),
-            ..ReplayChanges::default()
-        },
-    );
+    let recorded = common::record("tetherball.ron", 2.0, &take);
+    let replayed = replay_into(&take, &again);
     assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
     assert_eq!(replayed.report.objects, recorded.report.objects);
     let mut files = vec!["objects.gltf".to_owned()];
@@ -324,25 +280,8 @@ fn two_characters_get_their_own_inputs_and_bvh_and_replay_bit_for_bit() {
             tmp.path().join(scene),
             tmp.path().join(format!("{scene}.again")),
         );
-        let file = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../scenes")
-            .join(scene);
-        let options = RunOptions {
-            seconds: Some(1.0),
-            ..RunOptions::default()
-        };
-        let recorded = run_scene(&file, &options, &CommandList::default(), Some(&take), |e| {
-            panic!("{e}")
-        })
-        .unwrap();
-        recorded.take.unwrap().unwrap();
-        let replayed = replay(
-            &take,
-            &ReplayChanges {
-                record: Some(again.clone()),
-                ..ReplayChanges::default()
-            },
-        );
+        let recorded = common::record(scene, 1.0, &take);
+        let replayed = replay_into(&take, &again);
         assert_eq!(
             replayed.report.state_hash, recorded.report.state_hash,
             "{scene}"

@@ -4,12 +4,14 @@
 
 #![expect(clippy::unwrap_used, reason = "tests panic on broken fixtures")]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use kdcap_mocap::read_bvh_file;
+use kdcap_mocap::testdata::skip;
 use kdcap_scene::{CommandList, RunOptions};
-use kdcap_take::run_scene;
 
 fn here() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).to_owned()
@@ -22,20 +24,28 @@ fn available(what: &str, program: &str, args: &[&str]) -> bool {
         .output()
         .is_ok_and(|o| o.status.success());
     if !ok {
-        let reason = format!(
+        skip(&format!(
             "{what} is not available (`{program} {}` failed)",
             args.join(" ")
-        );
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "{reason}; CI is set, so this is a failure"
-        );
-        #[expect(clippy::print_stderr, reason = "tests report why they skip")]
-        {
-            eprintln!("skipping: {reason}");
-        }
+        ));
     }
     ok
+}
+
+/// What `pybvh` reads from the BVH file `bvh` (joints, names, frames, frame time, first and
+/// last root translation: see `tests/pybvh_check.py`).
+fn pybvh_read(bvh: &Path) -> serde_json::Value {
+    let out = Command::new("python3")
+        .arg(here().join("tests/pybvh_check.py"))
+        .arg(bvh)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
 }
 
 #[test]
@@ -45,32 +55,9 @@ fn exported_bvh_loads_in_pybvh_with_the_right_joints_frames_and_root() {
     }
     let tmp = tempfile::tempdir().unwrap();
     let take = tmp.path().join("take");
-    let options = RunOptions {
-        seconds: Some(2.0),
-        ..RunOptions::default()
-    };
-    let scene = here().join("../../scenes/default.ron");
-    let outcome = run_scene(
-        &scene,
-        &options,
-        &CommandList::default(),
-        Some(&take),
-        |e| panic!("{e}"),
-    )
-    .unwrap();
-    outcome.take.unwrap().unwrap();
+    common::record("default.ron", 2.0, &take);
     let bvh = take.join("actor.bvh");
-    let out = Command::new("python3")
-        .arg(here().join("tests/pybvh_check.py"))
-        .arg(&bvh)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let read: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let read = pybvh_read(&bvh);
     let clip = read_bvh_file(&bvh).unwrap();
     let names: Vec<&str> = clip
         .skeleton()
@@ -108,18 +95,10 @@ fn gltf_validator() -> Option<PathBuf> {
     if dir.join("gltf-validator").is_dir() {
         return Some(dir);
     }
-    let reason = format!(
+    skip(&format!(
         "gltf-validator is not installed in {} (npm install --prefix crates/take/tests gltf-validator, or set KDCAP_NODE_MODULES)",
         dir.display()
-    );
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "{reason}; CI is set, so this is a failure"
-    );
-    #[expect(clippy::print_stderr, reason = "tests report why they skip")]
-    {
-        eprintln!("skipping: {reason}");
-    }
+    ));
     None
 }
 
@@ -160,19 +139,6 @@ fn validate(modules: &Path, gltf: &Path) -> serde_json::Value {
     report
 }
 
-fn record(scene: &str, seconds: f64, dir: &Path) {
-    let options = RunOptions {
-        seconds: Some(seconds),
-        ..RunOptions::default()
-    };
-    let scene = here().join("../../scenes").join(scene);
-    let outcome = run_scene(&scene, &options, &CommandList::default(), Some(dir), |e| {
-        panic!("{e}")
-    })
-    .unwrap();
-    outcome.take.unwrap().unwrap();
-}
-
 #[test]
 fn exported_gltf_passes_the_khronos_validator_with_its_objects_animated() {
     let Some(modules) = gltf_validator() else {
@@ -187,7 +153,7 @@ fn exported_gltf_passes_the_khronos_validator_with_its_objects_animated() {
         ("default.ron", vec![]),
     ] {
         let take = tmp.path().join(scene);
-        record(scene, 2.0, &take);
+        common::record(scene, 2.0, &take);
         let gltf = take.join("objects.gltf");
         let report = validate(&modules, &gltf);
         let doc: serde_json::Value =
@@ -226,32 +192,12 @@ fn a_cmu_clip_take_exports_its_31_joint_skeleton_to_pybvh_and_replays_bit_for_bi
     let tmp = tempfile::tempdir().unwrap();
     let (take, again) = (tmp.path().join("take"), tmp.path().join("again"));
     let options = RunOptions {
-        seconds: Some(2.0),
         clips: vec![clip_path.clone()],
-        ..RunOptions::default()
+        ..common::for_seconds(2.0)
     };
-    let scene = here().join("../../scenes/default.ron");
-    let recorded = run_scene(
-        &scene,
-        &options,
-        &CommandList::default(),
-        Some(&take),
-        |e| panic!("{e}"),
-    )
-    .unwrap();
-    recorded.take.unwrap().unwrap();
+    let recorded = common::record_with("default.ron", &options, &CommandList::default(), &take);
     let input = read_bvh_file(&clip_path).unwrap();
-    let out = Command::new("python3")
-        .arg(here().join("tests/pybvh_check.py"))
-        .arg(take.join("actor.bvh"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let read: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let read = pybvh_read(&take.join("actor.bvh"));
     // The input skeleton, exactly: CMU's joints, its offsets and channels; at its 120 Hz.
     let exported = read_bvh_file(take.join("actor.bvh")).unwrap();
     assert_eq!(input.skeleton().joint_count(), 31);
@@ -259,15 +205,7 @@ fn a_cmu_clip_take_exports_its_31_joint_skeleton_to_pybvh_and_replays_bit_for_bi
     assert_eq!(read["joints"], input.skeleton().joint_count());
     assert_eq!(read["frames"], 241);
     assert!((exported.frame_time_s() - input.frame_time_s()).abs() < 1e-9);
-    let replayed = kdcap_take::replay_take(
-        &take,
-        &kdcap_take::ReplayChanges {
-            record: Some(again.clone()),
-            ..kdcap_take::ReplayChanges::default()
-        },
-        |e| panic!("{e}"),
-    )
-    .unwrap();
+    let replayed = common::replay_into(&take, &again);
     assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
     assert!(
         std::fs::read(take.join("actor.bvh")).unwrap()
