@@ -1,21 +1,15 @@
 //! `kdcap bench --json --quick`: the JSON carries every stable field, finite and positive
 //! (no timing is asserted), and the scaling curve covers the real-time capacity.
 
-use std::path::Path;
-use std::process::Command;
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod common;
+
+use common::{kdcap, ok};
 
 #[test]
 fn quick_json_has_every_figure() {
-    let out = Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(["bench", "--json", "--quick"])
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = kdcap(&["bench", "--json", "--quick"]);
+    ok(&out);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for field in [
         "controller_step_us",
@@ -49,16 +43,8 @@ fn quick_json_has_every_figure() {
 
 #[test]
 fn table_names_every_figure() {
-    let out = Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(["bench", "--quick"])
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = kdcap(&["bench", "--quick"]);
+    ok(&out);
     let text = String::from_utf8(out.stdout).unwrap();
     for name in [
         "controller_step_us",

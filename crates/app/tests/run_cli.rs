@@ -3,20 +3,11 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::Path;
 
-fn kdcap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(args)
-        .current_dir(workspace())
-        .output()
-        .unwrap()
-}
+use common::{kdcap, ok, read_json};
 
 fn report_of(dir: &Path, name: &str, extra: &[&str]) -> serde_json::Value {
     let path = dir.join(name);
@@ -30,13 +21,8 @@ fn report_of(dir: &Path, name: &str, extra: &[&str]) -> serde_json::Value {
         path.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let out = kdcap(&args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    ok(&kdcap(&args));
+    read_json(&path)
 }
 
 #[test]

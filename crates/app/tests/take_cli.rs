@@ -5,39 +5,18 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use std::path::Path;
+use std::process::Stdio;
 use std::time::{Duration, SystemTime};
 
+use common::{kdcap, kdcap_command, ok, read_json};
 use kdcap_mocap::read_bvh_file;
 use kdcap_take::TakeContents;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn kdcap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(args)
-        .current_dir(workspace())
-        .output()
-        .unwrap()
-}
-
-fn ok(out: &Output) {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
 fn text(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-fn report(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 #[test]
@@ -82,11 +61,11 @@ fn record_then_replay_gives_the_same_bytes_and_set_changes_them() {
         "--report",
         text(&r3),
     ]));
-    let (r1, r2, r3) = (report(&r1), report(&r2), report(&r3));
+    let (r1, r2, r3) = (read_json(&r1), read_json(&r2), read_json(&r3));
     assert_eq!(r1["state_hash"], r2["state_hash"]);
     assert_eq!(r1["characters"], r2["characters"]);
     assert_eq!(
-        report(&take.join("report.json"))["state_hash"],
+        read_json(&take.join("report.json"))["state_hash"],
         r1["state_hash"]
     );
     assert_ne!(r1["state_hash"], r3["state_hash"]);
@@ -106,7 +85,7 @@ fn record_then_replay_gives_the_same_bytes_and_set_changes_them() {
 fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
     let tmp = tempfile::tempdir().unwrap();
     let take = tmp.path().join("take");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_kdcap"))
+    let mut child = kdcap_command()
         .args([
             "run",
             "scenes/tetherball.ron",
@@ -116,7 +95,6 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
             "--record",
             text(&take),
         ])
-        .current_dir(workspace())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -182,7 +160,7 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
         "--report",
         text(&report_path),
     ]));
-    let replayed = report(&report_path);
+    let replayed = read_json(&report_path);
     let sim = replayed["sim_seconds"].as_f64().unwrap();
     assert!((sim - recorded_s).abs() < 1e-6, "{sim} vs {recorded_s}");
     assert_eq!(replayed["characters"][0]["nan_events"], 0);
@@ -245,6 +223,6 @@ fn a_write_error_mid_run_is_printed_and_the_run_finishes_with_status_2() {
         "{stderr}"
     );
     // The simulation ran to its end and reported.
-    let report = report(&report_path);
+    let report = read_json(&report_path);
     assert!((report["sim_seconds"].as_f64().unwrap() - 2.0).abs() < 0.01);
 }

@@ -133,6 +133,6 @@ pub fn run(
         let camera = screenshot::camera_for(&snap, args.camera);
         screenshot::write_png(&snap, &camera, width, height, path)?;
     }
-    super::take::write_report(&report, args.report.as_deref())?;
+    super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     take_error.map_or(Ok(()), Err)
 }

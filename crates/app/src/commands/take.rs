@@ -59,22 +59,6 @@ pub(super) fn run_recorded(
     Ok(split(outcome))
 }
 
-/// Writes `report` to `path`, or prints it on stdout.
-pub(super) fn write_report(report: &Report, path: Option<&Path>) -> anyhow::Result<()> {
-    let json = report.to_json();
-    match path {
-        Some(path) => std::fs::write(path, format!("{json}\n"))
-            .with_context(|| format!("writing the report to {}", path.display()))?,
-        None => {
-            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
-            {
-                println!("{json}");
-            }
-        }
-    }
-    Ok(())
-}
-
 /// Runs `kdcap replay`.
 pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
     if let Some(set) = &args.set {
@@ -95,6 +79,6 @@ pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
     let outcome = replay_take(&args.take, &changes, print_at_once)
         .with_context(|| format!("replaying the take {}", args.take.display()))?;
     let (_, report, error) = split(outcome);
-    write_report(&report, args.report.as_deref())?;
+    super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     error.map_or(Ok(()), Err)
 }
