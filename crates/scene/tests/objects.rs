@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use kdcap_scene::objects::ObjectCommand;
 use kdcap_scene::{
     Command, CommandList, RunOptions, Scene, SceneError, TimedCommand, World,
@@ -35,6 +35,20 @@ fn world(objects: &str, commands: &str) -> World {
 
 fn run(world: &mut World, seconds: f64) -> kdcap_scene::Report {
     run_world_with_commands(world, seconds, &CommandList::default())
+}
+
+/// The names of the world's objects, in order.
+fn names(world: &World) -> Vec<&str> {
+    world
+        .objects
+        .iter()
+        .map(kdcap_scene::SceneObject::name)
+        .collect()
+}
+
+/// The position and rotation of the object `name`.
+fn pose(world: &World, name: &str) -> (Vec3, Quat) {
+    world.objects.get(name).unwrap().pose(&world.physics)
 }
 
 #[test]
@@ -113,35 +127,28 @@ fn objects_are_built_registered_graspable_and_reported() {
         "#,
         "",
     );
-    assert_eq!(
-        world
-            .objects
-            .iter()
-            .map(kdcap_scene::SceneObject::name)
-            .collect::<Vec<_>>(),
-        ["table", "ball", "stapler"]
-    );
+    assert_eq!(names(&world), ["table", "ball", "stapler"]);
     for name in ["table", "ball", "stapler"] {
         assert!(
             world.grasp_target(name).is_ok(),
             "{name} is not a grasp target"
         );
     }
-    let (p, q) = world.objects.get("stapler").unwrap().pose(&world.physics);
+    let (p, q) = pose(&world, "stapler");
     assert!((p - Vec3::new(1.5, 0.5, 0.0)).length() < 1e-6);
     assert!(((q * Vec3::X) - Vec3::NEG_Z).length() < 1e-5, "{q}");
     let report = run(&mut world, 1.0);
     let ball = report.objects.iter().find(|o| o.name == "ball").unwrap();
     // Thrown up at 1 m/s from 2 m: peaks 5 cm higher, lands on the table top (0.8 m + 0.1 m).
     assert!((ball.max_height_m - 2.051).abs() < 0.01, "{ball:?}");
-    let (p, _) = world.objects.get("ball").unwrap().pose(&world.physics);
+    let (p, _) = pose(&world, "ball");
     assert!((p.y - 0.9).abs() < 0.02, "ball at {p}");
     assert!((ball.displacement_m - 1.1).abs() < 0.02, "{ball:?}");
     assert!(ball.max_speed_mps > 4.0, "{ball:?}");
     let table = report.objects.iter().find(|o| o.name == "table").unwrap();
     assert_eq!((table.max_speed_mps, table.displacement_m), (0.0, 0.0));
     // The stapler's convex hull rests on the floor.
-    let (p, _) = world.objects.get("stapler").unwrap().pose(&world.physics);
+    let (p, _) = pose(&world, "stapler");
     assert!(p.y < 0.2 && p.y > -0.05, "stapler at {p}");
 }
 
@@ -159,14 +166,7 @@ fn object_commands_move_add_remove_and_refusals_are_recorded() {
         commands,
     );
     let report = run(&mut world, 0.5);
-    assert_eq!(
-        world
-            .objects
-            .iter()
-            .map(kdcap_scene::SceneObject::name)
-            .collect::<Vec<_>>(),
-        ["box"]
-    );
+    assert_eq!(names(&world), ["box"]);
     assert!(world.grasp_target("ball").is_err());
     assert!(world.grasp_target("box").is_ok());
     // The removed ball keeps its report: it was moved 3.6 m away before it went.
@@ -247,7 +247,7 @@ fn a_car_drives_and_turns_when_steered() {
         position: (4.0, 0.26, 0.0), friction: 0.1,
         car: (max_force_n: 1500, max_yaw_rate_rad_per_s: 1.0))"#;
     let heading = |world: &World| {
-        let (_, q) = world.objects.get("car").unwrap().pose(&world.physics);
+        let (_, q) = pose(world, "car");
         let f = q * Vec3::Z;
         f.x.atan2(f.z)
     };
@@ -256,7 +256,7 @@ fn a_car_drives_and_turns_when_steered() {
         r#"(at_s: 0.0, command: Object(Car(object: "car", throttle: 1.0, steer: 0.0)))"#,
     );
     let report = run(&mut straight, 2.0);
-    let (p, _) = straight.objects.get("car").unwrap().pose(&straight.physics);
+    let (p, _) = pose(&straight, "car");
     assert!(p.z > 3.0, "the car went only to {p}");
     assert!(heading(&straight).abs() < 0.02, "{}", heading(&straight));
     assert!(report.objects[0].max_speed_mps > 3.0);
@@ -328,7 +328,7 @@ fn thrust_pushes_along_the_body_up_and_a_trimesh_holds_things_up() {
         "",
     );
     run(&mut world, 0.5);
-    let (p, _) = world.objects.get("board").unwrap().pose(&world.physics);
+    let (p, _) = pose(&world, "board");
     let (v, _) = world.objects.get("board").unwrap().velocity(&world.physics);
     println!("board at {p}, moving {v}");
     // 0.5 s at g: 4.9 m/s down and 4.9 m/s along −X, 1.23 m each way.
@@ -338,7 +338,7 @@ fn thrust_pushes_along_the_body_up_and_a_trimesh_holds_things_up() {
     );
     assert!((p.x - (3.0 - 1.226)).abs() < 0.02, "{p}");
     run(&mut world, 1.0);
-    let (ball, _) = world.objects.get("ball").unwrap().pose(&world.physics);
+    let (ball, _) = pose(&world, "ball");
     // The base's top is 10 × 2 cm up: the ball rests on it, not on the floor.
     assert!((ball.y - (0.2 + 0.05)).abs() < 0.01, "ball at {ball}");
 }
