@@ -155,16 +155,6 @@ pub fn run(args: &JoinArgs, gui: &GuiArgs) -> anyhow::Result<()> {
         remember_fingerprint(args.server, &config.fingerprint, &dir)?;
     }
     let report = result?;
-    let json = report.to_json();
-    match &args.report {
-        Some(path) => std::fs::write(path, format!("{json}\n"))
-            .with_context(|| format!("writing the report to {}", path.display()))?,
-        None => {
-            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
-            {
-                println!("{json}");
-            }
-        }
-    }
+    super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     Ok(())
 }

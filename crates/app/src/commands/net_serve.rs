@@ -6,7 +6,6 @@ use std::io::Write as _;
 use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::PathBuf;
 
-use anyhow::Context as _;
 use clap::Args;
 use kdcap_net::{ClientLinkReport, Server, ServerConfig};
 
@@ -102,16 +101,6 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
             eprintln!("status: {}", line.join(" | "));
         }
     })?;
-    let json = report.to_json();
-    match &args.report {
-        Some(path) => std::fs::write(path, format!("{json}\n"))
-            .with_context(|| format!("writing the report to {}", path.display()))?,
-        None => {
-            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
-            {
-                println!("{json}");
-            }
-        }
-    }
+    super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     Ok(())
 }
