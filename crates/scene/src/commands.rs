@@ -1,6 +1,7 @@
 //! Timestamped commands for a run (`kdcap run --commands FILE`, or a scene's own `commands`):
-//! grasps, kinematic forces on/off, gain changes and object controls, applied at the first step
-//! boundary at or after their time.
+//! grasps, kinematic forces on/off, gain changes, multipliers, damping and servo modes, the
+//! source's time offset and object controls, applied at the first step boundary at or after
+//! their time.
 //!
 //! ```ron
 //! [
@@ -8,6 +9,12 @@
 //!     (at_s: 1.5, character: "actor", command: Release(hand: Right)),
 //!     (at_s: 2.0, character: "actor", command: Kinematic(false)),
 //!     (at_s: 2.5, character: "actor", command: Gains("kp=300,dq=20")),
+//!     (at_s: 2.6, character: "actor", command: Multiplier(segment: "left_foot", value: 50.0)),
+//!     (at_s: 2.6, character: "actor", command: ClassMultiplier(class: "lower_leg", value: 10.0)),
+//!     (at_s: 2.7, character: "actor", command: PaperMultipliers),
+//!     (at_s: 2.8, character: "actor", command: Damping(absolute)),
+//!     (at_s: 2.8, character: "actor", command: Servo(explicit)),
+//!     (at_s: 2.9, character: "actor", command: TimeOffset(0.25)),
 //!     (at_s: 3.0, command: Object(Buoyancy(object: "balloon", size: 2.0))),
 //! ]
 //! ```
@@ -15,10 +22,17 @@
 //! Object commands ([`crate::objects::ObjectCommand`]) need no `character`.
 //!
 //! A grasp target is a registered object's name or `character/segment` (`small/head`).
+//! `Multiplier` names a segment kind (`left_foot`), `ClassMultiplier` a limb class (`foot`,
+//! `lower_leg`, `upper_leg`, `other`); values are in [0, 1000]. `PaperMultipliers` restores
+//! the paper's defaults (feet 125, lower legs 25, upper legs 5, others 1). `TimeOffset(s)`
+//! delays the character's source by `s` seconds from then on (negative: ahead); the targets at
+//! `t` are the source's at `t − s` (a source only moves forward, so after a larger delay the
+//! character holds its pose until the source time catches up).
 
 use std::path::{Path, PathBuf};
 
 use kdcap_contact::{GraspMode, GraspTarget};
+use kdcap_kd::{DampingMode, ServoMode};
 use kdcap_physics::{SegmentKind, Side};
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +61,28 @@ pub enum Command {
     Gains(String),
     /// A command to a scene object (its `character` is ignored and may be left out).
     Object(crate::objects::ObjectCommand),
+    /// Sets one segment's kinematic multiplier (a segment kind's name, `left_foot`).
+    Multiplier {
+        /// The segment kind's name.
+        segment: String,
+        /// The multiplier, in [0, 1000].
+        value: f32,
+    },
+    /// Sets the multiplier of every segment of a limb class (`foot`, `lower_leg`, …).
+    ClassMultiplier {
+        /// The limb class's name.
+        class: String,
+        /// The multiplier, in [0, 1000].
+        value: f32,
+    },
+    /// Restores the paper's default multipliers (the scope is kept).
+    PaperMultipliers,
+    /// Sets what the servos' damping acts on.
+    Damping(DampingMode),
+    /// Sets how the servos are integrated.
+    Servo(ServoMode),
+    /// Delays the character's source by this many seconds from now on (negative: ahead).
+    TimeOffset(f64),
 }
 
 /// One timestamped command.
@@ -137,7 +173,12 @@ impl CommandList {
                         .with_overrides(set)
                         .map_err(|e| invalid("command", e.to_string()))?;
                 }
-                Command::Release { .. } | Command::Kinematic(_) | Command::Object(_) => {}
+                Command::Multiplier { segment, .. } => {
+                    crate::controller_commands::segment_body(character, segment)
+                        .map_err(|r| invalid("command.segment", r))?;
+                    validate_one(&c.command).map_err(|(f, r)| invalid(&f, r))?;
+                }
+                _ => validate_one(&c.command).map_err(|(f, r)| invalid(&f, r))?,
             }
         }
         Ok(())
@@ -156,8 +197,18 @@ pub(crate) fn validate_times(
                 format!("{} must be a time ≥ 0 s", c.at_s),
             ));
         }
+        validate_one(&c.command)
+            .map_err(|(field, reason)| (format!("{list}[{i}].{field}"), reason))?;
     }
     Ok(())
+}
+
+/// [`crate::controller_commands::validate`] with its field under `command`.
+fn validate_one(command: &Command) -> Result<(), (String, String)> {
+    crate::controller_commands::validate(command).map_err(|(field, reason)| {
+        let dot = if field.is_empty() { "" } else { "." };
+        (format!("command{dot}{field}"), reason)
+    })
 }
 
 /// The collider called `name`: a registered object, or `character/segment`.
@@ -237,6 +288,9 @@ impl World {
                     .gains
                     .with_overrides(set)
                     .map_err(|e| e.to_string())?;
+            }
+            other => {
+                c.controller_command(other)?;
             }
         }
         Ok(())

@@ -130,6 +130,9 @@ pub struct DrivenCharacter {
     /// Notices divergence and resets the character (see [`Watchdog`]).
     pub watchdog: Watchdog,
     health: SourceHealth,
+    /// The source's delay, seconds (a `TimeOffset` command): it is polled at `now − offset`
+    /// and its samples are read `offset` later.
+    pub(crate) time_offset_s: f64,
 }
 
 impl std::fmt::Debug for DrivenCharacter {
@@ -193,6 +196,7 @@ impl DrivenCharacter {
             jumped: false,
             watchdog: Watchdog::new(WatchdogSettings::default()),
             health: SourceHealth::new(first.capture_time_s),
+            time_offset_s: 0.0,
         }
     }
 
@@ -227,7 +231,8 @@ impl DrivenCharacter {
         std::mem::replace(&mut self.source, source)
     }
 
-    /// The latest poll of the source: its time (seconds on the simulation clock) and every
+    /// The latest poll of the source: its time (seconds on the source's clock: the simulation
+    /// clock less the character's `TimeOffset`, see [`crate::Command`]) and every
     /// sample it delivered, bad ones included, as delivered. After [`crate::World::step`] it
     /// is that step's poll; right after [`crate::World::from_scene`] the poll at time 0 that
     /// posed the character. Takes record these to replay a run exactly.
@@ -238,8 +243,10 @@ impl DrivenCharacter {
     /// Polls the source at `now_s` and updates the targets for that instant.
     pub(crate) fn update_targets(&mut self, now_s: f64) -> bool {
         self.samples.clear();
-        self.last_poll_s = now_s;
-        self.source.poll(now_s, &mut self.samples);
+        // The source is polled (and recorded) on its own, shifted clock.
+        let offset = self.time_offset_s;
+        self.last_poll_s = crate::root_modifiers::shifted_time(now_s, offset);
+        self.source.poll(self.last_poll_s, &mut self.samples);
         let joints = self.source.skeleton().joint_count();
         let mut bad_sample = false;
         let mut good = 0;
@@ -255,8 +262,9 @@ impl DrivenCharacter {
             good += 1;
             std::mem::swap(&mut track.previous, &mut track.latest);
             track.set_from_pose(spec, pose);
-            let interval = sample.capture_time_s - track.latest_time_s;
-            track.latest_time_s = sample.capture_time_s;
+            let capture_s = sample.capture_time_s + offset;
+            let interval = capture_s - track.latest_time_s;
+            track.latest_time_s = capture_s;
             if interval > 0.0 {
                 track.frame_interval_s = interval;
                 track.velocities.set_from_difference(

@@ -23,6 +23,7 @@
 
 mod commands;
 mod contact;
+mod controller_commands;
 mod driven;
 mod error;
 mod faults;
@@ -42,6 +43,7 @@ mod world;
 
 pub use commands::{Command, CommandList, TimedCommand};
 pub use contact::CharacterContacts;
+pub use controller_commands::{MAX_TIME_OFFSET_S, limb_class_named};
 pub use driven::DrivenCharacter;
 pub use error::SceneError;
 pub use faults::{FaultInjector, FaultPlan, InjectedFaults, inject_faults};

@@ -178,6 +178,17 @@ impl Mirror {
     }
 }
 
+/// The time to poll a source delayed by `shift_s` at `now_s`: `now_s − shift_s`, never
+/// before 0 for a delay (before the shifted start the source is held at its first sample).
+pub(crate) fn shifted_time(now_s: f64, shift_s: f64) -> f64 {
+    let inner_now = now_s - shift_s;
+    if shift_s > 0.0 {
+        inner_now.max(0.0)
+    } else {
+        inner_now
+    }
+}
+
 /// A live source with [`RootModifiers`] applied to its samples.
 pub struct ModifiedSource {
     inner: Box<dyn LiveSource>,
@@ -241,13 +252,7 @@ impl LiveSource for ModifiedSource {
 
     fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
         let shift = self.modifiers.time_shift_s;
-        let inner_now = now_s - shift;
-        // Before the shifted start, the source is held at its first sample.
-        let inner_now = if shift > 0.0 {
-            inner_now.max(0.0)
-        } else {
-            inner_now
-        };
+        let inner_now = shifted_time(now_s, shift);
         self.raw.clear();
         self.inner.poll(inner_now, &mut self.raw);
         let mut raw = std::mem::take(&mut self.raw);
