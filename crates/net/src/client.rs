@@ -47,19 +47,21 @@ pub struct ClientConfig {
 }
 
 /// The channels a viewer of the shared scene reads: the welcome once (the scene text and the
-/// character), then every state as it arrives.
+/// character), then every state and objects datagram as it arrives.
 #[derive(Debug, Clone)]
 pub struct ViewFeed {
     /// Receives the welcome.
     pub welcome: std::sync::mpsc::Sender<Welcome>,
-    /// Receives every state datagram; dropping its receiver makes the client leave.
-    pub states: std::sync::mpsc::Sender<crate::datagram::StateDatagram>,
+    /// Receives every state and objects datagram ([`Datagram::State`],
+    /// [`Datagram::Objects`]); dropping its receiver makes the client leave.
+    pub states: std::sync::mpsc::Sender<Datagram>,
 }
 
 /// What the downlink task counts.
 #[derive(Debug, Default)]
 struct Downlink {
     states: u64,
+    objects: u64,
     malformed: u64,
     reordered: u64,
     /// Per character: first step, newest step, states received.
@@ -258,6 +260,7 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
         samples_sent: sent.load(Ordering::Relaxed),
         samples_unsent: unsent.load(Ordering::Relaxed),
         states_received: down.states,
+        objects_received: down.objects,
         datagrams_malformed: down.malformed,
         states_lost,
         downlink_loss_fraction: if seen > 0 {
@@ -357,13 +360,27 @@ async fn control_loop(
 async fn receive_states(
     connection: quinn::Connection,
     downlink: Arc<Mutex<Downlink>>,
-    feed: Option<std::sync::mpsc::Sender<crate::datagram::StateDatagram>>,
+    feed: Option<std::sync::mpsc::Sender<Datagram>>,
 ) {
     while let Ok(bytes) = connection.read_datagram().await {
         let mut d = lock(&downlink);
-        let Ok(Datagram::State(state)) = decode_datagram(&bytes) else {
-            d.malformed += 1;
-            continue;
+        let state = match decode_datagram(&bytes) {
+            Ok(Datagram::State(state)) => state,
+            Ok(Datagram::Objects(objects)) => {
+                d.objects += 1;
+                if let Some(feed) = &feed
+                    && feed.send(Datagram::Objects(objects)).is_err()
+                {
+                    drop(d);
+                    connection.close(0_u32.into(), b"viewer closed");
+                    return;
+                }
+                continue;
+            }
+            Ok(Datagram::Sample(_)) | Err(_) => {
+                d.malformed += 1;
+                continue;
+            }
         };
         d.states += 1;
         let entry = d
@@ -403,7 +420,7 @@ async fn receive_states(
             d.last_hash = state.state_hash;
         }
         if let Some(feed) = &feed
-            && feed.send(state).is_err()
+            && feed.send(Datagram::State(state)).is_err()
         {
             // The viewer was closed: leave the session.
             drop(d);

@@ -389,10 +389,10 @@ mod tests {
         };
         assert!(reason.len() <= MAX_SHORT_STRING && reason.starts_with('é'));
         let mut join = all()[0].encode().unwrap();
-        join[4 + 5] = 2; // version 2
+        join[4 + 5] = 1; // version 1: before the objects datagram
         let err = decode_control(&join[4..]).unwrap_err();
         assert!(
-            matches!(err, WireError::UnsupportedVersion { version: 2, .. }),
+            matches!(err, WireError::UnsupportedVersion { version: 1, .. }),
             "{err}"
         );
         assert!(matches!(

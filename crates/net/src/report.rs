@@ -19,9 +19,9 @@ pub struct ServerReport {
     pub protocol_errors: u64,
     /// The state went out every this many physics steps.
     pub state_every_steps: u64,
-    /// State datagrams sent (all characters, all clients).
+    /// State and objects datagrams sent (all characters and objects, all clients).
     pub states_sent: u64,
-    /// State datagrams that could not be sent (connection gone, too large).
+    /// State and objects datagrams that could not be sent (connection gone, too large).
     pub state_send_errors: u64,
     /// Wall-clock seconds the simulation let go because it fell more than 0.1 s behind real
     /// time (0 when it kept up throughout).
@@ -100,6 +100,9 @@ pub struct ClientReport {
     pub samples_unsent: u64,
     /// State datagrams received (all characters).
     pub states_received: u64,
+    /// Objects datagrams received (scene objects' poses, all batches).
+    #[serde(default)]
+    pub objects_received: u64,
     /// Datagrams received that were not valid states.
     pub datagrams_malformed: u64,
     /// States that should have arrived between the first and the last received (per

@@ -29,7 +29,7 @@ fn seeds(kind: &str) -> Vec<(String, Vec<u8>)> {
 #[test]
 fn datagram_seeds_decode_as_documented() {
     let files = seeds("datagram");
-    assert_eq!(files.len(), 2);
+    assert_eq!(files.len(), 3);
     for (name, bytes) in files {
         match decode_datagram(&bytes).unwrap_or_else(|e| panic!("{name}: {e}")) {
             Datagram::Sample(s) => {
@@ -46,6 +46,15 @@ fn datagram_seeds_decode_as_documented() {
                     (1, 960, 0x0123_4567_89ab_cdef)
                 );
                 assert_eq!(s.segments.len(), 2);
+            }
+            Datagram::Objects(o) => {
+                assert_eq!(
+                    (o.first, o.total, o.step, o.state_hash),
+                    (0, 2, 960, 0x0123_4567_89ab_cdef)
+                );
+                assert_eq!(o.poses.len(), 2);
+                assert_eq!(o.poses[1].origin_m, glam::Vec3::new(3.0, 0.25, 0.0));
+                assert!(o.poses[1].rotation.is_normalized());
             }
         }
     }

@@ -1,14 +1,14 @@
 //! The shared scene of a networked session as a client sees it: the scene the server sent,
-//! its characters posed from the states that arrive. Nothing is simulated here; the server
-//! owns the one simulation (scene objects stay where the scene puts them: states carry the
-//! characters only).
+//! its characters posed from the states and its objects from the objects datagrams that
+//! arrive. Nothing is simulated here; the server owns the one simulation. (A rope's drawn
+//! ends and the objects' controls stay the scene file's: the datagrams carry body poses.)
 
 use std::path::Path;
 use std::sync::mpsc::Receiver;
 
 use glam::Vec3;
 use kdcap_net::control::Welcome;
-use kdcap_net::datagram::StateDatagram;
+use kdcap_net::datagram::{Datagram, ObjectsDatagram, SegmentPose, StateDatagram};
 use kdcap_scene::{RunOptions, Scene, SceneError, World};
 
 use super::{SimCommand, SimWorld, Snapshot, StepTiming, fill_world_view};
@@ -16,8 +16,10 @@ use super::{SimCommand, SimWorld, Snapshot, StepTiming, fill_world_view};
 /// A [`SimWorld`] that shows the received states instead of simulating.
 pub struct RemoteView {
     world: World,
-    states: Receiver<StateDatagram>,
+    states: Receiver<Datagram>,
     latest: Vec<Option<StateDatagram>>,
+    /// Per scene object: the step and body pose of the newest objects datagram that held it.
+    objects: Vec<Option<(u64, SegmentPose)>>,
     time_s: f64,
 }
 
@@ -31,8 +33,9 @@ impl std::fmt::Debug for RemoteView {
 
 impl RemoteView {
     /// Builds the scene of `welcome` (its sources must open here: built-in stand-in scripts
-    /// do anywhere) to draw its characters, posed from `states`.
-    pub fn new(welcome: &Welcome, states: Receiver<StateDatagram>) -> Result<Self, SceneError> {
+    /// do anywhere) to draw its characters and objects, posed from the `states` and objects
+    /// datagrams.
+    pub fn new(welcome: &Welcome, states: Receiver<Datagram>) -> Result<Self, SceneError> {
         let scene = Scene::parse(
             &welcome.scene_text,
             Path::new("scene from the server"),
@@ -40,12 +43,42 @@ impl RemoteView {
         )?;
         let world = World::from_scene(&scene, &RunOptions::default())?;
         let latest = vec![None; world.characters.len()];
+        let objects = vec![None; world.objects.len()];
         Ok(Self {
             world,
             states,
             latest,
+            objects,
             time_s: 0.0,
         })
+    }
+
+    fn receive_state(&mut self, state: StateDatagram) {
+        let Some(slot) = self.latest.get_mut(state.character as usize) else {
+            return;
+        };
+        // Reordered states are older than what is shown: skip them.
+        if slot.as_ref().is_none_or(|s| s.step < state.step) {
+            self.time_s = self.time_s.max(state.time_s);
+            *slot = Some(state);
+        }
+    }
+
+    /// Keeps each object's newest finite pose. A batch whose total is not this scene's object
+    /// count comes from a world whose objects the scene's scripted commands changed: its
+    /// indices may not be these objects', so it is ignored (those objects stay where they are).
+    fn receive_objects(&mut self, objects: &ObjectsDatagram) {
+        if usize::from(objects.total) != self.objects.len() {
+            return;
+        }
+        let (step, first, poses) = (objects.step, objects.first, &objects.poses);
+        let slots = self.objects.iter_mut().skip(usize::from(first));
+        for (slot, pose) in slots.zip(poses) {
+            let finite = pose.origin_m.is_finite() && pose.rotation.is_finite();
+            if finite && slot.is_none_or(|(shown, _)| shown < step) {
+                *slot = Some((step, *pose));
+            }
+        }
     }
 }
 
@@ -59,14 +92,11 @@ impl SimWorld for RemoteView {
     }
 
     fn step(&mut self, _session_now_s: f64) -> StepTiming {
-        while let Ok(state) = self.states.try_recv() {
-            let Some(slot) = self.latest.get_mut(state.character as usize) else {
-                continue;
-            };
-            // Reordered states are older than what is shown: skip them.
-            if slot.as_ref().is_none_or(|s| s.step < state.step) {
-                self.time_s = self.time_s.max(state.time_s);
-                *slot = Some(state);
+        while let Ok(datagram) = self.states.try_recv() {
+            match datagram {
+                Datagram::State(state) => self.receive_state(state),
+                Datagram::Objects(o) => self.receive_objects(&o),
+                Datagram::Sample(_) => {}
             }
         }
         StepTiming::default()
@@ -98,6 +128,12 @@ impl SimWorld for RemoteView {
             // The targets are the remote actor's, not known here.
             view.ghost_bones.clear();
         }
+        for (view, pose) in out.objects.iter_mut().zip(&self.objects) {
+            if let Some((_, pose)) = pose {
+                view.position = pose.origin_m;
+                view.rotation = pose.rotation;
+            }
+        }
     }
 }
 
@@ -108,22 +144,27 @@ mod tests {
 
     use super::*;
 
-    #[test]
-    fn characters_take_the_newest_received_pose() {
-        let welcome = Welcome {
+    fn welcome(scene_text: &str) -> Welcome {
+        Welcome {
             client_id: 1,
             character: 0,
             character_name: "left".into(),
-            scene_text: r#"(characters: [
-                (name: "left", source: StandIn("default")),
-                (name: "right", source: StandIn("default"), root: (offset_m: (2.0, 0.0, 0.0))),
-            ])"#
-            .into(),
+            scene_text: scene_text.into(),
             skeleton: kdcap_mocap::Skeleton { joints: Vec::new() },
             skeleton_id: 0,
             physics_dt_s: 1.0 / 480.0,
             state_every_steps: 4,
-        };
+        }
+    }
+
+    #[test]
+    fn characters_take_the_newest_received_pose() {
+        let welcome = welcome(
+            r#"(characters: [
+                (name: "left", source: StandIn("default")),
+                (name: "right", source: StandIn("default"), root: (offset_m: (2.0, 0.0, 0.0))),
+            ])"#,
+        );
         let (tx, rx) = std::sync::mpsc::channel();
         let mut view = RemoteView::new(&welcome, rx).unwrap();
         let segments = view.world.characters[1].character.spec().segments.len();
@@ -140,8 +181,11 @@ mod tests {
                 segments
             ],
         };
-        tx.send(at(8, Vec3::new(5.0, 1.0, 0.0))).unwrap();
-        tx.send(at(4, Vec3::new(-5.0, 1.0, 0.0))).unwrap(); // late: ignored
+        tx.send(Datagram::State(at(8, Vec3::new(5.0, 1.0, 0.0))))
+            .unwrap();
+        // Late: ignored.
+        tx.send(Datagram::State(at(4, Vec3::new(-5.0, 1.0, 0.0))))
+            .unwrap();
         view.step(0.0);
         let mut snap = Snapshot::default();
         view.fill_snapshot(&mut snap);
@@ -158,5 +202,54 @@ mod tests {
             value: 1.0,
         };
         assert!(view.apply(&command).unwrap_err().contains("server"));
+    }
+
+    #[test]
+    fn objects_take_the_newest_received_pose_of_their_batch() {
+        let welcome = welcome(
+            r#"(characters: [(name: "left", source: StandIn("default"))], objects: [
+                (name: "a", shape: Box(half_extents_m: (0.1, 0.1, 0.1)), body: Dynamic(mass_kg: 1.0), position: (1.0, 0.5, 0.0)),
+                (name: "b", shape: Sphere(radius_m: 0.1), body: Dynamic(mass_kg: 1.0), position: (2.0, 0.5, 0.0)),
+            ])"#,
+        );
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mut view = RemoteView::new(&welcome, rx).unwrap();
+        let pose = |x: f32| SegmentPose {
+            origin_m: Vec3::new(x, 3.0, 0.0),
+            rotation: Quat::from_rotation_x(0.25),
+        };
+        let objects = |step, first, total, poses: Vec<SegmentPose>| {
+            Datagram::Objects(ObjectsDatagram {
+                step,
+                time_s: 0.0,
+                state_hash: 0,
+                first,
+                total,
+                poses,
+            })
+        };
+        tx.send(objects(8, 1, 2, vec![pose(7.0)])).unwrap();
+        tx.send(objects(4, 0, 2, vec![pose(5.0), pose(-9.0)]))
+            .unwrap(); // b: older
+        tx.send(objects(12, 0, 3, vec![pose(-1.0), pose(-1.0)]))
+            .unwrap(); // another list
+        let mut bad = pose(0.0);
+        bad.origin_m.x = f32::NAN;
+        tx.send(objects(16, 0, 2, vec![bad])).unwrap(); // not finite
+        view.step(0.0);
+        let mut snap = Snapshot::default();
+        view.fill_snapshot(&mut snap);
+        let shown: Vec<_> = snap
+            .objects
+            .iter()
+            .map(|o| (o.position, o.rotation))
+            .collect();
+        assert_eq!(
+            shown,
+            [
+                (pose(5.0).origin_m, pose(5.0).rotation),
+                (pose(7.0).origin_m, pose(7.0).rotation)
+            ]
+        );
     }
 }

@@ -16,7 +16,7 @@ use tokio::sync::watch;
 
 use crate::NetError;
 use crate::clock::percentile;
-use crate::datagram::MAX_SEGMENTS;
+use crate::datagram::{MAX_OBJECTS, MAX_SEGMENTS};
 use crate::net_source::{NetSource, SourceStats};
 use crate::report::{ClientLinkReport, ServerReport};
 use crate::tls::{ServerIdentity, random_token};
@@ -125,6 +125,15 @@ impl Server {
             .state_every_steps
             .unwrap_or_else(|| ((1.0 / 120.0) / dt).round().clamp(1.0, 1000.0) as u16)
             .max(1);
+        if world.objects.len() > MAX_OBJECTS {
+            return Err(NetError::BadOption {
+                field: "objects".into(),
+                reason: format!(
+                    "{} objects are more than a session sends (at most {MAX_OBJECTS})",
+                    world.objects.len()
+                ),
+            });
+        }
         let mut slots = Vec::with_capacity(world.characters.len());
         for (index, character) in world.characters.iter_mut().enumerate() {
             if character.character.bodies().len() > MAX_SEGMENTS {

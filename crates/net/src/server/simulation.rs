@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use kdcap_scene::{CommandList, Report, RunObserver, World, run_world_observed};
 
-use crate::datagram::{SegmentPose, StateDatagram};
+use crate::datagram::{MAX_OBJECTS_PER_DATAGRAM, ObjectsDatagram, SegmentPose, StateDatagram};
 use crate::report::StepHash;
 use crate::server::session::{Shared, lock};
 
@@ -79,10 +79,11 @@ impl RunObserver for RealTime<'_> {
     }
 }
 
-/// Encodes and sends the state datagrams; reuses its buffers.
+/// Encodes and sends the state and objects datagrams; reuses its buffers.
 #[derive(Default)]
 struct Broadcaster {
     datagram: StateDatagram,
+    objects: ObjectsDatagram,
     bytes: Vec<u8>,
     connections: Vec<quinn::Connection>,
     sent: u64,
@@ -121,18 +122,59 @@ impl Broadcaster {
                     origin_m: s.origin_m,
                     rotation: s.rotation,
                 }));
-            if self.datagram.encode_into(&mut self.bytes).is_err() {
-                self.errors += self.connections.len() as u64;
-                continue;
+            let encoded = self.datagram.encode_into(&mut self.bytes);
+            self.broadcast(encoded.is_ok());
+        }
+        self.send_objects(world, step, hash);
+    }
+
+    /// The objects' poses, `MAX_OBJECTS_PER_DATAGRAM` to a datagram (none for a scene
+    /// without objects). The server checked at bind that the scene's objects fit `u16`.
+    fn send_objects(&mut self, world: &World, step: u64, hash: u64) {
+        let total = u16::try_from(world.objects.len()).unwrap_or(u16::MAX);
+        self.objects.step = step;
+        self.objects.time_s = world.time_s();
+        self.objects.state_hash = hash;
+        self.objects.total = total;
+        self.objects.first = 0;
+        self.objects.poses.clear();
+        for object in world.objects.iter().take(usize::from(total)) {
+            let (origin_m, rotation) = object.pose(&world.physics);
+            self.objects.poses.push(SegmentPose { origin_m, rotation });
+            if self.objects.poses.len() == MAX_OBJECTS_PER_DATAGRAM {
+                self.flush_objects();
             }
-            let bytes = bytes::Bytes::copy_from_slice(&self.bytes);
-            for connection in &self.connections {
-                match connection.send_datagram(bytes.clone()) {
-                    Ok(()) => self.sent += 1,
-                    Err(err) => {
-                        self.errors += 1;
-                        tracing::debug!(%err, "state datagram not sent");
-                    }
+        }
+        if !self.objects.poses.is_empty() {
+            self.flush_objects();
+        }
+    }
+
+    /// Sends the gathered run of object poses and starts the next run behind it.
+    fn flush_objects(&mut self) {
+        let encoded = self.objects.encode_into(&mut self.bytes);
+        self.broadcast(encoded.is_ok());
+        self.objects.first = self
+            .objects
+            .first
+            .saturating_add(self.objects.poses.len() as u16);
+        self.objects.poses.clear();
+    }
+
+    /// Sends the encoded bytes to every connection (`encoded`: whether they were encoded;
+    /// if not, every send counts as an error).
+    fn broadcast(&mut self, encoded: bool) {
+        if !encoded {
+            self.errors += self.connections.len() as u64;
+            return;
+        }
+        let bytes = bytes::Bytes::copy_from_slice(&self.bytes);
+        for connection in &self.connections {
+            match connection.send_datagram(bytes.clone()) {
+                Ok(()) => self.sent += 1,
+                Err(err) => {
+                    self.errors += 1;
+                    tracing::debug!(%err, "state datagram not sent");
                 }
             }
         }
