@@ -1,6 +1,6 @@
 //! Server and clients in one process, on loopback: two actors drive their own characters and
 //! agree with the server on the state; a lossy relay; refusals and garbage; a client that
-//! comes back.
+//! comes back; scene objects' poses reach the client as the server had them.
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
@@ -382,4 +382,114 @@ fn connections_beyond_the_limit_are_refused() {
     assert!(report.refusals[0].contains("too many connections"));
     check_hash_agrees(&first, &report);
     assert_eq!(report.clients[1].joins, 0);
+}
+
+/// One character and 44 small boxes falling from 200 m, 2 m apart and far from it: more
+/// objects than one objects datagram carries, each in free fall (no contact with anything),
+/// so their motion is the same whatever the client's performer does.
+fn falling_boxes_scene() -> String {
+    use std::fmt::Write;
+    let mut boxes = String::new();
+    for i in 0..44 {
+        write!(
+            boxes,
+            "(name: \"box{i}\", shape: Box(half_extents_m: (0.1, 0.1, 0.1)), \
+             body: Dynamic(mass_kg: 1.0), position: ({}.0, 200.0, 0.0), \
+             yaw_pitch_roll_deg: ({i}.0, 10.0, 0.0)),",
+            10 + 2 * i
+        )
+        .unwrap();
+    }
+    format!("(characters: [(name: \"left\", source: StandIn(\"default\"))], objects: [{boxes}])")
+}
+
+#[test]
+fn a_client_receives_the_object_poses_of_the_server_at_the_same_step() {
+    use std::collections::BTreeMap;
+
+    use kdcap_net::datagram::{Datagram, ObjectsDatagram};
+    use kdcap_scene::{RunOptions, Scene, World};
+
+    let dir = tempfile::tempdir().unwrap();
+    let scene_path = dir.path().join("boxes.ron");
+    std::fs::write(&scene_path, falling_boxes_scene()).unwrap();
+    let server = start_server_for(&scene_path, dir.path(), 2.0);
+    let (welcome_tx, _welcome_rx) = std::sync::mpsc::channel();
+    let (states_tx, states_rx) = std::sync::mpsc::channel();
+    let mut config = client(&server, "left", "stroll");
+    config.view = Some(kdcap_net::ViewFeed {
+        welcome: welcome_tx,
+        states: states_tx,
+    });
+    let report = run_client(&config).unwrap();
+    let server_report = server.thread.join().unwrap();
+    assert_eq!(report.end_reason, "server ended the session", "{report:?}");
+    let mut batches: BTreeMap<u64, Vec<ObjectsDatagram>> = BTreeMap::default();
+    let mut state_hashes = BTreeMap::new();
+    for datagram in states_rx.try_iter() {
+        match datagram {
+            Datagram::Objects(o) => batches.entry(o.step).or_default().push(o),
+            Datagram::State(s) => {
+                state_hashes.insert(s.step, s.state_hash);
+            }
+            Datagram::Sample(_) => panic!("a sample downlink"),
+        }
+    }
+    // Two datagrams a state, objects 0..40 and 40..44 (on loopback nearly all arrive).
+    let expected = 2 * report.states_received;
+    assert!(
+        report.objects_received <= expected + 4 && report.objects_received * 50 >= expected * 49,
+        "{report:?}"
+    );
+    let (&step, batch) = batches
+        .iter()
+        .rev()
+        .find(|(_, b)| b.len() == 2)
+        .expect("a step with both object batches");
+    let mut batch = batch.clone();
+    batch.sort_by_key(|o| o.first);
+    assert_eq!(
+        batch
+            .iter()
+            .map(|o| (o.first, o.poses.len(), o.total))
+            .collect::<Vec<_>>(),
+        [(0, 40, 44), (40, 4, 44)]
+    );
+    for o in &batch {
+        assert_eq!(Some(&o.state_hash), state_hashes.get(&step));
+        assert_eq!(
+            Some(format!("{:016x}", o.state_hash).as_str()),
+            server_hash_at(&server_report, step)
+        );
+    }
+    // The server's objects at that step: the same scene stepped as often here (free fall is
+    // untouched by the character, which the client performed).
+    let scene = Scene::load(&scene_path).unwrap();
+    let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
+    assert_eq!(world.objects.len(), 44);
+    let start: Vec<_> = world
+        .objects
+        .iter()
+        .map(|o| o.pose(&world.physics))
+        .collect();
+    for _ in 0..step {
+        world.step();
+    }
+    let received = batch.iter().flat_map(|o| &o.poses);
+    for ((object, pose), (start_m, _)) in world.objects.iter().zip(received).zip(start) {
+        let (origin_m, rotation) = object.pose(&world.physics);
+        assert_eq!(
+            (pose.origin_m, pose.rotation),
+            (origin_m, rotation),
+            "{}",
+            object.name()
+        );
+        let fallen_m = start_m.y - origin_m.y;
+        let t = world.time_s();
+        assert!(
+            (fallen_m - 0.5 * 9.81 * (t * t) as f32).abs() < 0.05 * fallen_m && t > 1.0,
+            "{} fell {fallen_m} m in {t} s",
+            object.name()
+        );
+    }
 }
