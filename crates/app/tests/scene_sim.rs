@@ -1,11 +1,12 @@
 //! `SceneSim` on the real default scene, stepped directly (no thread, no window): commands
-//! change the controller and the transport drives the performance the character follows.
+//! change the controller (through the scene's commands, so takes record them) and the
+//! transport drives the performance the character follows.
 
 use std::path::Path;
 
 use glam::Vec3;
-use kdcap::sim::{SceneSim, SimCommand, SimWorld, Snapshot, TransportCommand};
-use kdcap_kd::Gains;
+use kdcap::sim::{SceneSim, SimCommand, SimWorld, Snapshot, TakeConfig, TransportCommand};
+use kdcap_kd::{DampingMode, Gains, ServoMode};
 use kdcap_scene::{RunOptions, Scene, World};
 
 fn default_sim() -> SceneSim {
@@ -121,4 +122,78 @@ fn commands_change_the_controller_and_bad_ones_are_refused() {
         assert!(!err.is_empty(), "{command:?}");
     }
     assert_eq!(sim.world().characters[0].controller.gains, gains);
+}
+
+#[test]
+fn multiplier_damping_and_servo_edits_are_recorded_and_replay_bit_for_bit() {
+    let takes = tempfile::tempdir().unwrap();
+    let config = TakeConfig {
+        scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
+        options: RunOptions::default(),
+        takes_dir: takes.path().to_owned(),
+    };
+    let mut sim = default_sim().with_takes(config);
+    sim.apply(&SimCommand::RecordStart).unwrap();
+    run_for(&mut sim, 0.1);
+    let left_foot = sim.world().characters[0]
+        .character
+        .spec()
+        .find(kdcap_physics::SegmentKind::LeftFoot)
+        .unwrap();
+    let edits = [
+        SimCommand::SetMultiplier {
+            character: 0,
+            body: left_foot,
+            value: 40.0,
+        },
+        SimCommand::SetDamping {
+            character: 0,
+            mode: DampingMode::Absolute,
+        },
+        SimCommand::SetServo {
+            character: 0,
+            mode: ServoMode::Explicit,
+        },
+    ];
+    for edit in &edits {
+        sim.apply(edit).unwrap();
+        run_for(&mut sim, 0.05);
+    }
+    let controller = &sim.world().characters[0].controller;
+    assert_eq!(controller.multipliers.get(left_foot), 40.0);
+    assert_eq!(controller.damping, DampingMode::Absolute);
+    assert_eq!(controller.servo, ServoMode::Explicit);
+    sim.apply(&SimCommand::ResetMultipliers { character: 0 })
+        .unwrap();
+    run_for(&mut sim, 0.1);
+    let recorded_hash = sim.world().state_hash();
+    sim.apply(&SimCommand::RecordStop).unwrap();
+    let dir = takes.path().join("default-001");
+    let commands = std::fs::read_to_string(dir.join("commands.ron")).unwrap();
+    for text in [
+        "Multiplier(segment:\"left_foot\",value:40.0",
+        "Damping(absolute)",
+        "Servo(explicit)",
+        "PaperMultipliers",
+    ] {
+        assert!(
+            commands.replace([' ', '\n'], "").contains(text),
+            "{text} not in {commands}"
+        );
+    }
+    // The take re-simulates to the very state the GUI reached.
+    let replay =
+        kdcap_take::replay_take(&dir, &kdcap_take::ReplayChanges::default(), |_| {}).unwrap();
+    assert_eq!(replay.report.state_hash, recorded_hash);
+    // Without the edits the run ends elsewhere: they changed the simulation.
+    let plain = kdcap_take::replay_take(
+        &dir,
+        &kdcap_take::ReplayChanges {
+            commands: Some(kdcap_scene::CommandList::default()),
+            ..kdcap_take::ReplayChanges::default()
+        },
+        |_| {},
+    )
+    .unwrap();
+    assert_ne!(plain.report.state_hash, recorded_hash);
 }

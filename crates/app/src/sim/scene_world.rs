@@ -4,7 +4,6 @@
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
-use kdcap_kd::{ClassMultipliers, LimbClass, Multipliers, limb_class};
 use kdcap_mocap::{LiveSource, Sample, Skeleton};
 use kdcap_scene::{Command, TimedCommand, World};
 
@@ -20,7 +19,6 @@ pub struct SceneSim {
     world: World,
     scene_name: String,
     transports: Vec<Arc<Mutex<TransportState>>>,
-    classes: Vec<Vec<LimbClass>>,
     timing: StepTiming,
     nan_scratch: Vec<bool>,
     takes: Option<TakeConfig>,
@@ -54,12 +52,11 @@ impl SceneSim {
     /// Wraps `world` (built from the scene called `scene_name`): every character's source goes
     /// behind a transport that starts playing and looping at speed 1.
     pub fn new(mut world: World, scene_name: &str) -> Self {
-        let (transports, classes) = behind_transports(&mut world);
+        let transports = behind_transports(&mut world);
         Self {
             world,
             scene_name: scene_name.to_owned(),
             transports,
-            classes,
             timing: StepTiming::default(),
             nan_scratch: Vec::new(),
             takes: None,
@@ -85,10 +82,8 @@ impl SceneSim {
             .as_ref()
             .ok_or("this simulation was started without a scene file to record takes of")?;
         let (mut world, take) = config.start(&self.scene_name)?;
-        let (transports, classes) = behind_transports(&mut world);
+        self.transports = behind_transports(&mut world);
         self.world = world;
-        self.transports = transports;
-        self.classes = classes;
         self.take_message = Some(format!("recording to {}", take.dir().display()));
         self.take = Some(take);
         Ok(())
@@ -186,32 +181,29 @@ impl SimWorld for SceneSim {
                 body,
                 value,
             } => {
-                self.character_mut(character)?
-                    .controller
-                    .multipliers
-                    .set(body, value)
-                    .map_err(|e| e.to_string())?;
+                let segments = &self.character_mut(character)?.character.spec().segments;
+                let count = segments.len();
+                let segment = segments
+                    .get(body)
+                    .ok_or_else(|| {
+                        format!("body {body} does not exist (the character has {count})")
+                    })?
+                    .kind
+                    .name()
+                    .to_owned();
+                self.scene_command(character, Command::Multiplier { segment, value })?;
             }
             SimCommand::ResetMultipliers { character } => {
-                let classes = self.classes.get(character).cloned().unwrap_or_default();
-                let controller = &mut self.character_mut(character)?.controller;
-                let scope = controller.multipliers.scope;
-                controller.multipliers = Multipliers::from_classes(
-                    &classes,
-                    &ClassMultipliers {
-                        scope,
-                        ..ClassMultipliers::default()
-                    },
-                );
+                self.scene_command(character, Command::PaperMultipliers)?;
             }
             SimCommand::SetKinematic { character, on } => {
                 self.scene_command(character, Command::Kinematic(on))?;
             }
             SimCommand::SetDamping { character, mode } => {
-                self.character_mut(character)?.controller.damping = mode;
+                self.scene_command(character, Command::Damping(mode))?;
             }
             SimCommand::SetServo { character, mode } => {
-                self.character_mut(character)?.controller.servo = mode;
+                self.scene_command(character, Command::Servo(mode))?;
             }
             SimCommand::Transport { source, command } => {
                 let state = self.transports.get(source).ok_or_else(|| {
@@ -271,25 +263,16 @@ impl SimWorld for SceneSim {
 }
 
 /// Puts every character's source behind a transport that starts playing and looping at speed
-/// 1; returns the transports and each character's limb classes.
-fn behind_transports(world: &mut World) -> (Vec<Arc<Mutex<TransportState>>>, Vec<Vec<LimbClass>>) {
+/// 1; returns the transports.
+fn behind_transports(world: &mut World) -> Vec<Arc<Mutex<TransportState>>> {
     let duration = world.longest_source_s();
     let mut transports = Vec::new();
-    let mut classes = Vec::new();
     for c in &mut world.characters {
         let state = Arc::new(Mutex::new(TransportState::new(c.source_name(), duration)));
         let detached = Box::new(Detached(Skeleton { joints: Vec::new() }));
         let inner = c.replace_source(detached);
         c.replace_source(Box::new(TransportSource::new(inner, Arc::clone(&state))));
         transports.push(state);
-        classes.push(
-            c.character
-                .spec()
-                .segments
-                .iter()
-                .map(|s| limb_class(s.kind))
-                .collect(),
-        );
     }
-    (transports, classes)
+    transports
 }

@@ -328,7 +328,6 @@ pub fn record(ui: &mut Ui, snap: &Snapshot, out: &mut Vec<SimCommand>) {
     if let (None, Some(message)) = (&take.recording, &take.message) {
         ui.label(message);
     }
-    ui.label("Multiplier, damping and servo changes are not recorded in takes.");
 }
 
 /// The command the record button or R issues now: stop while recording, else start.
