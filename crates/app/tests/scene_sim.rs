@@ -125,7 +125,7 @@ fn commands_change_the_controller_and_bad_ones_are_refused() {
 }
 
 #[test]
-fn multiplier_damping_and_servo_edits_are_recorded_and_replay_bit_for_bit() {
+fn multiplier_damping_servo_and_time_offset_edits_are_recorded_and_replay_bit_for_bit() {
     let takes = tempfile::tempdir().unwrap();
     let config = TakeConfig {
         scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
@@ -153,6 +153,11 @@ fn multiplier_damping_and_servo_edits_are_recorded_and_replay_bit_for_bit() {
         SimCommand::SetServo {
             character: 0,
             mode: ServoMode::Explicit,
+        },
+        // The transport's time offset is in the take as the samples it delivered.
+        SimCommand::Transport {
+            source: 0,
+            command: TransportCommand::SetOffset(0.5),
         },
     ];
     for edit in &edits {
