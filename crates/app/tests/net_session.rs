@@ -4,16 +4,16 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod common;
+
 use std::io::{BufRead as _, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
+use common::{kdcap_command, ok, read_json, workspace};
 use serde_json::Value;
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// A running `kdcap serve` and what it printed.
 struct Served {
@@ -26,7 +26,7 @@ struct Served {
 
 fn serve(scene: &Path, seconds: f64, dir: &Path) -> Served {
     let report = dir.join("server.json");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_kdcap"))
+    let mut child = kdcap_command()
         .args([
             "serve",
             scene.to_str().unwrap(),
@@ -41,7 +41,6 @@ fn serve(scene: &Path, seconds: f64, dir: &Path) -> Served {
             report.to_str().unwrap(),
         ])
         .args(["--cert-dir", dir.join("certs").to_str().unwrap()])
-        .current_dir(workspace())
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
@@ -64,7 +63,7 @@ fn serve(scene: &Path, seconds: f64, dir: &Path) -> Served {
 }
 
 fn join(served: &Served, character: &str, source: &str, report: &Path, extra: &[&str]) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_kdcap"));
+    let mut command = kdcap_command();
     command
         .args([
             "join",
@@ -80,8 +79,7 @@ fn join(served: &Served, character: &str, source: &str, report: &Path, extra: &[
             "--trust-dir",
             report.parent().unwrap().join("trust").to_str().unwrap(),
         ])
-        .args(extra)
-        .current_dir(workspace());
+        .args(extra);
     command
 }
 
@@ -92,10 +90,6 @@ fn credentials(served: &Served) -> [&str; 4] {
         "--trust-fingerprint",
         &served.fingerprint,
     ]
-}
-
-fn read_json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 /// The client's last state hash is the one the server sent for that step.
@@ -242,11 +236,7 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
     )
     .output()
     .unwrap();
-    assert!(
-        again.status.success(),
-        "{}",
-        String::from_utf8_lossy(&again.stderr)
-    );
+    ok(&again);
     let mut child = served.child;
     assert!(child.wait().unwrap().success());
     let server = read_json(&served.report);
@@ -324,11 +314,7 @@ fn a_joining_gui_shows_the_shared_scene() {
         .current_dir(workspace())
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&out);
     let mut child = served.child;
     assert!(child.wait().unwrap().success());
     let client = read_json(&report);

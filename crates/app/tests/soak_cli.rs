@@ -4,20 +4,13 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod common;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::Path;
+use std::process::Output;
 
-fn kdcap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(args)
-        .current_dir(workspace())
-        .output()
-        .unwrap()
-}
+use common::{kdcap, ok, workspace};
 
 fn soak(args: &[&str], report: &Path) -> (Output, serde_json::Value) {
     let mut all = vec!["soak", "--report", report.to_str().unwrap()];
@@ -106,11 +99,7 @@ fn scenes_that_fail_to_load_are_skipped_and_named() {
         ],
         &dir.path().join("soak.json"),
     );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&out);
     assert_eq!(r["scenes"].as_array().unwrap().len(), 1, "{r}");
     let skipped = r["scenes_skipped"].as_array().unwrap();
     assert_eq!(skipped.len(), 1, "{r}");
