@@ -146,6 +146,13 @@ fn two_remote_actors_play_the_tug_of_war_for_30_seconds() {
             client["states_received"].as_u64().unwrap() > 2 * 120 * 25,
             "{client}"
         );
+        // And the bar's pose once a state (one objects datagram for the scene's one object).
+        let states = client["states_received"].as_u64().unwrap();
+        let objects = client["objects_received"].as_u64().unwrap();
+        assert!(
+            objects * 2 <= states + 4 && objects * 2 * 50 >= states * 49,
+            "{client}"
+        );
         assert!(
             client["downlink_loss_fraction"].as_f64().unwrap() < 0.02,
             "{client}"
