@@ -12,8 +12,8 @@
 //! `standing`: [`StandingCharacter::full_step`] (controller + rapier step); `controller`: the
 //! controller step alone; `scene`: the default scene's whole step. Settling happens outside
 //! `run_steps`, so `--toggle-collect` counts the steady state only. Env
-//! `KDCAP_SOLVER_ITERATIONS` and `KDCAP_STABILIZATION_ITERATIONS` override rapier's settings
-//! of the standing character.
+//! `KDCAP_SOLVER_ITERATIONS`, `KDCAP_STABILIZATION_ITERATIONS` and `KDCAP_WARMSTART_JOINTS`
+//! (0 or 1) override rapier's settings (after settling).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -54,10 +54,37 @@ fn env_usize(name: &str) -> Option<usize> {
     std::env::var(name).ok().and_then(|v| v.parse().ok())
 }
 
-fn set_solver(standing: &mut StandingCharacter, iterations: usize, stabilization: usize) {
-    let p = &mut standing.world.rapier.integration_parameters;
-    p.num_solver_iterations = iterations;
-    p.num_internal_stabilization_iterations = stabilization;
+/// rapier's solver settings the profile and the accuracy table vary.
+#[derive(Debug, Clone, Copy)]
+struct Solver {
+    iterations: usize,
+    stabilization: usize,
+    warmstart_joints: bool,
+    prediction_distance_m: f32,
+}
+
+impl Solver {
+    /// `defaults` overridden by env `KDCAP_SOLVER_ITERATIONS`, `KDCAP_STABILIZATION_ITERATIONS`
+    /// and `KDCAP_WARMSTART_JOINTS` (0 or 1).
+    fn from_env(defaults: &kdcap_physics::rapier3d::prelude::IntegrationParameters) -> Self {
+        Self {
+            iterations: env_usize("KDCAP_SOLVER_ITERATIONS")
+                .unwrap_or(defaults.num_solver_iterations),
+            stabilization: env_usize("KDCAP_STABILIZATION_ITERATIONS")
+                .unwrap_or(defaults.num_internal_stabilization_iterations),
+            warmstart_joints: env_usize("KDCAP_WARMSTART_JOINTS")
+                .map_or(defaults.warmstart_joints, |v| v != 0),
+            prediction_distance_m: defaults.normalized_prediction_distance,
+        }
+    }
+
+    fn apply(self, world: &mut kdcap_physics::PhysicsWorld) {
+        let p = &mut world.rapier.integration_parameters;
+        p.num_solver_iterations = self.iterations;
+        p.num_internal_stabilization_iterations = self.stabilization;
+        p.warmstart_joints = self.warmstart_joints;
+        p.normalized_prediction_distance = self.prediction_distance_m;
+    }
 }
 
 fn main() -> Result<(), Error> {
@@ -68,21 +95,20 @@ fn main() -> Result<(), Error> {
     }
     let steps: usize = args.next().map_or(Ok(480), |s| s.parse())?;
     let mut standing = StandingCharacter::new(0.0)?;
-    let defaults = &standing.world.rapier.integration_parameters;
-    let iterations = env_usize("KDCAP_SOLVER_ITERATIONS").unwrap_or(defaults.num_solver_iterations);
-    let stabilization = env_usize("KDCAP_STABILIZATION_ITERATIONS")
-        .unwrap_or(defaults.num_internal_stabilization_iterations);
-    set_solver(&mut standing, iterations, stabilization);
+    let solver = Solver::from_env(&standing.world.rapier.integration_parameters);
+    solver.apply(&mut standing.world);
     let mut scene = if mode == "scene" {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
         let scene = kdcap_scene::Scene::load(&root.join("scenes/default.ron"))?;
-        Some(SceneFixture::new(&scene, 1)?)
+        let mut fixture = SceneFixture::new(&scene, 1)?;
+        solver.apply(&mut fixture.world.physics);
+        Some(fixture)
     } else {
         None
     };
     run_steps(&mode, steps, &mut standing, scene.as_mut());
     println!(
-        "{mode}: {steps} steps ({iterations} solver iterations, {stabilization} stabilization), pelvis at {:.4} m",
+        "{mode}: {steps} steps ({solver:?}), pelvis at {:.4} m",
         standing.pelvis_height_m()
     );
     Ok(())
@@ -91,13 +117,9 @@ fn main() -> Result<(), Error> {
 /// One second of the standing character, pushed forward on the chest (250 N for 0.2 s),
 /// under the KD controller or as a ragdoll (joint friction only): every body's COM per step
 /// and the worst joint separation.
-fn pushed(
-    iterations: usize,
-    stabilization: usize,
-    ragdoll: bool,
-) -> Result<(Vec<Vec3>, f32), Error> {
+fn pushed(solver: Solver, ragdoll: bool) -> Result<(Vec<Vec3>, f32), Error> {
     let mut s = StandingCharacter::new(0.0)?;
-    set_solver(&mut s, iterations, stabilization);
+    solver.apply(&mut s.world);
     let character = s.character().clone();
     let chest = character.bodies()[2];
     let mut coms = Vec::new();
@@ -123,6 +145,7 @@ fn pushed(
 
 /// The accuracy of rapier's solver settings against a 32-iteration reference.
 fn accuracy() -> Result<(), Error> {
+    const RAPIER_PREDICTION_M: f32 = 0.02;
     for ragdoll in [false, true] {
         let what = if ragdoll {
             "ragdoll falling"
@@ -130,12 +153,35 @@ fn accuracy() -> Result<(), Error> {
             "KD-controlled, pushed"
         };
         println!(
-            "{what}: iterations, stabilization | worst joint separation mm | max / rms COM deviation from 32 iterations mm"
+            "{what}: iterations, stabilization, joint warm start, prediction distance mm | worst joint separation mm | max / rms COM deviation from 32 iterations mm"
         );
-        let (reference, _) = pushed(32, 1, ragdoll)?;
-        for (iterations, stabilization) in [(1, 1), (2, 0), (2, 1), (3, 1), (4, 0), (4, 1), (8, 1)]
-        {
-            let (coms, separation) = pushed(iterations, stabilization, ragdoll)?;
+        let reference_solver = Solver {
+            iterations: 32,
+            stabilization: 1,
+            warmstart_joints: false,
+            prediction_distance_m: RAPIER_PREDICTION_M,
+        };
+        let (reference, _) = pushed(reference_solver, ragdoll)?;
+        for (iterations, stabilization, warmstart_joints, prediction_distance_m) in [
+            (1, 1, false, RAPIER_PREDICTION_M),
+            (2, 0, false, RAPIER_PREDICTION_M),
+            (2, 1, false, RAPIER_PREDICTION_M),
+            (2, 1, true, RAPIER_PREDICTION_M),
+            (2, 1, false, 0.01),
+            (2, 1, false, 0.005),
+            (2, 1, false, 0.0025),
+            (3, 1, false, RAPIER_PREDICTION_M),
+            (4, 0, false, RAPIER_PREDICTION_M),
+            (4, 1, false, RAPIER_PREDICTION_M),
+            (8, 1, false, RAPIER_PREDICTION_M),
+        ] {
+            let solver = Solver {
+                iterations,
+                stabilization,
+                warmstart_joints,
+                prediction_distance_m,
+            };
+            let (coms, separation) = pushed(solver, ragdoll)?;
             let d: Vec<f32> = coms
                 .iter()
                 .zip(&reference)
@@ -143,8 +189,10 @@ fn accuracy() -> Result<(), Error> {
                 .collect();
             let max = d.iter().copied().fold(0.0, f32::max);
             let rms = (d.iter().map(|x| x * x).sum::<f32>() / d.len() as f32).sqrt();
+            let warm = if warmstart_joints { "warm" } else { "cold" };
             println!(
-                "{iterations} {stabilization} | {:.3} | {:.2} / {:.2}",
+                "{iterations} {stabilization} {warm} {:.1} | {:.3} | {:.2} / {:.2}",
+                prediction_distance_m * 1e3,
                 separation * 1e3,
                 max * 1e3,
                 rms * 1e3
