@@ -7,19 +7,23 @@
 //! valgrind --tool=callgrind --toggle-collect='*run_steps*' \
 //!     target/release/examples/profile_step [standing|controller|scene] [STEPS]
 //! target/release/examples/profile_step accuracy
+//! target/release/examples/profile_step impact
 //! ```
 //!
 //! `standing`: [`StandingCharacter::full_step`] (controller + rapier step); `controller`: the
 //! controller step alone; `scene`: the default scene's whole step. Settling happens outside
 //! `run_steps`, so `--toggle-collect` counts the steady state only. Env
 //! `KDCAP_SOLVER_ITERATIONS`, `KDCAP_STABILIZATION_ITERATIONS` and `KDCAP_WARMSTART_JOINTS`
-//! (0 or 1) override rapier's settings (after settling).
+//! (0 or 1) override rapier's settings (after settling). `accuracy`: the solver settings'
+//! accuracy table; `impact`: how deep a thrown ball sinks into a capsule per contact
+//! prediction distance.
 
 use std::hint::black_box;
 use std::path::Path;
 
 use glam::Vec3;
 use kdcap_bench::{SceneFixture, StandingCharacter};
+use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
 
 type Error = Box<dyn std::error::Error>;
 
@@ -60,7 +64,6 @@ struct Solver {
     iterations: usize,
     stabilization: usize,
     warmstart_joints: bool,
-    prediction_distance_m: f32,
 }
 
 impl Solver {
@@ -74,7 +77,6 @@ impl Solver {
                 .unwrap_or(defaults.num_internal_stabilization_iterations),
             warmstart_joints: env_usize("KDCAP_WARMSTART_JOINTS")
                 .map_or(defaults.warmstart_joints, |v| v != 0),
-            prediction_distance_m: defaults.normalized_prediction_distance,
         }
     }
 
@@ -83,7 +85,6 @@ impl Solver {
         p.num_solver_iterations = self.iterations;
         p.num_internal_stabilization_iterations = self.stabilization;
         p.warmstart_joints = self.warmstart_joints;
-        p.normalized_prediction_distance = self.prediction_distance_m;
     }
 }
 
@@ -92,6 +93,10 @@ fn main() -> Result<(), Error> {
     let mode = args.next().unwrap_or_else(|| "standing".to_owned());
     if mode == "accuracy" {
         return accuracy();
+    }
+    if mode == "impact" {
+        impacts();
+        return Ok(());
     }
     let steps: usize = args.next().map_or(Ok(480), |s| s.parse())?;
     let mut standing = StandingCharacter::new(0.0)?;
@@ -145,7 +150,6 @@ fn pushed(solver: Solver, ragdoll: bool) -> Result<(Vec<Vec3>, f32), Error> {
 
 /// The accuracy of rapier's solver settings against a 32-iteration reference.
 fn accuracy() -> Result<(), Error> {
-    const RAPIER_PREDICTION_M: f32 = 0.02;
     for ragdoll in [false, true] {
         let what = if ragdoll {
             "ragdoll falling"
@@ -153,33 +157,28 @@ fn accuracy() -> Result<(), Error> {
             "KD-controlled, pushed"
         };
         println!(
-            "{what}: iterations, stabilization, joint warm start, prediction distance mm | worst joint separation mm | max / rms COM deviation from 32 iterations mm"
+            "{what}: iterations, stabilization, joint warm start | worst joint separation mm | max / rms COM deviation from 32 iterations mm"
         );
         let reference_solver = Solver {
             iterations: 32,
             stabilization: 1,
             warmstart_joints: false,
-            prediction_distance_m: RAPIER_PREDICTION_M,
         };
         let (reference, _) = pushed(reference_solver, ragdoll)?;
-        for (iterations, stabilization, warmstart_joints, prediction_distance_m) in [
-            (1, 1, false, RAPIER_PREDICTION_M),
-            (2, 0, false, RAPIER_PREDICTION_M),
-            (2, 1, false, RAPIER_PREDICTION_M),
-            (2, 1, true, RAPIER_PREDICTION_M),
-            (2, 1, false, 0.01),
-            (2, 1, false, 0.005),
-            (2, 1, false, 0.0025),
-            (3, 1, false, RAPIER_PREDICTION_M),
-            (4, 0, false, RAPIER_PREDICTION_M),
-            (4, 1, false, RAPIER_PREDICTION_M),
-            (8, 1, false, RAPIER_PREDICTION_M),
+        for (iterations, stabilization, warmstart_joints) in [
+            (1, 1, false),
+            (2, 0, false),
+            (2, 1, false),
+            (2, 1, true),
+            (3, 1, false),
+            (4, 0, false),
+            (4, 1, false),
+            (8, 1, false),
         ] {
             let solver = Solver {
                 iterations,
                 stabilization,
                 warmstart_joints,
-                prediction_distance_m,
             };
             let (coms, separation) = pushed(solver, ragdoll)?;
             let d: Vec<f32> = coms
@@ -191,8 +190,7 @@ fn accuracy() -> Result<(), Error> {
             let rms = (d.iter().map(|x| x * x).sum::<f32>() / d.len() as f32).sqrt();
             let warm = if warmstart_joints { "warm" } else { "cold" };
             println!(
-                "{iterations} {stabilization} {warm} {:.1} | {:.3} | {:.2} / {:.2}",
-                prediction_distance_m * 1e3,
+                "{iterations} {stabilization} {warm} | {:.3} | {:.2} / {:.2}",
                 separation * 1e3,
                 max * 1e3,
                 rms * 1e3
@@ -200,4 +198,55 @@ fn accuracy() -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+/// A 0.5 kg ball (radius 5 cm) thrown at a free 1.5 kg capsule (a forearm: radius 4 cm), no
+/// gravity, for 1 s: the deepest penetration and the capsule's final speed, per contact
+/// prediction distance (`WorldSettings::prediction_distance_m`) and throw speed.
+fn impacts() {
+    println!(
+        "prediction distance mm, ball speed m/s | deepest penetration mm | capsule speed after m/s"
+    );
+    for speed_m_per_s in [2.0, 5.0, 8.0, 12.0] {
+        for prediction_distance_m in [0.02, 0.01] {
+            let mut world = kdcap_physics::PhysicsWorld::new(&kdcap_physics::WorldSettings {
+                prediction_distance_m,
+                gravity_m_per_s2: Vec3::ZERO,
+                ground_friction: None,
+                ..kdcap_physics::WorldSettings::default()
+            });
+            let (arm_radius, ball_radius) = (0.04, 0.05);
+            let r = &mut world.rapier;
+            let arm = r.bodies.insert(RigidBodyBuilder::dynamic());
+            r.colliders.insert_with_parent(
+                ColliderBuilder::capsule_x(0.13, arm_radius).mass(1.5),
+                arm,
+                &mut r.bodies,
+            );
+            let ball = r.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vec3::new(0.0, 0.5, 0.0))
+                    .linvel(Vec3::new(0.0, -speed_m_per_s, 0.0)),
+            );
+            r.colliders.insert_with_parent(
+                ColliderBuilder::ball(ball_radius).mass(0.5),
+                ball,
+                &mut r.bodies,
+            );
+            let mut deepest = 0.0_f32;
+            for _ in 0..480 {
+                world.step();
+                let b = &world.rapier.bodies;
+                let gap =
+                    b[ball].translation().y - b[arm].translation().y - arm_radius - ball_radius;
+                deepest = deepest.max(-gap);
+            }
+            println!(
+                "{:.0} {speed_m_per_s:.0} | {:.2} | {:.3}",
+                prediction_distance_m * 1e3,
+                deepest * 1e3,
+                world.rapier.bodies[arm].linvel().length()
+            );
+        }
+    }
 }
