@@ -2,24 +2,21 @@
 //! of the file arrives, in order, with the file's pose (kdcap packets bit for bit, VMC within
 //! float rounding); bad arguments exit with code 2 and a message, never a panic.
 
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 use kdcap_mocap::udp::UdpReceiver;
 use kdcap_mocap::units::UnitScale;
 use kdcap_mocap::vmc::{VmcConfig, VmcReceiver};
-use kdcap_mocap::{Clip, ClockSync, LiveSource, Sample, read_bvh_file};
+use kdcap_mocap::{Clip, ClockSync, LiveSource, Sample, SampleBuffer, read_bvh_file};
+
+use common::kdcap;
 
 /// Three joints, four frames at 100 Hz, in centimetres.
 const CLIP: &str = "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Head\n\t{\n\t\tOFFSET 0 60 0\n\t\tCHANNELS 3 Zrotation Yrotation Xrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 20 0\n\t\t}\n\t}\n\tJOINT Foot\n\t{\n\t\tOFFSET 0 -90 0\n\t\tCHANNELS 3 Zrotation Yrotation Xrotation\n\t}\n}\nMOTION\nFrames: 4\nFrame Time: 0.01\n0 90 0 0 0 0 0 0 0 0 0 0\n1 91 1 0 90 0 10 0 0 0 0 5\n2 92 2 0 180 0 20 0 0 0 3 0\n3 93 3 5 10 15 30 -20 10 0 0 0\n";
-
-fn kdcap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(args)
-        .output()
-        .expect("the kdcap binary runs")
-}
 
 fn clip_file(dir: &Path) -> (std::path::PathBuf, Clip) {
     let path = dir.join("clip.bvh");
@@ -30,13 +27,13 @@ fn clip_file(dir: &Path) -> (std::path::PathBuf, Clip) {
 
 /// Polls `source` until `count` samples arrived (or a few seconds passed).
 fn receive(source: &mut dyn LiveSource, count: usize) -> Vec<Sample> {
-    let mut out = Vec::new();
+    let mut out = SampleBuffer::new();
     let deadline = Instant::now() + Duration::from_secs(5);
     while out.len() < count && Instant::now() < deadline {
         source.poll(0.0, &mut out);
         std::thread::sleep(Duration::from_millis(1));
     }
-    out
+    out.to_vec()
 }
 
 #[test]

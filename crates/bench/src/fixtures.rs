@@ -3,12 +3,12 @@
 
 use glam::Vec3;
 use kdcap_kd::{ClassMultipliers, Gains, KdController, StepOutcome};
-use kdcap_mocap::{LiveSource, Pose, Sample, Skeleton};
+use kdcap_mocap::{Pose, SampleBuffer};
 use kdcap_physics::{
     BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PhysicsWorld,
     TargetVelocities, Targets, WorldSettings,
 };
-use kdcap_scene::{RunOptions, Scene, World, open_source};
+use kdcap_scene::{ModifiedSource, RootModifiers, RunOptions, Scene, World, open_source};
 
 use crate::BenchError;
 
@@ -117,40 +117,6 @@ impl StandingCharacter {
     }
 }
 
-/// A live source whose root is moved by a fixed offset (in the source's units), so that
-/// several characters performing the same clip stand side by side.
-pub struct OffsetSource {
-    inner: Box<dyn LiveSource>,
-    offset: Vec3,
-}
-
-impl OffsetSource {
-    /// Wraps `inner`, moving its root joint by `offset` (file units).
-    pub fn new(inner: Box<dyn LiveSource>, offset: Vec3) -> Self {
-        Self { inner, offset }
-    }
-}
-
-impl LiveSource for OffsetSource {
-    fn name(&self) -> &str {
-        self.inner.name()
-    }
-
-    fn skeleton(&self) -> &Skeleton {
-        self.inner.skeleton()
-    }
-
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
-        let start = out.len();
-        self.inner.poll(now_s, out);
-        for sample in &mut out[start..] {
-            if let Some(root) = sample.pose.translations.first_mut() {
-                *root += self.offset;
-            }
-        }
-    }
-}
-
 /// A scene world whose first character is copied `n` times, side by side 1.5 m apart, each
 /// driven by its own instance of that character's source.
 pub struct SceneFixture {
@@ -180,14 +146,20 @@ impl SceneFixture {
         for (i, c) in world.characters.iter_mut().enumerate().skip(1) {
             let opened = open_source(&source, template.unit_scale)
                 .map_err(|e| BenchError::Build(e.to_string()))?;
-            let offset_m = Vec3::X * CHARACTER_SPACING_M * i as f32;
-            let offset = offset_m / opened.metres_per_unit;
+            let beside = RootModifiers {
+                offset_m: Vec3::X * CHARACTER_SPACING_M * i as f32,
+                ..RootModifiers::default()
+            };
             let mut source = opened.source;
             // The world consumed the first sample of the replaced source; do the same, so the
             // next sample is a frame later and its offset reads as a jump: the copy is moved
             // to its place at once instead of being pulled there.
-            source.poll(0.0, &mut Vec::new());
-            c.replace_source(Box::new(OffsetSource::new(source, offset)));
+            source.poll(0.0, &mut SampleBuffer::new());
+            c.replace_source(Box::new(ModifiedSource::new(
+                source,
+                beside,
+                opened.metres_per_unit,
+            )));
         }
         let mut fixture = Self {
             nan_met: Vec::with_capacity(characters),

@@ -20,7 +20,7 @@ mod fixtures;
 mod machine;
 mod report;
 
-pub use fixtures::{OffsetSource, SceneFixture, StandingCharacter, substeps_per_frame};
+pub use fixtures::{SceneFixture, StandingCharacter, substeps_per_frame};
 pub use machine::Machine;
 pub use report::{BenchError, BenchOptions, BenchReport, ScalingPoint, run};
 

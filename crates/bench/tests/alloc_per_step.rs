@@ -55,9 +55,9 @@ fn allocations_during(mut step: impl FnMut()) -> u64 {
 }
 
 // The KD controller step (state read-out, outboard inertia, u_K, u_D) of a standing character
-// allocates nothing once warm. The rapier step itself still allocates (about 19 times per step
-// in rapier 0.36: its modified-body set, solver graph and island solver are rebuilt each step),
-// so the whole step is not asserted here; BENCHMARKS.md has the measured counts.
+// allocates nothing once warm. The rapier step itself still allocates (its modified-body set,
+// joint candidates and island solver sync are rebuilt each step), so the whole step is not
+// asserted here; BENCHMARKS.md has the measured counts.
 #[test]
 fn kd_controller_step_allocates_nothing() {
     let _counting = COUNTING
@@ -109,13 +109,15 @@ fn scene_step_allocations(fixture: &mut kdcap_bench::SceneFixture) -> ([u64; 3],
     (parts, allocating_control_steps)
 }
 
-// The default scene's step: outside rapier, only the arrival of a 120 Hz sample allocates (the
-// stand-in performer's `LiveSource::poll` hands out an owned `Pose` per sample; conditioning
-// copies it); the observe part only grows its run-long series. rapier's own step allocates every
-// step (its modified-body set is taken and regrown, the island solver and step bookkeeping
-// allocate): printed, not asserted (BENCHMARKS.md has the counts).
+// The default scene's step: outside rapier, nothing allocates in steady state. Sources fill the
+// reused samples of their `SampleBuffer` in place (the stand-in performer solves each 120 Hz
+// pose into a reused one; conditioning copies into its own), targets and the controller reuse
+// their buffers; the observe part only grows its run-long series (doubling, so a few times a
+// run). rapier's own step allocates every step (its modified-body set is taken and regrown, the
+// island solver and step bookkeeping allocate): printed, not asserted (BENCHMARKS.md has the
+// counts).
 #[test]
-fn scene_step_allocates_only_per_sample_outside_rapier() {
+fn scene_step_allocates_nothing_outside_rapier() {
     let _counting = COUNTING
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -131,10 +133,12 @@ fn scene_step_allocates_only_per_sample_outside_rapier() {
     println!(
         "default scene, {STEPS} steps: control {control} (in {allocating} steps), rapier step {physics}, observe {observe} allocations"
     );
-    let samples = STEPS / 4;
-    assert!(
-        allocating <= samples + 1,
-        "the control part allocated in {allocating} of {STEPS} steps ({samples} samples)"
+    // 120 samples arrived in these 480 steps, each solved by the stand-in performer and
+    // conditioned.
+    assert_eq!(
+        (control, allocating),
+        (0, 0),
+        "the control part (sources, targets, controller) allocated in {allocating} of {STEPS} steps"
     );
     // Only the doubling growth of the run-long series the report takes medians of (a few
     // reallocations per window, fewer as the run goes on), never per step.

@@ -50,5 +50,5 @@ pub use playback::{ClipPlayback, WallClockPlayback};
 pub use pose::{Pose, WorldPose};
 pub use sampling::{MAX_RESAMPLED_FRAMES, Wrap, interpolate_pose_into};
 pub use skeleton::{Channel, Joint, Skeleton};
-pub use source::{LiveSource, Sample, SourceCounters};
+pub use source::{LiveSource, Sample, SampleBuffer, SourceCounters};
 pub use units::{LengthUnit, UnitScale};

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use crate::{Clip, LiveSource, Sample, Skeleton, monotonic_now_s};
+use crate::{Clip, LiveSource, SampleBuffer, Skeleton, monotonic_now_s};
 
 /// Slack when turning a time into a frame index, in frames, so that polling exactly at a
 /// frame's due time yields that frame despite rounding.
@@ -112,7 +112,7 @@ impl LiveSource for ClipPlayback {
         self.clip.skeleton()
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         if self.paused_at_s.is_some() {
             return;
         }
@@ -124,10 +124,11 @@ impl LiveSource for ClipPlayback {
         }
         self.last_frame = Some(k);
         let frames = self.clip.frame_count() as u64;
-        out.push(Sample {
-            sequence: k,
-            capture_time_s: self.due_time_s(k),
-            pose: self.clip.pose((k % frames) as usize),
+        let capture_time_s = self.due_time_s(k);
+        out.push_with(|sample| {
+            sample.sequence = k;
+            sample.capture_time_s = capture_time_s;
+            self.clip.pose_into((k % frames) as usize, &mut sample.pose);
         });
     }
 }
@@ -169,7 +170,7 @@ impl LiveSource for WallClockPlayback {
         self.inner.skeleton()
     }
 
-    fn poll(&mut self, _now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, _now_s: f64, out: &mut SampleBuffer) {
         self.inner.poll(monotonic_now_s(), out);
     }
 }
@@ -196,10 +197,10 @@ mod tests {
         Clip::new(skeleton, frame_time_s, values).unwrap()
     }
 
-    fn poll(p: &mut ClipPlayback, now_s: f64) -> Vec<Sample> {
-        let mut out = Vec::new();
+    fn poll(p: &mut ClipPlayback, now_s: f64) -> Vec<crate::Sample> {
+        let mut out = SampleBuffer::new();
         p.poll(now_s, &mut out);
-        out
+        out.to_vec()
     }
 
     #[test]
@@ -223,7 +224,7 @@ mod tests {
     fn the_same_clock_gives_the_same_samples() {
         let run = || {
             let mut p = ClipPlayback::new("test", clip(7, 1.0 / 120.0), 0.0, true);
-            let mut out = Vec::new();
+            let mut out = SampleBuffer::new();
             for step in 0..500 {
                 p.poll(f64::from(step) / 480.0, &mut out);
             }
@@ -263,7 +264,7 @@ mod tests {
     #[test]
     fn wall_clock_playback_moves_with_time() {
         let mut p = WallClockPlayback::start("wall", clip(1000, 0.001), true);
-        let mut out = Vec::new();
+        let mut out = SampleBuffer::new();
         p.poll(0.0, &mut out);
         std::thread::sleep(std::time::Duration::from_millis(20));
         p.poll(0.0, &mut out);

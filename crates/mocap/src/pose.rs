@@ -11,12 +11,27 @@ use crate::Skeleton;
 /// or its position channels where it has them — the root's is the root translation in the
 /// world); `rotations[j]` is joint j's local rotation relative to its parent. Both are indexed
 /// like [`Skeleton::joints`] and in the same units as the skeleton.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
     /// Local translation per joint; index 0 is the root translation in the world.
     pub translations: Vec<Vec3>,
     /// Local rotation per joint (unit quaternions).
     pub rotations: Vec<Quat>,
+}
+
+impl Clone for Pose {
+    fn clone(&self) -> Self {
+        Self {
+            translations: self.translations.clone(),
+            rotations: self.rotations.clone(),
+        }
+    }
+
+    /// Copies `source` into this pose's own vectors (no allocation when they are large enough).
+    fn clone_from(&mut self, source: &Self) {
+        self.translations.clone_from(&source.translations);
+        self.rotations.clone_from(&source.rotations);
+    }
 }
 
 impl Pose {

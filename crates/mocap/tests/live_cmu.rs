@@ -11,7 +11,7 @@ use kdcap_mocap::units::UnitScale;
 use kdcap_mocap::vmc::{VmcConfig, VmcReceiver, VmcSender};
 use kdcap_mocap::{
     AngularSpeedPolicy, ClipPlayback, ConditionCounters, Conditioned, ConditioningConfig,
-    LiveSource, Pose, Sample, read_bvh_file,
+    LiveSource, Pose, Sample, SampleBuffer, read_bvh_file,
 };
 
 /// Plays CMU `131_02` through conditioning, polled at 480 Hz (4 polls per frame); returns the
@@ -23,12 +23,12 @@ fn condition_cmu(
     let raw: Vec<_> = (0..clip.frame_count()).map(|k| clip.pose(k)).collect();
     let frame_time_s = clip.frame_time_s();
     let mut source = Conditioned::new(ClipPlayback::new("131_02", clip, 0.0, false), config);
-    let mut out = Vec::new();
+    let mut out = SampleBuffer::new();
     for step in 0..raw.len() * 4 {
         source.poll(step as f64 / 480.0, &mut out);
     }
     let counters = source.counters();
-    Some((raw, frame_time_s, out, counters))
+    Some((raw, frame_time_s, out.to_vec(), counters))
 }
 
 #[test]
@@ -119,7 +119,7 @@ fn vmc_round_trip_carries_every_cmu_joint() {
     let mut sender =
         VmcSender::connect(receiver.local_addr().unwrap(), clip.skeleton(), config).unwrap();
     let frames = 40;
-    let mut out: Vec<Sample> = Vec::new();
+    let mut out = SampleBuffer::new();
     for k in 0..frames {
         sender
             .send_pose(k as f64 / 120.0, &clip.pose(k * 10))

@@ -10,7 +10,8 @@ use glam::{Quat, Vec3};
 use kdcap_mocap::udp::packet::{self, Packet};
 use kdcap_mocap::udp::{UdpReceiver, UdpSender};
 use kdcap_mocap::{
-    ClockSync, Conditioned, ConditioningConfig, Joint, LiveSource, Pose, Sample, Skeleton,
+    ClockSync, Conditioned, ConditioningConfig, Joint, LiveSource, Pose, Sample, SampleBuffer,
+    Skeleton,
 };
 
 const STEPS: u64 = 2000;
@@ -122,7 +123,7 @@ fn only_fresh_valid_in_order_samples_come_through_and_counters_match_injection()
     let mut expected = Vec::new();
     let (mut datagrams, mut duplicates, mut garbage) = (0_u64, 0_u64, 0_u64);
     let mut held_back: Option<Vec<u8>> = None;
-    let mut out: Vec<Sample> = Vec::new();
+    let mut out = SampleBuffer::new();
     let mut received: Vec<(Sample, f64)> = Vec::new();
     for k in 0..STEPS {
         let fate = fates[k as usize];
@@ -201,7 +202,7 @@ fn only_fresh_valid_in_order_samples_come_through_and_counters_match_injection()
         loop {
             out.clear();
             source.poll(now_s, &mut out);
-            received.extend(out.drain(..).map(|s| (s, now_s)));
+            received.extend(out.iter().map(|s| (s.clone(), now_s)));
             if source.counters().received == datagrams {
                 break;
             }

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use glam::{Quat, Vec3, Vec4};
 use kdcap_mocap::vmc::{VmcConfig, VmcReceiver};
-use kdcap_mocap::{Joint, LiveSource, Sample, Skeleton};
+use kdcap_mocap::{Joint, LiveSource, SampleBuffer, Skeleton};
 
 const FRAMES: usize = 30;
 
@@ -95,7 +95,7 @@ fn python_osc_vmc_frames_arrive_with_their_rotations() {
         .spawn()
         .expect("spawn python3");
 
-    let mut samples: Vec<Sample> = Vec::new();
+    let mut samples = SampleBuffer::new();
     let deadline = Instant::now() + Duration::from_secs(30);
     let mut exited = None;
     while samples.len() < FRAMES && Instant::now() < deadline {

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use kdcap_mocap::{LiveSource, Sample, monotonic_now_s};
+use kdcap_mocap::{LiveSource, SampleBuffer, monotonic_now_s};
 use tokio::sync::mpsc;
 
 use crate::NetError;
@@ -442,7 +442,7 @@ struct Streamer {
 
 impl Streamer {
     fn run(self, mut source: Box<dyn LiveSource>, clock: SourceClock) {
-        let mut samples: Vec<Sample> = Vec::new();
+        let mut samples = SampleBuffer::new();
         let mut datagram = SampleDatagram {
             client_id: self.client_id,
             ..SampleDatagram::default()

@@ -6,7 +6,7 @@ use std::sync::mpsc::{Receiver, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex, PoisonError};
 
 use kdcap_mocap::{
-    ConditionCounters, Conditioner, ConditioningConfig, LiveSource, Sample, Skeleton,
+    ConditionCounters, Conditioner, ConditioningConfig, LiveSource, Sample, SampleBuffer, Skeleton,
     monotonic_now_s,
 };
 
@@ -118,7 +118,7 @@ impl LiveSource for NetSource {
         &self.skeleton
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         let wall_s = monotonic_now_s();
         let mut accepted = false;
         let mut stats = self.stats.lock().unwrap_or_else(PoisonError::into_inner);
@@ -135,10 +135,9 @@ impl LiveSource for NetSource {
                         if stats.step_ages_s.len() < MAX_AGES_KEPT {
                             stats.step_ages_s.push(wall_s - good.capture_time_s);
                         }
-                        out.push(Sample {
-                            sequence: good.sequence,
-                            capture_time_s: now_s - (wall_s - good.capture_time_s),
-                            pose: good.pose.clone(),
+                        out.push_with(|sample| {
+                            sample.clone_from(good);
+                            sample.capture_time_s = now_s - (wall_s - good.capture_time_s);
                         });
                     }
                 }
@@ -192,7 +191,7 @@ mod tests {
         let now = monotonic_now_s();
         assert!(sender.offer(sample(1, now - 0.01)));
         assert!(sender.offer(sample(2, now - 10.0)));
-        let mut out = Vec::new();
+        let mut out = SampleBuffer::new();
         source.poll(100.0, &mut out);
         assert_eq!(out.len(), 1);
         let age = 100.0 - out[0].capture_time_s;

@@ -8,7 +8,7 @@
 use glam::{Quat, Vec2, Vec3};
 use kdcap_mocap::{Pose, Skeleton};
 
-use crate::actions::{Frame, HandGoal, Intent, intent};
+use crate::actions::{Frame, HandGoal, Intent, Trunk, intent};
 use crate::blend::{smoothstep, soft_min};
 use crate::feet::{FootPlace, ankle_position, smoothed_support};
 use crate::ik::TwoBoneLimb;
@@ -31,10 +31,56 @@ pub struct BodySolver {
     arms: [TwoBoneLimb; 2],
 }
 
-/// One action's contribution at a time: its intent and its blend weight over what came before.
-struct Layer {
-    intent: Intent,
-    weight: f32,
+/// The action layers active at one time: the oldest fully faded-in one (weight 1), then each
+/// newer one with its cross-fade weight over what came before. Intents are computed where they
+/// are blended, so solving a pose allocates nothing.
+#[derive(Clone, Copy)]
+struct Layers<'a> {
+    plan: &'a Plan,
+    body: Proportions,
+    t: f32,
+    oldest: usize,
+    newest: usize,
+}
+
+impl<'a> Layers<'a> {
+    fn at(plan: &'a Plan, body: Proportions, t: f32) -> Self {
+        let newest = plan.segments.partition_point(|s| s.start_s <= t).max(1) - 1;
+        let mut layers = Self {
+            plan,
+            body,
+            t,
+            oldest: newest,
+            newest,
+        };
+        while layers.oldest > 0 && layers.weight(layers.oldest) < 1.0 {
+            layers.oldest -= 1;
+        }
+        layers
+    }
+
+    /// Segment `i`'s cross-fade weight at `t` (the first segment's is 1).
+    fn weight(&self, i: usize) -> f32 {
+        let s = &self.plan.segments[i];
+        if i == 0 {
+            1.0
+        } else {
+            smoothstep((self.t - s.start_s) / s.blend_s)
+        }
+    }
+
+    /// `value` of the oldest layer's intent, then of each newer one `mix`ed in by its weight.
+    fn blend<T>(
+        &self,
+        mut value: impl FnMut(&Intent) -> T,
+        mut mix: impl FnMut(T, T, f32) -> T,
+    ) -> T {
+        let intent_of = |i: usize| intent(&self.plan.segments[i], self.body, self.t);
+        let base = value(&intent_of(self.oldest));
+        (self.oldest + 1..=self.newest).fold(base, |acc, i| {
+            mix(acc, value(&intent_of(i)), self.weight(i))
+        })
+    }
 }
 
 impl BodySolver {
@@ -92,13 +138,8 @@ impl BodySolver {
             origin: centre,
             yaw,
         };
-        let layers = layers(plan, self.body, t);
-        let trunk = layers
-            .iter()
-            .skip(1)
-            .fold(layers[0].intent.trunk, |acc, l| {
-                acc.lerp(l.intent.trunk, l.weight)
-            });
+        let layers = Layers::at(plan, self.body, t);
+        let trunk = layers.blend(|intent| intent.trunk, Trunk::lerp);
         let feet = [0, 1].map(|s| plan.feet[s].state_at(t).place);
 
         // Pelvis: over the support centre, shifted by the sway, back when leaning forward.
@@ -122,12 +163,12 @@ impl BodySolver {
         let chest_pos = spine_pos + spine_rot * self.offset(joint::CHEST);
         let chest_rot = spine_rot * chest_local;
 
-        let hands = self.hand_targets(&layers, now, chest_pos, chest_rot, &feet);
+        let hands = self.hand_targets(layers, now, chest_pos, chest_rot, &feet);
         for side in 0..2 {
             self.solve_arm(side, hands[side], now, chest_pos, chest_rot, pose);
             self.solve_leg(side, root, pelvis_rot, feet[side], yaw, pose);
         }
-        self.solve_head(&layers, now, chest_pos, chest_rot, pose);
+        self.solve_head(layers, now, chest_pos, chest_rot, pose);
     }
 
     /// The highest pelvis height at most `standing − crouch` that keeps both ankles within
@@ -159,7 +200,7 @@ impl BodySolver {
     /// Every layer's hand goals resolved to world points, then cross-faded.
     fn hand_targets(
         &self,
-        layers: &[Layer],
+        layers: Layers<'_>,
         now: Frame,
         chest_pos: Vec3,
         chest_rot: Quat,
@@ -194,10 +235,10 @@ impl BodySolver {
             let via = now
                 .world_from_frame(Vec3::new(0.5 * side_sign(side), 0.0, 1.0))
                 .normalize();
-            let first = resolve(layers[0].intent.hands[side]) - shoulder;
-            let relative = layers.iter().skip(1).fold(first, |acc, l| {
-                blend_around(acc, resolve(l.intent.hands[side]) - shoulder, l.weight, via)
-            });
+            let relative = layers.blend(
+                |intent| resolve(intent.hands[side]) - shoulder,
+                |a, b, w| blend_around(a, b, w, via),
+            );
             shoulder + relative
         })
     }
@@ -253,7 +294,7 @@ impl BodySolver {
 
     fn solve_head(
         &self,
-        layers: &[Layer],
+        layers: Layers<'_>,
         now: Frame,
         chest_pos: Vec3,
         chest_rot: Quat,
@@ -272,12 +313,7 @@ impl BodySolver {
                 Vec2::new(0.8 * yaw, 0.8 * pitch)
             })
         };
-        let look = layers
-            .iter()
-            .skip(1)
-            .fold(angles(layers[0].intent.look), |acc, l| {
-                acc.lerp(angles(l.intent.look), l.weight)
-            });
+        let look = layers.blend(|intent| angles(intent.look), Vec2::lerp);
         let desired = Quat::from_rotation_y(now.yaw + look.x) * Quat::from_rotation_x(look.y);
         let needed = chest_rot.inverse() * desired;
         let neck_local = Quat::IDENTITY.slerp(needed, 0.5);
@@ -294,28 +330,4 @@ fn blend_around(a: Vec3, b: Vec3, s: f32, via: Vec3) -> Vec3 {
     let bulge = (0.5 - da.dot(db)).max(0.0) * 4.0 * s * (1.0 - s);
     let dir = (da.lerp(db, s) + via * bulge).normalize_or(via);
     dir * (la + (lb - la) * s)
-}
-
-/// The action layers active at `t`: the oldest fully faded-in one first (weight 1), then each
-/// newer one with its cross-fade weight.
-fn layers(plan: &Plan, body: Proportions, t: f32) -> Vec<Layer> {
-    let newest = plan.segments.partition_point(|s| s.start_s <= t).max(1) - 1;
-    let weight = |i: usize| {
-        let s = &plan.segments[i];
-        if i == 0 {
-            1.0
-        } else {
-            smoothstep((t - s.start_s) / s.blend_s)
-        }
-    };
-    let mut oldest = newest;
-    while weight(oldest) < 1.0 && oldest > 0 {
-        oldest -= 1;
-    }
-    (oldest..=newest)
-        .map(|i| Layer {
-            intent: intent(&plan.segments[i], body, t),
-            weight: if i == oldest { 1.0 } else { weight(i) },
-        })
-        .collect()
 }

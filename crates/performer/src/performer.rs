@@ -1,6 +1,6 @@
 //! The stand-in performer as a live source.
 
-use kdcap_mocap::{LiveSource, Sample, Skeleton};
+use kdcap_mocap::{LiveSource, Pose, Sample, SampleBuffer, Skeleton};
 
 use crate::Performance;
 
@@ -48,6 +48,17 @@ impl Performer {
 
     /// The sample for frame `k`.
     pub fn sample(&self, frame: u64) -> Sample {
+        let mut sample = Sample {
+            sequence: frame,
+            capture_time_s: 0.0,
+            pose: Pose::rest(self.skeleton()),
+        };
+        self.sample_into(frame, &mut sample);
+        sample
+    }
+
+    /// The sample for frame `k`, written into `sample`'s storage.
+    fn sample_into(&self, frame: u64, sample: &mut Sample) {
         let time = frame as f64 / self.rate_hz;
         let duration = self.performance.duration_s();
         let t = if duration > 0.0 {
@@ -55,11 +66,9 @@ impl Performer {
         } else {
             0.0
         };
-        Sample {
-            sequence: frame,
-            capture_time_s: time,
-            pose: self.performance.pose_at(t),
-        }
+        sample.sequence = frame;
+        sample.capture_time_s = time;
+        self.performance.pose_into(t, &mut sample.pose);
     }
 }
 
@@ -72,7 +81,7 @@ impl LiveSource for Performer {
         self.performance.skeleton()
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         if !now_s.is_finite() || now_s < 0.0 {
             return;
         }
@@ -80,7 +89,7 @@ impl LiveSource for Performer {
         let earliest = ((now_s - MAX_CATCH_UP_S).max(0.0) * self.rate_hz).ceil() as u64;
         self.next_frame = self.next_frame.max(earliest);
         while self.next_frame <= last {
-            out.push(self.sample(self.next_frame));
+            out.push_with(|sample| self.sample_into(self.next_frame, sample));
             self.next_frame += 1;
         }
     }

@@ -3,7 +3,7 @@
 
 mod common;
 
-use kdcap_mocap::{LiveSource, Sample};
+use kdcap_mocap::{LiveSource, Sample, SampleBuffer};
 use kdcap_performer::{Performance, Performer};
 
 fn default_performer() -> Performer {
@@ -22,7 +22,7 @@ fn default_performer() -> Performer {
 fn polling_yields_every_frame_once_whatever_the_poll_pattern() {
     let mut a = default_performer();
     let mut b = default_performer();
-    let (mut sa, mut sb) = (Vec::new(), Vec::new());
+    let (mut sa, mut sb) = (SampleBuffer::new(), SampleBuffer::new());
     // One polls at 60 Hz, the other at irregular times; both up to 20 s.
     for k in 1..=1200 {
         a.poll(f64::from(k) / 60.0, &mut sa);
@@ -39,6 +39,16 @@ fn polling_yields_every_frame_once_whatever_the_poll_pattern() {
         assert!((s.capture_time_s - k as f64 / 120.0).abs() < 1.0e-12);
         assert!(s.pose.is_finite());
     }
+    // Polled into one buffer cleared before every poll (each sample written over an older
+    // one's storage), the samples are the same.
+    let mut c = default_performer();
+    let (mut reused, mut copies) = (SampleBuffer::new(), Vec::new());
+    for k in 1..=1200 {
+        reused.clear();
+        c.poll(f64::from(k) / 60.0, &mut reused);
+        copies.extend(reused.iter().cloned());
+    }
+    assert_eq!(copies, sa.to_vec());
     assert_eq!(a.name(), "default.ron");
     assert_eq!(a.skeleton().joint_count(), 21);
 }
@@ -55,7 +65,7 @@ fn the_pose_is_a_function_of_time_and_loops() {
     assert_eq!(at(frames + 10).pose, at(10).pose);
     // A late first poll skips ahead instead of flooding.
     let mut late = default_performer();
-    let mut out = Vec::new();
+    let mut out = SampleBuffer::new();
     late.poll(100.0, &mut out);
     assert!(out.len() <= 121 && out.last().unwrap().sequence == 12_000);
 }

@@ -8,7 +8,17 @@ use kdcap_contact::{
 use kdcap_kd::KdController;
 use kdcap_physics::{Character, CharacterState, PhysicsWorld};
 
-use crate::report::median;
+use crate::binned_median::BinnedMedian;
+
+/// The report's support areas are medians over `[0, 2]` m² in 0.1 cm² bins.
+fn support_area_series() -> BinnedMedian {
+    BinnedMedian::new(0.0, 2.0, 20_000)
+}
+
+/// The report's balance margins are medians over `[-1, 1]` m in 0.1 mm bins.
+fn balance_margin_series() -> BinnedMedian {
+    BinnedMedian::new(-1.0, 1.0, 20_000)
+}
 
 /// Contacts, balance and grasps of one character, updated every step.
 #[derive(Debug, Clone)]
@@ -24,8 +34,8 @@ pub struct CharacterContacts {
     /// The two hands' grasps.
     pub grasps: Grasps,
     estimator: BalanceEstimator,
-    areas_m2: Vec<f64>,
-    margins_m: Vec<f64>,
+    areas_m2: BinnedMedian,
+    margins_m: BinnedMedian,
     outside_steps: u64,
     steps: u64,
 }
@@ -46,8 +56,8 @@ impl CharacterContacts {
             ),
             grasps: Grasps::new(GraspSettings::default()),
             estimator: BalanceEstimator::new(spec, index, SupportSettings::default()),
-            areas_m2: Vec::new(),
-            margins_m: Vec::new(),
+            areas_m2: support_area_series(),
+            margins_m: balance_margin_series(),
             outside_steps: 0,
             steps: 0,
         }
@@ -96,14 +106,14 @@ impl CharacterContacts {
         }
     }
 
-    /// Median support polygon area over the steps, m².
+    /// Median support polygon area over the steps, m² (to 0.05 cm²).
     pub fn support_area_m2_median(&self) -> f64 {
-        median(&mut self.areas_m2.clone())
+        self.areas_m2.median()
     }
 
-    /// Median balance margin over the steps that had support, metres.
+    /// Median balance margin over the steps that had support, metres (to 0.05 mm).
     pub fn balance_margin_m_median(&self) -> f64 {
-        median(&mut self.margins_m.clone())
+        self.margins_m.median()
     }
 
     /// Share of the steps with the COM projection outside the support (or no support).

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
-use kdcap_mocap::{LiveSource, Sample, WorldPose};
+use kdcap_mocap::{LiveSource, Sample, SampleBuffer, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
 use crate::source_health::SourceHealth;
@@ -114,7 +114,7 @@ pub struct DrivenCharacter {
     pub contacts: CharacterContacts,
     source: Box<dyn LiveSource>,
     /// Every sample the latest poll delivered (see [`DrivenCharacter::last_poll`]).
-    samples: Vec<Sample>,
+    samples: SampleBuffer,
     last_poll_s: f64,
     track: TargetTrack,
     state: CharacterState,
@@ -154,7 +154,7 @@ impl DrivenCharacter {
         character: Character,
         controller: KdController,
         source: Box<dyn LiveSource>,
-        (first, initial_poll): (&Sample, Vec<Sample>),
+        (first, initial_poll): (&Sample, SampleBuffer),
         lift_m: Vec3,
     ) -> Self {
         let ground_y_m = 0.0;

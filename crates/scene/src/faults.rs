@@ -12,7 +12,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::Quat;
-use kdcap_mocap::{ConditionCounters, LiveSource, Sample, Skeleton, SourceCounters};
+use kdcap_mocap::{ConditionCounters, LiveSource, Sample, SampleBuffer, Skeleton, SourceCounters};
 
 /// What to spoil, and how often.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,7 +75,6 @@ pub struct FaultInjector {
     inner: Box<dyn LiveSource>,
     plan: FaultPlan,
     seen: u64,
-    scratch: Vec<Sample>,
     injected: Arc<InjectedFaults>,
 }
 
@@ -95,7 +94,6 @@ impl FaultInjector {
             inner,
             plan,
             seen: 0,
-            scratch: Vec::new(),
             injected,
         }
     }
@@ -137,24 +135,22 @@ impl LiveSource for FaultInjector {
         self.inner.skeleton()
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
-        self.scratch.clear();
-        self.inner.poll(now_s, &mut self.scratch);
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
+        let start = out.len();
+        self.inner.poll(now_s, out);
         if self.stalled_at(now_s) {
             self.injected
                 .stalled
-                .fetch_add(self.scratch.len() as u64, Ordering::Relaxed);
+                .fetch_add((out.len() - start) as u64, Ordering::Relaxed);
+            out.truncate(start);
             return;
         }
-        let mut samples = std::mem::take(&mut self.scratch);
-        for mut sample in samples.drain(..) {
-            if now_s >= self.plan.clean_until_s {
+        if now_s >= self.plan.clean_until_s {
+            for k in start..out.len() {
                 self.seen += 1;
-                self.spoil(&mut sample);
+                self.spoil(&mut out[k]);
             }
-            out.push(sample);
         }
-        self.scratch = samples;
     }
 
     fn source_counters(&self) -> SourceCounters {

@@ -21,6 +21,7 @@
 //! # Ok::<(), kdcap_scene::SceneError>(())
 //! ```
 
+mod binned_median;
 mod commands;
 mod contact;
 mod controller_commands;

@@ -11,7 +11,7 @@ use std::path::Path;
 use kdcap_mocap::udp::UdpReceiver;
 use kdcap_mocap::{
     ClockSync, ConditionCounters, Conditioned, ConditioningConfig, LiveSource, Pose, Sample,
-    Skeleton, SourceCounters, UnitScale, read_bvh_file,
+    SampleBuffer, Skeleton, SourceCounters, UnitScale, read_bvh_file,
 };
 
 use crate::{OpenedSource, SceneError};
@@ -31,7 +31,7 @@ impl LiveSource for WithStartPose {
         self.inner.skeleton()
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         let before = out.len();
         self.inner.poll(now_s, out);
         if let Some(pose) = self.start.take()

@@ -16,7 +16,7 @@
 //! rest offset plus the reflected deviation of its partner's.
 
 use glam::{Quat, Vec3};
-use kdcap_mocap::{LiveSource, Pose, Sample, Skeleton};
+use kdcap_mocap::{LiveSource, Pose, SampleBuffer, Skeleton};
 use serde::{Deserialize, Serialize};
 
 /// The largest time shift a scene may declare, seconds.
@@ -196,7 +196,6 @@ pub struct ModifiedSource {
     turn: Quat,
     offset: Vec3,
     mirror: Option<Mirror>,
-    raw: Vec<Sample>,
     scratch: Pose,
 }
 
@@ -216,7 +215,6 @@ impl ModifiedSource {
             turn: Quat::from_rotation_y(modifiers.yaw_deg.to_radians()),
             offset: modifiers.offset_m / unit,
             mirror,
-            raw: Vec::new(),
             scratch,
         }
     }
@@ -250,18 +248,15 @@ impl LiveSource for ModifiedSource {
         self.inner.condition_counters()
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         let shift = self.modifiers.time_shift_s;
         let inner_now = shifted_time(now_s, shift);
-        self.raw.clear();
-        self.inner.poll(inner_now, &mut self.raw);
-        let mut raw = std::mem::take(&mut self.raw);
-        for mut sample in raw.drain(..) {
+        let start = out.len();
+        self.inner.poll(inner_now, out);
+        for sample in &mut out[start..] {
             sample.capture_time_s += shift;
             self.modify(&mut sample.pose);
-            out.push(sample);
         }
-        self.raw = raw;
     }
 }
 
@@ -281,8 +276,8 @@ mod tests {
     }
 
     /// Every sample of `source` polled every 1/120 s for 5 s.
-    fn samples(mut source: Box<dyn LiveSource>) -> Vec<Sample> {
-        let mut out = Vec::new();
+    fn samples(mut source: Box<dyn LiveSource>) -> SampleBuffer {
+        let mut out = SampleBuffer::new();
         for k in 0..=600 {
             source.poll(f64::from(k) / 120.0, &mut out);
         }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use glam::Vec3;
 use kdcap_kd::{DampingMode, GainPreset, KdController, ServoMode};
-use kdcap_mocap::Sample;
+use kdcap_mocap::SampleBuffer;
 use kdcap_physics::{
     BuildOptions, Character, CharacterOptions, CharacterSpec as BodySpec, PhysicsWorld,
     WorldSettings,
@@ -136,7 +136,7 @@ impl World {
             )
             .map_err(|e| fail(e.to_string()))?;
             let mut source = opened.source;
-            let mut initial_poll: Vec<Sample> = Vec::new();
+            let mut initial_poll = SampleBuffer::new();
             source.poll(0.0, &mut initial_poll);
             let first = initial_poll
                 .iter()

@@ -10,27 +10,28 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod support;
+
 use std::net::UdpSocket;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use kdcap_mocap::udp::{UdpReceiver, UdpSender};
 use kdcap_mocap::{
-    ClockSync, ConditionCounters, Conditioned, ConditioningConfig, LiveSource, Pose, Sample,
+    ClockSync, ConditionCounters, Conditioned, ConditioningConfig, LiveSource, Pose, SampleBuffer,
     Skeleton, SourceCounters,
 };
 use kdcap_scene::{OpenedSource, RunOptions, Scene, World, open_scene_sources};
+
+use support::workspace;
 
 /// The sender's clock runs this far ahead of the simulation's.
 const SENDER_CLOCK_OFFSET_S: f64 = 1000.0;
 /// The normal capture rate.
 const RATE_HZ: f64 = 120.0;
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// The conditioned UDP receiver; each poll first waits (briefly) until every datagram the test
 /// has sent so far has been read, so loopback delivery never races the simulation.
@@ -46,7 +47,7 @@ impl LiveSource for Received {
     fn skeleton(&self) -> &Skeleton {
         self.inner.skeleton()
     }
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         let deadline = Instant::now() + Duration::from_millis(500);
         loop {
             self.inner.poll(now_s, out);
@@ -73,7 +74,7 @@ struct Rig {
     performance: Box<dyn LiveSource>,
     sent: Arc<AtomicU64>,
     next_frame_s: f64,
-    scratch: Vec<Sample>,
+    scratch: SampleBuffer,
     standing_m: f32,
 }
 
@@ -103,7 +104,7 @@ impl Rig {
             performance,
             sent,
             next_frame_s: 0.0,
-            scratch: Vec::new(),
+            scratch: SampleBuffer::new(),
             standing_m: 0.0,
         };
         // The first pose must be there when the world is built.

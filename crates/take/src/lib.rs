@@ -28,7 +28,7 @@
 //!
 //! ```
 //! use kdcap_take::{RecordedSource, SamplesFile, SourceHeader};
-//! use kdcap_mocap::{LiveSource, Skeleton};
+//! use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton};
 //! let file = SamplesFile {
 //!     header: SourceHeader { name: "none".into(), metres_per_unit: 1.0, duration_s: 0.0,
 //!         skeleton: Skeleton { joints: vec![] } },
@@ -36,7 +36,7 @@
 //!     truncated: false,
 //! };
 //! let mut source = RecordedSource::new(file);
-//! let mut out = Vec::new();
+//! let mut out = SampleBuffer::new();
 //! source.poll(1.0, &mut out);
 //! assert!(out.is_empty());
 //! ```

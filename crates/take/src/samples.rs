@@ -7,7 +7,9 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use glam::{Quat, Vec3};
-use kdcap_mocap::{Clip, LiveSource, Pose, Sample, Skeleton, parse_bvh, to_bvh_string};
+use kdcap_mocap::{
+    Clip, LiveSource, Pose, Sample, SampleBuffer, Skeleton, parse_bvh, to_bvh_string,
+};
 
 use crate::TakeError;
 
@@ -325,12 +327,14 @@ impl LiveSource for RecordedSource {
         &self.skeleton
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         while let Some(poll) = self.polls.get(self.next) {
             if poll.time_s > now_s {
                 break;
             }
-            out.extend(poll.samples.iter().cloned());
+            for sample in &poll.samples {
+                out.push_copy(sample);
+            }
             self.next += 1;
         }
     }
@@ -449,7 +453,7 @@ mod tests {
             polls,
             truncated: false,
         });
-        let mut out = Vec::new();
+        let mut out = SampleBuffer::new();
         source.poll(0.0, &mut out);
         assert_eq!(out.len(), 1);
         source.poll(0.4, &mut out);

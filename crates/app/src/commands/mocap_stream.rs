@@ -11,7 +11,7 @@ use clap::{Args, ValueEnum};
 use kdcap_mocap::udp::UdpSender;
 use kdcap_mocap::units::UnitScale;
 use kdcap_mocap::vmc::{VmcAxes, VmcConfig, VmcSender};
-use kdcap_mocap::{ClipPlayback, LiveSource, Sample, monotonic_now_s, read_bvh_file};
+use kdcap_mocap::{ClipPlayback, LiveSource, Sample, SampleBuffer, monotonic_now_s, read_bvh_file};
 
 use super::mocap_units::{UnitsArg, parse_positive, parse_units};
 
@@ -124,7 +124,7 @@ pub fn run(args: &StreamArgs) -> anyhow::Result<()> {
     let name = args.file.display().to_string();
     let mut playback = ClipPlayback::new(name, clip, monotonic_now_s(), args.looping);
     tracing::info!(frames, to = %args.to, format = ?args.format, "streaming");
-    let mut due = Vec::new();
+    let mut due = SampleBuffer::new();
     let mut sent = 0_u64;
     loop {
         due.clear();

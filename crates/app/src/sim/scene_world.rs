@@ -4,7 +4,7 @@
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
-use kdcap_mocap::{LiveSource, Sample, Skeleton};
+use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton};
 use kdcap_scene::{Command, TimedCommand, World};
 
 use super::command::SimCommand;
@@ -45,7 +45,7 @@ impl LiveSource for Detached {
     fn skeleton(&self) -> &Skeleton {
         &self.0
     }
-    fn poll(&mut self, _now_s: f64, _out: &mut Vec<Sample>) {}
+    fn poll(&mut self, _now_s: f64, _out: &mut SampleBuffer) {}
 }
 
 impl SceneSim {

@@ -10,7 +10,7 @@
 
 use std::sync::{Arc, Mutex, PoisonError};
 
-use kdcap_mocap::{ConditionCounters, LiveSource, Sample, Skeleton, SourceCounters};
+use kdcap_mocap::{ConditionCounters, LiveSource, SampleBuffer, Skeleton, SourceCounters};
 
 use super::command::TransportCommand;
 use super::snapshot::TransportView;
@@ -156,17 +156,12 @@ impl TransportState {
 pub struct TransportSource {
     inner: Box<dyn LiveSource>,
     state: Arc<Mutex<TransportState>>,
-    scratch: Vec<Sample>,
 }
 
 impl TransportSource {
     /// Wraps `inner`, driven by `state`.
     pub fn new(inner: Box<dyn LiveSource>, state: Arc<Mutex<TransportState>>) -> Self {
-        Self {
-            inner,
-            state,
-            scratch: Vec::new(),
-        }
+        Self { inner, state }
     }
 }
 
@@ -187,27 +182,27 @@ impl LiveSource for TransportSource {
         self.inner.condition_counters()
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         if !now_s.is_finite() {
             return;
         }
         let mut state = self.state.lock().unwrap_or_else(PoisonError::into_inner);
         let (inner_now, seek) = state.advance(now_s);
-        self.scratch.clear();
-        self.inner.poll(inner_now, &mut self.scratch);
-        let skip = if seek {
-            self.scratch.len().saturating_sub(1)
-        } else {
-            0
-        };
+        let start = out.len();
+        self.inner.poll(inner_now, out);
+        if seek && out.len() > start + 1 {
+            // A seek delivers only the newest sample.
+            let newest = out.len() - 1;
+            out.swap(start, newest);
+            out.truncate(start + 1);
+        }
         let speed = state.speed.max(1e-6);
-        for mut sample in self.scratch.drain(..).skip(skip) {
+        for sample in &mut out[start..] {
             // Re-stamp in simulated time: how long ago (in source time) it was captured,
             // read at the playback speed; never later than now.
             let age_s = ((inner_now - sample.capture_time_s) / speed).max(0.0);
             sample.capture_time_s = now_s - age_s;
             state.newest_capture_sim_s = Some(sample.capture_time_s);
-            out.push(sample);
         }
     }
 }

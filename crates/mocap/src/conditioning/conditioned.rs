@@ -1,7 +1,7 @@
 //! Any live source, conditioned.
 
 use crate::conditioning::{ConditionCounters, Conditioner, ConditioningConfig};
-use crate::{LiveSource, Sample, Skeleton, SourceCounters};
+use crate::{LiveSource, Sample, SampleBuffer, Skeleton, SourceCounters};
 
 /// A [`LiveSource`] whose samples pass through a [`Conditioner`]: as a `LiveSource` it yields
 /// only accepted, filtered samples; [`Conditioned::poll_latest`] gives the newest good sample,
@@ -10,7 +10,7 @@ use crate::{LiveSource, Sample, Skeleton, SourceCounters};
 pub struct Conditioned<S> {
     source: S,
     conditioner: Conditioner,
-    raw: Vec<Sample>,
+    raw: SampleBuffer,
 }
 
 impl<S: LiveSource> Conditioned<S> {
@@ -20,7 +20,7 @@ impl<S: LiveSource> Conditioned<S> {
         Self {
             source,
             conditioner: Conditioner::new(joints, config),
-            raw: Vec::new(),
+            raw: SampleBuffer::new(),
         }
     }
 
@@ -54,7 +54,7 @@ impl<S: LiveSource> Conditioned<S> {
     }
 
     /// Polls the source and conditions what it gave, appending accepted samples to `out`.
-    fn drain(&mut self, now_s: f64, mut out: Option<&mut Vec<Sample>>) {
+    fn drain(&mut self, now_s: f64, mut out: Option<&mut SampleBuffer>) {
         self.raw.clear();
         self.source.poll(now_s, &mut self.raw);
         let mut accepted_any = false;
@@ -62,7 +62,7 @@ impl<S: LiveSource> Conditioned<S> {
             if let Ok(good) = self.conditioner.offer(sample, now_s) {
                 accepted_any = true;
                 if let Some(out) = out.as_deref_mut() {
-                    out.push(good.clone());
+                    out.push_copy(good);
                 }
             }
         }
@@ -81,7 +81,7 @@ impl<S: LiveSource> LiveSource for Conditioned<S> {
         self.source.skeleton()
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         self.drain(now_s, Some(out));
     }
 

@@ -4,7 +4,7 @@ use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 
 use crate::clock_sync::{ClockMapper, ClockSync};
 use crate::udp::packet::{self, Packet};
-use crate::{LiveSource, Pose, Sample, Skeleton, SourceCounters};
+use crate::{LiveSource, Pose, SampleBuffer, Skeleton, SourceCounters};
 
 /// Datagrams drained per poll at most, so a flood cannot stall the caller.
 const MAX_DATAGRAMS_PER_POLL: usize = 4096;
@@ -63,7 +63,7 @@ impl UdpReceiver {
         self.socket.local_addr()
     }
 
-    fn handle_datagram(&mut self, len: usize, now_s: f64, out: &mut Vec<Sample>) {
+    fn handle_datagram(&mut self, len: usize, now_s: f64, out: &mut SampleBuffer) {
         self.counters.received += 1;
         if let Err(err) = self.packet.decode_into(&self.buffer[..len]) {
             self.counters.malformed += 1;
@@ -82,13 +82,16 @@ impl UdpReceiver {
             );
             return;
         }
-        let mut pose = self.rest.clone();
-        pose.translations[0] = self.packet.root_translation;
-        pose.rotations.copy_from_slice(&self.packet.rotations);
-        out.push(Sample {
-            sequence: self.packet.sequence,
-            capture_time_s: self.clock.map_to_local(self.packet.capture_time_s, now_s),
-            pose,
+        let capture_time_s = self.clock.map_to_local(self.packet.capture_time_s, now_s);
+        out.push_with(|sample| {
+            sample.sequence = self.packet.sequence;
+            sample.capture_time_s = capture_time_s;
+            sample.pose.clone_from(&self.rest);
+            sample.pose.translations[0] = self.packet.root_translation;
+            sample
+                .pose
+                .rotations
+                .copy_from_slice(&self.packet.rotations);
         });
     }
 }
@@ -102,7 +105,7 @@ impl LiveSource for UdpReceiver {
         &self.skeleton
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         for _ in 0..MAX_DATAGRAMS_PER_POLL {
             let Some(len) =
                 crate::net::receive_datagram(&self.socket, &mut self.buffer, &self.name)

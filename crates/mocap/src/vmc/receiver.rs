@@ -6,7 +6,7 @@ use glam::{Quat, Vec3};
 
 use crate::osc::{OscMessage, OscPacket, parse_packet};
 use crate::vmc::{BONE_ADDRESS, BoneMap, OK_ADDRESS, ROOT_ADDRESS, VmcConfig};
-use crate::{LiveSource, Pose, Sample, Skeleton, SourceCounters};
+use crate::{LiveSource, Pose, SampleBuffer, Skeleton, SourceCounters};
 
 /// Datagrams drained per poll at most.
 const MAX_DATAGRAMS_PER_POLL: usize = 4096;
@@ -85,7 +85,7 @@ impl VmcReceiver {
         self.unmapped_bones
     }
 
-    fn handle_datagram(&mut self, len: usize, now_s: f64, out: &mut Vec<Sample>) {
+    fn handle_datagram(&mut self, len: usize, now_s: f64, out: &mut SampleBuffer) {
         self.counters.received += 1;
         let buffer = std::mem::take(&mut self.buffer);
         match parse_packet(&buffer[..len]) {
@@ -103,7 +103,7 @@ impl VmcReceiver {
         self.buffer = buffer;
     }
 
-    fn handle_packet(&mut self, packet: &OscPacket<'_>, now_s: f64, out: &mut Vec<Sample>) {
+    fn handle_packet(&mut self, packet: &OscPacket<'_>, now_s: f64, out: &mut SampleBuffer) {
         match packet {
             OscPacket::Message(message) => self.handle_message(message, now_s, out),
             OscPacket::Bundle(bundle) => {
@@ -115,7 +115,7 @@ impl VmcReceiver {
         }
     }
 
-    fn handle_message(&mut self, message: &OscMessage<'_>, now_s: f64, out: &mut Vec<Sample>) {
+    fn handle_message(&mut self, message: &OscMessage<'_>, now_s: f64, out: &mut SampleBuffer) {
         let address = message.address();
         if address == OK_ADDRESS {
             self.complete_frame(now_s, out);
@@ -147,7 +147,7 @@ impl VmcReceiver {
         self.pending = true;
     }
 
-    fn complete_frame(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn complete_frame(&mut self, now_s: f64, out: &mut SampleBuffer) {
         if !self.pending {
             return;
         }
@@ -161,10 +161,10 @@ impl VmcReceiver {
             *t = (root_p + root_q * hips_p) * self.config.skeleton_units_per_metre;
             *r = root_q * hips_q;
         }
-        out.push(Sample {
-            sequence: self.next_sequence,
-            capture_time_s: now_s,
-            pose: self.frame.clone(),
+        out.push_with(|sample| {
+            sample.sequence = self.next_sequence;
+            sample.capture_time_s = now_s;
+            sample.pose.clone_from(&self.frame);
         });
         self.next_sequence += 1;
     }
@@ -197,7 +197,7 @@ impl LiveSource for VmcReceiver {
         &self.skeleton
     }
 
-    fn poll(&mut self, now_s: f64, out: &mut Vec<Sample>) {
+    fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         for _ in 0..MAX_DATAGRAMS_PER_POLL {
             let Some(len) =
                 crate::net::receive_datagram(&self.socket, &mut self.buffer, &self.name)
@@ -263,7 +263,7 @@ mod tests {
     }
 
     /// Sends `datagrams` to a fresh receiver and polls until all arrived.
-    fn receive(names: &[&str], datagrams: &[Vec<u8>]) -> (VmcReceiver, Vec<Sample>) {
+    fn receive(names: &[&str], datagrams: &[Vec<u8>]) -> (VmcReceiver, Vec<crate::Sample>) {
         let config = VmcConfig {
             axes: VmcAxes::AsIs,
             ..VmcConfig::default()
@@ -273,14 +273,14 @@ mod tests {
         for d in datagrams {
             socket.send_to(d, receiver.local_addr().unwrap()).unwrap();
         }
-        let mut out = Vec::new();
+        let mut out = SampleBuffer::new();
         let deadline = Instant::now() + Duration::from_secs(5);
         while receiver.source_counters().received < datagrams.len() as u64 {
             assert!(Instant::now() < deadline);
             receiver.poll(1.5, &mut out);
             std::thread::sleep(Duration::from_millis(1));
         }
-        (receiver, out)
+        (receiver, out.to_vec())
     }
 
     #[test]
