@@ -1,16 +1,12 @@
 //! `kdcap mocap character` run as the built binary on real skeletons: the JSON lists the
 //! segments and totals; a skeleton without a body exits 2 naming the missing segments.
 
-use std::process::{Command, Output};
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod common;
 
 use kdcap_mocap::testdata::shared_data;
 
-fn kdcap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(args)
-        .output()
-        .expect("the kdcap binary runs")
-}
+use common::kdcap;
 
 #[test]
 fn character_json_lists_segments_and_totals() {

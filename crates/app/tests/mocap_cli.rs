@@ -1,17 +1,15 @@
 //! `kdcap mocap info|export|convert` run as the built binary: real files in, real files out;
 //! bad files exit with code 2 and one line `FILE:LINE:COL: message`, never a panic (101).
 
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use kdcap_mocap::testdata::shared_data;
 
-fn kdcap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(args)
-        .output()
-        .expect("the kdcap binary runs")
-}
+use common::kdcap;
 
 fn stdout(output: &Output) -> String {
     String::from_utf8(output.stdout.clone()).expect("UTF-8 stdout")

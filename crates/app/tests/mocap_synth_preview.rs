@@ -3,18 +3,16 @@
 //! PNG is written with one panel per frame; bad scripts and values exit with code 2 and say
 //! where.
 
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use kdcap_mocap::read_bvh_file;
 use kdcap_performer::Performance;
 
-fn kdcap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kdcap"))
-        .args(args)
-        .output()
-        .expect("the kdcap binary runs")
-}
+use common::kdcap;
 
 fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()

@@ -6,6 +6,7 @@
 
 #[expect(dead_code, reason = "these tests use only some of the shared helpers")]
 mod common;
+mod screens;
 
 use std::io::{BufRead as _, BufReader};
 use std::path::{Path, PathBuf};
@@ -13,6 +14,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 use common::{kdcap_command, ok, read_json, workspace};
+use screens::{assert_not_blank, xvfb_run_available};
 use serde_json::Value;
 
 /// A running `kdcap serve` and what it printed.
@@ -268,21 +270,9 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
     }
 }
 
-fn xvfb_run_available() -> bool {
-    Command::new("sh")
-        .args(["-c", "command -v xvfb-run"])
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
 #[test]
 fn a_joining_gui_shows_the_shared_scene() {
     if !xvfb_run_available() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "xvfb-run is missing under CI (install the xvfb package)"
-        );
-        eprintln!("skipped: xvfb-run is not installed (apt-get install xvfb)");
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -334,14 +324,6 @@ fn a_joining_gui_shows_the_shared_scene() {
     assert_eq!(client["end_reason"], "viewer closed", "{client}");
     let server = read_json(&served.report);
     assert_eq!(link(&server, "left")["joins"], 1);
-    for path in [shot.clone(), dir.path().join("shot-actor.png")] {
-        let image = image::open(&path).unwrap().to_rgba8();
-        let colours: std::collections::HashSet<_> = image.pixels().map(|p| p.0).collect();
-        assert!(
-            colours.len() > 50,
-            "{}: {} colours",
-            path.display(),
-            colours.len()
-        );
-    }
+    assert_not_blank(&shot);
+    assert_not_blank(&dir.path().join("shot-actor.png"));
 }

@@ -148,9 +148,11 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
     );
 
     // The killed take replays what it recorded (run.ron's length is up to its last flush).
+    // Flushes come every 0.5 s, counted in steps of the f32 time step (240 × 1/480 s reads as
+    // 0.500000026 s), hence the 1e-6 s allowance when the kill lands just before a flush.
     let recorded_s = contents.manifest.seconds;
     assert!(
-        recorded_s >= last_poll_s - 0.5 - 1e-9 && recorded_s <= last_poll_s + 0.5,
+        recorded_s >= last_poll_s - 0.5 - 1e-6 && recorded_s <= last_poll_s + 0.5,
         "{recorded_s} s for polls up to {last_poll_s} s"
     );
     let report_path = tmp.path().join("replay.json");

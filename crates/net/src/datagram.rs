@@ -216,20 +216,7 @@ impl StateDatagram {
         let step = r.u64()?;
         let time_s = r.f64()?;
         let state_hash = r.u64()?;
-        if r.remaining() < BYTES_PER_SEGMENT * n {
-            return Err(WireError::Truncated {
-                at: r.position(),
-                needed: BYTES_PER_SEGMENT * n - r.remaining(),
-            });
-        }
-        let segments = (0..n)
-            .map(|_| {
-                Ok(SegmentPose {
-                    origin_m: r.vec3()?,
-                    rotation: r.quat()?,
-                })
-            })
-            .collect::<Result<_, WireError>>()?;
+        let segments = read_poses(r, n)?;
         Ok(Self {
             character,
             step,
@@ -238,6 +225,24 @@ impl StateDatagram {
             segments,
         })
     }
+}
+
+/// `n` poses (origin, rotation), refused whole when the datagram is too short for them.
+fn read_poses(r: &mut Reader<'_>, n: usize) -> Result<Vec<SegmentPose>, WireError> {
+    if r.remaining() < BYTES_PER_SEGMENT * n {
+        return Err(WireError::Truncated {
+            at: r.position(),
+            needed: BYTES_PER_SEGMENT * n - r.remaining(),
+        });
+    }
+    (0..n)
+        .map(|_| {
+            Ok(SegmentPose {
+                origin_m: r.vec3()?,
+                rotation: r.quat()?,
+            })
+        })
+        .collect()
 }
 
 fn reserved_u16(r: &mut Reader<'_>) -> Result<(), WireError> {

@@ -49,6 +49,19 @@ impl SampleRejections {
             + self.angular_speed
     }
 
+    /// Adds `other`'s counts, reason by reason (to sum over characters or runs).
+    pub fn add(&mut self, other: &Self) {
+        self.malformed += other.malformed;
+        self.wrong_skeleton += other.wrong_skeleton;
+        self.wrong_joint_set += other.wrong_joint_set;
+        self.non_finite += other.non_finite;
+        self.non_unit_quaternion += other.non_unit_quaternion;
+        self.duplicate += other.duplicate;
+        self.out_of_order += other.out_of_order;
+        self.stale += other.stale;
+        self.angular_speed += other.angular_speed;
+    }
+
     fn add_conditioning(&mut self, c: &ConditionCounters) {
         self.wrong_joint_set += c.wrong_joint_set;
         self.non_finite += c.non_finite;
@@ -198,6 +211,29 @@ impl SourceHealth {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rejections_add_reason_by_reason() {
+        let a = SampleRejections {
+            malformed: 1,
+            wrong_skeleton: 2,
+            wrong_joint_set: 3,
+            non_finite: 4,
+            non_unit_quaternion: 5,
+            duplicate: 6,
+            out_of_order: 7,
+            stale: 8,
+            angular_speed: 9,
+        };
+        let mut sum = a;
+        sum.add(&a);
+        sum.add(&SampleRejections {
+            stale: 100,
+            ..SampleRejections::default()
+        });
+        assert_eq!(sum.total(), 2 * a.total() + 100);
+        assert_eq!((sum.malformed, sum.angular_speed, sum.stale), (2, 18, 116));
+    }
 
     #[test]
     fn stale_time_counts_only_polls_past_the_threshold() {

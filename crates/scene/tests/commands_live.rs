@@ -4,30 +4,19 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use std::path::Path;
 
 use kdcap_kd::{DampingMode, ServoMode};
 use kdcap_physics::SegmentKind;
 use kdcap_physics::Targets;
 use kdcap_scene::{
-    Command, CommandList, RunOptions, Scene, SceneError, TimedCommand, World,
-    run_world_with_commands,
+    Command, CommandList, RunOptions, SceneError, TimedCommand, World, run_world_with_commands,
 };
 use kdcap_take::{ReplayChanges, replay_take, run_scene};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn world() -> World {
-    let scene = Scene::parse(
-        r#"(characters: [(name: "actor", source: Performance("assets/performances/default.ron"))])"#,
-        Path::new("inline.ron"),
-        &workspace(),
-    )
-    .unwrap();
-    World::from_scene(&scene, &RunOptions::default()).unwrap()
-}
+use support::{actor_world, workspace};
 
 fn commands(text: &str) -> CommandList {
     CommandList::parse(text, Path::new("commands.ron")).unwrap()
@@ -51,7 +40,7 @@ const CONTROL: &str = r#"[
 fn multiplier_and_mode_commands_apply_at_the_step_after_their_time() {
     let list = commands(CONTROL);
     // Just before 0.1 s nothing has changed.
-    let mut before = world();
+    let mut before = actor_world();
     list.check(&before).unwrap();
     run_world_with_commands(&mut before, 0.09, &list);
     assert_eq!(multiplier(&before, SegmentKind::LeftFoot), 125.0);
@@ -60,7 +49,7 @@ fn multiplier_and_mode_commands_apply_at_the_step_after_their_time() {
     assert_eq!(controller.damping, DampingMode::Relative);
     assert_eq!(controller.servo, ServoMode::Stable);
     // After 0.1 s: the foot, both shins and the modes are set; other segments keep theirs.
-    let mut after = world();
+    let mut after = actor_world();
     run_world_with_commands(&mut after, 0.11, &list);
     assert_eq!(multiplier(&after, SegmentKind::LeftFoot), 50.0);
     assert_eq!(multiplier(&after, SegmentKind::RightFoot), 125.0);
@@ -71,7 +60,7 @@ fn multiplier_and_mode_commands_apply_at_the_step_after_their_time() {
     assert_eq!(controller.damping, DampingMode::Absolute);
     assert_eq!(controller.servo, ServoMode::Explicit);
     // After 0.2 s the paper's defaults are back.
-    let mut reset = world();
+    let mut reset = actor_world();
     run_world_with_commands(&mut reset, 0.21, &list);
     assert_eq!(multiplier(&reset, SegmentKind::LeftFoot), 125.0);
     assert_eq!(multiplier(&reset, SegmentKind::LeftShin), 25.0);
@@ -79,7 +68,7 @@ fn multiplier_and_mode_commands_apply_at_the_step_after_their_time() {
 
 /// Every step's targets of a run of `steps` steps, with `command` applied before step `at`.
 fn targets_per_step(steps: usize, at: usize, command: Option<&Command>) -> Vec<Targets> {
-    let mut world = world();
+    let mut world = actor_world();
     let mut out = Vec::with_capacity(steps);
     for k in 0..steps {
         if k == at
@@ -183,7 +172,7 @@ fn bad_controller_commands_say_where_and_why() {
     .unwrap_err();
     assert!(matches!(err, SceneError::Syntax { .. }), "{err}");
     // Through the scene's command path too (the GUI's way): refused, nothing changed.
-    let mut world = world();
+    let mut world = actor_world();
     let refused = world.try_command(&TimedCommand {
         at_s: 0.0,
         character: "actor".into(),

@@ -1,33 +1,21 @@
 //! Contacts in the runner: the report's balance and grasp fields, and timed commands
 //! (grasps, kinematic forces off, gain changes) applied at step boundaries.
 
-#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+mod support;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::Vec3;
 use kdcap_contact::GraspMode;
 use kdcap_physics::SegmentKind;
 use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
-use kdcap_scene::{CommandList, RunOptions, Scene, SceneError, World, run_world_with_commands};
+use kdcap_scene::{CommandList, SceneError, run_world_with_commands};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn world() -> World {
-    let scene = Scene::parse(
-        r#"(characters: [(name: "actor", source: Performance("assets/performances/default.ron"))])"#,
-        Path::new("inline.ron"),
-        &workspace(),
-    )
-    .unwrap();
-    World::from_scene(&scene, &RunOptions::default()).unwrap()
-}
+use support::actor_world;
 
 #[test]
 fn report_has_support_and_grasp_figures_and_commands_apply_on_time() {
-    let mut world = world();
+    let mut world = actor_world();
     // A 1 kg box right under the actor's right hand, and one far away.
     let actor = &world.characters[0];
     let hand = actor.character.spec().find(SegmentKind::RightHand).unwrap();
@@ -89,7 +77,7 @@ fn report_has_support_and_grasp_figures_and_commands_apply_on_time() {
 
 #[test]
 fn bad_command_files_say_where_and_why() {
-    let world = world();
+    let world = actor_world();
     let err =
         CommandList::parse("[(at_s: 1.0, character: \"actor\")]", Path::new("c.ron")).unwrap_err();
     assert!(matches!(err, SceneError::Syntax { .. }), "{err}");

@@ -4,6 +4,9 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod support;
+
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -12,9 +15,7 @@ use kdcap_mocap::testdata::shared_data_files;
 use kdcap_physics::SegmentKind;
 use kdcap_scene::{Report, RunOptions, Scene, World, run_headless, run_world};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use support::workspace;
 
 fn default_scene() -> Scene {
     Scene::load(&workspace().join("scenes/default.ron")).unwrap()

@@ -4,7 +4,10 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
-use std::path::{Path, PathBuf};
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod support;
+
+use std::path::Path;
 
 use glam::{Quat, Vec3};
 use kdcap_scene::objects::ObjectCommand;
@@ -13,9 +16,7 @@ use kdcap_scene::{
     run_world_with_commands,
 };
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use support::workspace;
 
 /// A scene with one stand-in character and `objects` (RON list body).
 fn scene(objects: &str, commands: &str) -> Result<Scene, SceneError> {

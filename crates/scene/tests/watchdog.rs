@@ -5,16 +5,15 @@
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
-use std::path::{Path, PathBuf};
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
+mod support;
 
 use glam::Vec3;
 use kdcap_kd::GainPreset;
 use kdcap_mocap::testdata::shared_data_files;
 use kdcap_scene::{Divergence, RunOptions, Scene, World, run_world};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use support::workspace;
 
 fn default_world() -> World {
     let scene = Scene::load(&workspace().join("scenes/default.ron")).unwrap();

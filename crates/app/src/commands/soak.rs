@@ -214,17 +214,7 @@ fn add_report(total: &mut SoakReport, report: &Report) {
     for c in &report.characters {
         total.watchdog_resets += c.watchdog_resets;
         total.stale_seconds += c.stale_seconds;
-        let r = &c.samples_rejected;
-        let t = &mut total.samples_rejected;
-        t.malformed += r.malformed;
-        t.wrong_skeleton += r.wrong_skeleton;
-        t.wrong_joint_set += r.wrong_joint_set;
-        t.non_finite += r.non_finite;
-        t.non_unit_quaternion += r.non_unit_quaternion;
-        t.duplicate += r.duplicate;
-        t.out_of_order += r.out_of_order;
-        t.stale += r.stale;
-        t.angular_speed += r.angular_speed;
+        total.samples_rejected.add(&c.samples_rejected);
     }
 }
 

@@ -67,20 +67,7 @@ impl ObjectsDatagram {
         let step = r.u64()?;
         let time_s = r.f64()?;
         let state_hash = r.u64()?;
-        if r.remaining() < BYTES_PER_SEGMENT * n {
-            return Err(WireError::Truncated {
-                at: r.position(),
-                needed: BYTES_PER_SEGMENT * n - r.remaining(),
-            });
-        }
-        let poses = (0..n)
-            .map(|_| {
-                Ok(SegmentPose {
-                    origin_m: r.vec3()?,
-                    rotation: r.quat()?,
-                })
-            })
-            .collect::<Result<_, WireError>>()?;
+        let poses = super::read_poses(r, n)?;
         Ok(Self {
             step,
             time_s,
