@@ -23,6 +23,12 @@ fn quick_json_has_every_figure() {
     }
     assert_eq!(json["substeps_per_frame"], 4, "120 Hz mocap at dt 1/480");
     let capacity = json["max_realtime_characters"].as_u64().unwrap();
+    // The quick run tries at most 4 characters: a capacity of 4 is only a lower bound.
+    assert_eq!(
+        json["max_realtime_characters_capped"].as_bool(),
+        Some(capacity == 4),
+        "{json}"
+    );
     let scaling = json["scaling"].as_array().unwrap();
     assert!(!scaling.is_empty());
     for p in scaling {

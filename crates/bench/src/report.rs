@@ -30,11 +30,11 @@ pub struct BenchOptions {
 }
 
 impl BenchOptions {
-    /// The full run: 2 s simulated per figure, up to 128 characters.
+    /// The full run: 2 s simulated per figure, up to 512 characters.
     pub const FULL: Self = Self {
         steps: 960,
         warmup_steps: 240,
-        max_characters: 128,
+        max_characters: 512,
     };
     /// A quick run (seconds): 0.1 s per figure, up to 4 characters.
     pub const QUICK: Self = Self {
@@ -68,6 +68,9 @@ pub struct BenchReport {
     /// The largest number of characters whose median step fits in one physics step of wall
     /// time (real time at 120 Hz mocap, one core); 0 when not even one does.
     pub max_realtime_characters: usize,
+    /// Whether `max_realtime_characters` is only a lower bound: the run's largest count
+    /// ([`BenchOptions::max_characters`]) still kept up.
+    pub max_realtime_characters_capped: bool,
     /// The physics step, seconds (the real-time budget per step).
     pub physics_dt_s: f64,
     /// Physics substeps per mocap frame.
@@ -109,11 +112,15 @@ impl BenchReport {
         ] {
             let _ = writeln!(t, "{name:<26} {us:>9.2} µs");
         }
-        let _ = writeln!(
-            t,
-            "{:<26} {:>12}",
-            "max_realtime_characters", self.max_realtime_characters
-        );
+        let capacity = if self.max_realtime_characters_capped {
+            format!(
+                "≥ {} (the run's largest count)",
+                self.max_realtime_characters
+            )
+        } else {
+            self.max_realtime_characters.to_string()
+        };
+        let _ = writeln!(t, "{:<26} {capacity:>12}", "max_realtime_characters");
         for p in &self.scaling {
             let _ = writeln!(
                 t,
@@ -226,6 +233,7 @@ pub fn run(scene: &Scene, options: &BenchOptions) -> Result<BenchReport, BenchEr
         full_step_us,
         mocap_frame_us,
         max_realtime_characters: good,
+        max_realtime_characters_capped: bad.is_none() && good > 0,
         physics_dt_s: dt,
         substeps_per_frame: substeps,
         scaling,
