@@ -112,10 +112,10 @@ fn scene_step_allocations(fixture: &mut kdcap_bench::SceneFixture) -> ([u64; 3],
 // The default scene's step: outside rapier, nothing allocates in steady state. Sources fill the
 // reused samples of their `SampleBuffer` in place (the stand-in performer solves each 120 Hz
 // pose into a reused one; conditioning copies into its own), targets and the controller reuse
-// their buffers; the observe part only grows its run-long series (doubling, so a few times a
-// run). rapier's own step allocates every step (its modified-body set is taken and regrown, the
-// island solver and step bookkeeping allocate): printed, not asserted (BENCHMARKS.md has the
-// counts).
+// their buffers, and the report's run-long figures are fixed-size (medians from histograms).
+// The run is deterministic, so these counts are too. rapier's own step allocates every step
+// (its modified-body set is taken and regrown, the island solver and step bookkeeping
+// allocate): printed, not asserted (BENCHMARKS.md has the counts).
 #[test]
 fn scene_step_allocates_nothing_outside_rapier() {
     let _counting = COUNTING
@@ -140,10 +140,8 @@ fn scene_step_allocates_nothing_outside_rapier() {
         (0, 0),
         "the control part (sources, targets, controller) allocated in {allocating} of {STEPS} steps"
     );
-    // Only the doubling growth of the run-long series the report takes medians of (a few
-    // reallocations per window, fewer as the run goes on), never per step.
-    assert!(
-        observe <= 4,
-        "the observe part allocated {observe} times in {STEPS} steps"
+    assert_eq!(
+        observe, 0,
+        "the observe part (metrics, contacts, balance, watchdog) allocated in {STEPS} steps"
     );
 }
