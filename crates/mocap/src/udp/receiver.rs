@@ -12,7 +12,7 @@ const MAX_DATAGRAMS_PER_POLL: usize = 4096;
 /// by length) instead of silently truncated into something that might parse.
 const RECEIVE_BUFFER_LEN: usize = 65_536;
 
-/// Receives kdcap pose packets on a UDP socket and turns them into [`Sample`]s on one skeleton.
+/// Receives kdcap pose packets on a UDP socket and turns them into [`Sample`](crate::Sample)s on one skeleton.
 ///
 /// The socket is non-blocking: [`LiveSource::poll`] drains what has arrived and returns. Each
 /// datagram is decoded; undecodable ones count as `malformed`, packets for another skeleton (by

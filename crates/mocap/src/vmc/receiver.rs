@@ -13,7 +13,7 @@ const MAX_DATAGRAMS_PER_POLL: usize = 4096;
 /// The largest UDP payload.
 const RECEIVE_BUFFER_LEN: usize = 65_536;
 
-/// Receives VMC bone messages over UDP and turns each completed frame into a [`Sample`].
+/// Receives VMC bone messages over UDP and turns each completed frame into a [`Sample`](crate::Sample).
 ///
 /// A frame is complete at `/VMC/Ext/OK`, or at the end of a top-level bundle that carried root
 /// or bone messages without one. Bones a frame does not mention keep their last value (their
