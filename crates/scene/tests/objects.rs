@@ -219,6 +219,57 @@ fn a_scene_command_naming_an_unknown_object_fails_the_load() {
     );
 }
 
+/// A 0.5 kg ball (radius 5 cm) thrown at 12 m/s at a free-standing 1.5 kg board (8 cm thick),
+/// with `ccd` as given: how deep it got into the board over 0.5 s, metres.
+fn thrown_ball_depth_m(ccd: bool) -> f32 {
+    let (half_thickness, radius) = (0.04, 0.05);
+    let mut world = world(
+        &format!(
+            r#"(name: "board", shape: Box(half_extents_m: ({half_thickness}, 0.3, 0.3)),
+                body: Dynamic(mass_kg: 1.5), position: (3.0, 0.3, 0.0)),
+               (name: "ball", shape: Sphere(radius_m: {radius}), body: Dynamic(mass_kg: 0.5),
+                position: (1.5, 0.3, 0.0), velocity_m_per_s: (12.0, 0.0, 0.0), ccd: {ccd})"#
+        ),
+        "",
+    );
+    let mut deepest = 0.0_f32;
+    for _ in 0..240 {
+        world.step();
+        let (ball, _) = pose(&world, "ball");
+        let (board, rotation) = pose(&world, "board");
+        let local = rotation.inverse() * (ball - board);
+        if local.y.abs() < 0.3 && local.z.abs() < 0.3 {
+            deepest = deepest.max(half_thickness + radius - local.x.abs());
+        }
+    }
+    deepest
+}
+
+#[test]
+fn a_fast_object_with_ccd_does_not_sink_into_what_it_hits() {
+    let with = thrown_ball_depth_m(true);
+    let without = thrown_ball_depth_m(false);
+    println!(
+        "ball at 12 m/s into a free board: {:.2} mm deep with ccd, {:.2} mm without",
+        with * 1e3,
+        without * 1e3
+    );
+    assert!(
+        with < 3.0e-3 && with < 0.25 * without,
+        "{:.2} mm deep with ccd, {:.2} mm without",
+        with * 1e3,
+        without * 1e3
+    );
+    // And `ccd` is refused where it means nothing.
+    let err = scene(
+        r#"(name: "a", shape: Sphere(radius_m: 0.1), body: Static, ccd: true)"#,
+        "",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("objects[0].ccd"), "{err}");
+}
+
 #[test]
 fn a_rope_holds_its_length() {
     let mut world = world(

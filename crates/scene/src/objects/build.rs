@@ -12,6 +12,10 @@ use kdcap_physics::rapier3d::prelude::{
 use super::spec::{BodySpec, JointSpec, JointTarget, MeshCollider, ObjectSpec, ShapeSpec};
 use super::{BuiltJoint, SceneObject, SceneObjects, SpecError, assets, behaviours, gate, metrics};
 
+/// How far ahead along its motion an object with `ccd` has its contacts predicted, metres
+/// (rapier's soft CCD), on top of rapier's swept CCD.
+const SOFT_CCD_PREDICTION_M: f32 = 0.1;
+
 /// The rapier shape of `shape`.
 pub(crate) fn shared_shape(shape: &ShapeSpec) -> Result<SharedShape, String> {
     Ok(match shape {
@@ -74,6 +78,8 @@ impl SceneObjects {
             BodySpec::Static => RigidBodyBuilder::fixed(),
             BodySpec::Dynamic { .. } => RigidBodyBuilder::dynamic()
                 .linvel(spec.velocity_m_per_s)
+                .ccd_enabled(spec.ccd)
+                .soft_ccd_prediction(if spec.ccd { SOFT_CCD_PREDICTION_M } else { 0.0 })
                 .can_sleep(false),
         }
         .pose(Pose::from_parts(spec.position, rotation));

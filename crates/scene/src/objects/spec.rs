@@ -46,6 +46,14 @@ pub struct ObjectSpec {
     /// Initial linear velocity, world m/s.
     #[serde(default)]
     pub velocity_m_per_s: Vec3,
+    /// Continuous collision detection for this (dynamic) body: rapier's swept CCD and its soft
+    /// CCD (contacts predicted 10 cm ahead along the motion). Set it on objects that move
+    /// faster than about 5 m/s (thrown balls): the 1 cm contact prediction distance may notice
+    /// their impacts a step late, and they would sink into what they hit for a step (a 12 m/s
+    /// ball 17 mm into a free board; 2 mm with `ccd`). While such a body is in the scene,
+    /// every step runs rapier's CCD (≈ 4 % of a step).
+    #[serde(default)]
+    pub ccd: bool,
     /// A rope or a hinge to the world or to another object.
     #[serde(default)]
     pub joint: Option<JointSpec>,
@@ -348,6 +356,12 @@ impl ObjectSpec {
             if !v.is_finite() {
                 return bad(f, "must be finite".into());
             }
+        }
+        if self.ccd && self.body == BodySpec::Static {
+            return bad(
+                "ccd",
+                "is for dynamic bodies (a static one does not move)".into(),
+            );
         }
         if !(self.friction.is_finite() && self.friction >= 0.0) {
             return bad("friction", format!("{} must be ≥ 0", self.friction));
