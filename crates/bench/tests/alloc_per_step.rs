@@ -1,5 +1,6 @@
-//! No heap allocation per controller step in steady state: a counting global allocator around
-//! the system one counts every allocation while the KD controller steps.
+//! No heap allocation per step in steady state: a counting global allocator around the system
+//! one counts every allocation while the KD controller steps, and per part of the default
+//! scene's whole step (everything but rapier's own step must allocate nothing).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
