@@ -16,10 +16,12 @@ pub struct WorldSettings {
     /// The ground plane y = 0 with this friction coefficient; `None` for no ground.
     pub ground_friction: Option<f32>,
     /// rapier's contact prediction distance, metres: surfaces closer than this get
-    /// (speculative) contact constraints. Default 0.01 m: at dt = 1/480 s that still covers
-    /// approach speeds up to 4.8 m/s within one step, four times what rapier's own default
-    /// (0.02 m) covers at its 1/60 s; 0.02 m made the hanging hands' near misses with the
-    /// pelvis and thighs solver work every step.
+    /// (speculative) contact constraints. Default 0.0125 m: at dt = 1/480 s that still covers
+    /// approach speeds up to 6 m/s within one step, five times what rapier's own default
+    /// (0.02 m) covers at its 1/60 s, and stays under the 16 mm by which the hanging hands miss
+    /// the pelvis (0.02 m made those near misses solver work every step). 0.01 m cost the same
+    /// but let a collapsing character's toe spin up to 353 rad/s in the soak (giant scene,
+    /// balloon gains on the ground).
     pub prediction_distance_m: f32,
     /// Runs rapier's continuous collision detection only in the steps where some dynamic body
     /// may move fast enough for it (default true; see [`PhysicsWorld::step`]); `false` runs it
@@ -42,7 +44,7 @@ impl Default for WorldSettings {
 }
 
 /// [`WorldSettings::prediction_distance_m`]'s default, metres.
-const DEFAULT_PREDICTION_DISTANCE_M: f32 = 0.01;
+const DEFAULT_PREDICTION_DISTANCE_M: f32 = 0.0125;
 
 /// The share of rapier's fast-body threshold at which [`PhysicsWorld::step`] turns CCD on:
 /// rapier calls a body fast (and sweeps it) when a point of it moves more than half its thinnest

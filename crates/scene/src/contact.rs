@@ -10,7 +10,7 @@ use kdcap_physics::{Character, CharacterState, PhysicsWorld};
 
 use crate::binned_median::BinnedMedian;
 
-/// The report's support areas are medians over `[0, 2]` m² in 0.1 cm² bins.
+/// The report's support areas are medians over `[0, 2]` m² in 1 cm² bins.
 fn support_area_series() -> BinnedMedian {
     BinnedMedian::new(0.0, 2.0, 20_000)
 }
@@ -106,7 +106,7 @@ impl CharacterContacts {
         }
     }
 
-    /// Median support polygon area over the steps, m² (to 0.05 cm²).
+    /// Median support polygon area over the steps, m² (to 0.5 cm²).
     pub fn support_area_m2_median(&self) -> f64 {
         self.areas_m2.median()
     }
