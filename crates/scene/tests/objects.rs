@@ -219,16 +219,17 @@ fn a_scene_command_naming_an_unknown_object_fails_the_load() {
     );
 }
 
-/// A 0.5 kg ball (radius 5 cm) thrown at 12 m/s at a free-standing 1.5 kg board (8 cm thick),
-/// with `ccd` as given: how deep it got into the board over 0.5 s, metres.
-fn thrown_ball_depth_m(ccd: bool) -> f32 {
+/// A 0.5 kg ball (radius 5 cm) thrown at `speed_m_per_s` at a free-standing 1.5 kg board (8 cm
+/// thick), with `ccd` as given: how deep it got into the board over 0.5 s, metres.
+fn thrown_ball_depth_m(speed_m_per_s: f32, ccd: bool) -> f32 {
     let (half_thickness, radius) = (0.04, 0.05);
     let mut world = world(
         &format!(
             r#"(name: "board", shape: Box(half_extents_m: ({half_thickness}, 0.3, 0.3)),
                 body: Dynamic(mass_kg: 1.5), position: (3.0, 0.3, 0.0)),
                (name: "ball", shape: Sphere(radius_m: {radius}), body: Dynamic(mass_kg: 0.5),
-                position: (1.5, 0.3, 0.0), velocity_m_per_s: (12.0, 0.0, 0.0), ccd: {ccd})"#
+                position: (1.5, 0.3, 0.0), velocity_m_per_s: ({speed_m_per_s}, 0.0, 0.0),
+                ccd: {ccd})"#
         ),
         "",
     );
@@ -245,21 +246,25 @@ fn thrown_ball_depth_m(ccd: bool) -> f32 {
     deepest
 }
 
+// Without CCD, whether a fast ball is caught in time depends on where the discrete gaps fall:
+// at 1.25 cm prediction some speeds sink in (8.9 mm at 10 m/s, 10.8 mm at 20 m/s) and others
+// not. With `ccd` every speed stays within a few millimetres.
 #[test]
 fn a_fast_object_with_ccd_does_not_sink_into_what_it_hits() {
-    let with = thrown_ball_depth_m(true);
-    let without = thrown_ball_depth_m(false);
-    println!(
-        "ball at 12 m/s into a free board: {:.2} mm deep with ccd, {:.2} mm without",
-        with * 1e3,
-        without * 1e3
-    );
-    assert!(
-        with < 3.0e-3 && with < 0.25 * without,
-        "{:.2} mm deep with ccd, {:.2} mm without",
-        with * 1e3,
-        without * 1e3
-    );
+    for speed in [8.0, 10.0, 12.0, 16.0, 20.0] {
+        let with = thrown_ball_depth_m(speed, true);
+        let without = thrown_ball_depth_m(speed, false);
+        println!(
+            "ball at {speed} m/s into a free board: {:.2} mm deep with ccd, {:.2} mm without",
+            with * 1e3,
+            without * 1e3
+        );
+        assert!(
+            with < 4.0e-3,
+            "{speed} m/s: {:.2} mm deep with ccd",
+            with * 1e3
+        );
+    }
     // And `ccd` is refused where it means nothing.
     let err = scene(
         r#"(name: "a", shape: Sphere(radius_m: 0.1), body: Static, ccd: true)"#,

@@ -48,10 +48,10 @@ pub struct ObjectSpec {
     pub velocity_m_per_s: Vec3,
     /// Continuous collision detection for this (dynamic) body: rapier's swept CCD and its soft
     /// CCD (contacts predicted 10 cm ahead along the motion). Set it on objects that move
-    /// faster than about 5 m/s (thrown balls): the 1.25 cm contact prediction distance may notice
-    /// their impacts a step late, and they would sink into what they hit for a step (a 12 m/s
-    /// ball 17 mm into a free board; 2 mm with `ccd`). While such a body is in the scene,
-    /// every step runs rapier's CCD (≈ 4 % of a step).
+    /// faster than about 5 m/s (thrown balls): the 1.25 cm contact prediction distance may
+    /// notice their impacts a step late, and they would sink into what they hit for a step (a
+    /// ball at 10 or 20 m/s 9–11 mm into a free board; 1.2–3.4 mm with `ccd`). While such a
+    /// body is in the scene, every step runs rapier's CCD (≈ 4 % of a step).
     #[serde(default)]
     pub ccd: bool,
     /// A rope or a hinge to the world or to another object.
