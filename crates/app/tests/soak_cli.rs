@@ -69,7 +69,8 @@ fn a_short_soak_rejects_every_fault_stays_finite_and_keeps_memory_flat() {
     assert!(count(rejected, "wrong_joint_set") >= count(injected, "wrong_joint_set"));
     assert!(count(rejected, "non_unit_quaternion") >= count(injected, "non_unit"));
     assert!(r["stale_seconds"].as_f64().unwrap() > 0.0, "{r}");
-    assert!(r["watchdog_resets"].is_u64());
+    // Only the samples are spoiled: the physics never diverges.
+    assert_eq!(count(&r, "watchdog_resets"), 0, "{r}");
     // Memory stays flat after the first round.
     let start = r["rss_mb_start"].as_f64().unwrap();
     let end = r["rss_mb_end"].as_f64().unwrap();

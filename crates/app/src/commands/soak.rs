@@ -297,6 +297,13 @@ fn check(report: &mut SoakReport) {
             report.non_finite_cycles
         ));
     }
+    if report.watchdog_resets > 0 {
+        // Only the samples are spoiled in a soak: a reset means the physics diverged.
+        report.failures.push(format!(
+            "{} watchdog resets (the simulation diverged)",
+            report.watchdog_resets
+        ));
+    }
     if report.rss_growth > MAX_RSS_GROWTH {
         report.failures.push(format!(
             "memory grew {:.1} % after warm-up ({:.1} → {:.1} MB)",
@@ -335,4 +342,25 @@ pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
         anyhow::bail!("soak failed: {}", report.failures.join("; "));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_watchdog_reset_fails_the_soak() {
+        let mut clean = SoakReport::default();
+        check(&mut clean);
+        assert!(clean.failures.is_empty(), "{:?}", clean.failures);
+        let mut diverged = SoakReport {
+            watchdog_resets: 2,
+            ..SoakReport::default()
+        };
+        check(&mut diverged);
+        assert_eq!(
+            diverged.failures,
+            ["2 watchdog resets (the simulation diverged)"]
+        );
+    }
 }
