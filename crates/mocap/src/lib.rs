@@ -20,6 +20,7 @@
 //! assert_eq!(world.positions[1], Vec3::Y);
 //! ```
 
+mod access;
 pub mod bvh;
 mod clip;
 mod clock;
@@ -38,6 +39,7 @@ pub mod udp;
 pub mod units;
 pub mod vmc;
 
+pub use access::{AccessError, AllowedSenders, ReceiverAccess};
 pub use bvh::{BvhError, BvhFileError, parse_bvh, read_bvh_file, to_bvh_string, write_bvh_file};
 pub use clip::{Clip, ClipError};
 pub use clock::monotonic_now_s;

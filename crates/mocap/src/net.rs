@@ -29,14 +29,18 @@ pub(crate) fn send_datagram(socket: &UdpSocket, bytes: &[u8]) -> std::io::Result
     }
 }
 
-/// Receives one datagram into `buffer` from a non-blocking `socket`: its length, or `None`
-/// when there is nothing more to read now (or the socket failed, which is logged for the
+/// Receives one datagram into `buffer` from a non-blocking `socket`: its length and sender, or
+/// `None` when there is nothing more to read now (or the socket failed, which is logged for the
 /// source called `name`). An ICMP "port unreachable" from an earlier send shows up as a reset
 /// on some systems; it says nothing about the next datagram and is skipped.
-pub(crate) fn receive_datagram(socket: &UdpSocket, buffer: &mut [u8], name: &str) -> Option<usize> {
+pub(crate) fn receive_datagram(
+    socket: &UdpSocket,
+    buffer: &mut [u8],
+    name: &str,
+) -> Option<(usize, SocketAddr)> {
     loop {
         match socket.recv_from(buffer) {
-            Ok((len, _from)) => return Some(len),
+            Ok(received) => return Some(received),
             Err(err) if err.kind() == ErrorKind::WouldBlock => return None,
             Err(err) if err.kind() == ErrorKind::ConnectionReset => {}
             Err(err) => {

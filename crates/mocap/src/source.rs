@@ -156,6 +156,9 @@ pub struct SourceCounters {
     pub malformed: u64,
     /// Well-formed data for another skeleton (skeleton id or joint count differ).
     pub wrong_skeleton: u64,
+    /// Datagrams from a sender not on the receiver's allow-list, dropped unread (not counted
+    /// in `received`; see [`AllowedSenders`](crate::AllowedSenders)).
+    pub foreign_sender: u64,
 }
 
 /// A stream of [`Sample`]s on one skeleton.

@@ -82,7 +82,7 @@ impl Conditioner {
 
     /// Whether `sample` would be accepted at `now_s`, and if not why. Checks run in a fixed
     /// order and the first failure is the reason: joint set, finiteness, unit quaternions,
-    /// sequence, freshness, angular speed. A fresh sample more than [`RESTART_BEHIND`] behind
+    /// capture volume, sequence, freshness, angular speed. A fresh sample more than [`RESTART_BEHIND`] behind
     /// the newest is a sender restart and is accepted as a new start.
     pub fn check(&self, sample: &Sample, now_s: f64) -> Result<(), Rejection> {
         let pose = &sample.pose;
@@ -99,6 +99,15 @@ impl Conditioner {
             .any(|q| (q.length() - 1.0).abs() > tolerance)
         {
             return Err(Rejection::NonUnitQuaternion);
+        }
+        let half_extent_units = self.config.capture_volume_half_extent_m
+            / self.config.metres_per_unit.max(f32::MIN_POSITIVE);
+        if pose
+            .translations
+            .first()
+            .is_some_and(|root| root.abs().max_element() > half_extent_units)
+        {
+            return Err(Rejection::OutsideCaptureVolume);
         }
         if let Some((newest, newest_time_s)) = self.newest {
             if sample.sequence <= newest {
@@ -176,7 +185,7 @@ impl Conditioner {
         if let Some((newest, newest_time_s)) = self.newest {
             max_angle = self.max_plausible_angle(sample.capture_time_s - newest_time_s);
             let step = sample.sequence - newest;
-            self.counters.sequence_gaps += step - 1;
+            self.counters.sequence_gaps = self.counters.sequence_gaps.saturating_add(step - 1);
             self.seen = if step >= SEEN_WINDOW {
                 0
             } else {
@@ -332,6 +341,68 @@ mod tests {
         );
         assert_eq!(n.sequence_gaps, 1, "sequence 11 was never accepted");
         assert_eq!(n.rejected(), 9);
+    }
+
+    #[test]
+    fn a_root_outside_the_capture_volume_is_rejected_and_counted() {
+        // Metres: the default volume is ±1 km.
+        let metres = ConditioningConfig {
+            metres_per_unit: 1.0,
+            ..unfiltered()
+        };
+        let mut c = Conditioner::new(2, metres);
+        let mut far = sample(1, 1.0, 0.0);
+        far.pose.translations[0] = Vec3::new(0.0, 1.0, 1e30);
+        assert_eq!(
+            c.offer(&far, 1.0).err(),
+            Some(Rejection::OutsideCaptureVolume)
+        );
+        far.pose.translations[0] = Vec3::new(-1000.5, 1.0, 0.0);
+        assert_eq!(
+            c.offer(&far, 1.0).err(),
+            Some(Rejection::OutsideCaptureVolume)
+        );
+        let mut edge = sample(2, 1.0, 0.0);
+        edge.pose.translations[0] = Vec3::new(999.0, 1.0, -999.0);
+        assert!(c.offer(&edge, 1.0).is_ok());
+        assert_eq!(c.counters().outside_capture_volume, 2);
+        assert_eq!(c.counters().rejected(), 2);
+        // Centimetres and a ±10 m volume: ±1000 units.
+        let centimetres = ConditioningConfig {
+            metres_per_unit: 0.01,
+            capture_volume_half_extent_m: 10.0,
+            ..unfiltered()
+        };
+        let mut c = Conditioner::new(2, centimetres);
+        let mut inside = sample(1, 1.0, 0.0);
+        inside.pose.translations[0] = Vec3::new(999.0, 1.0, 0.0);
+        assert!(c.offer(&inside, 1.0).is_ok());
+        inside.sequence = 2;
+        inside.pose.translations[0].x = 1001.0;
+        assert_eq!(
+            c.offer(&inside, 1.0).err(),
+            Some(Rejection::OutsideCaptureVolume)
+        );
+    }
+
+    #[test]
+    fn a_forged_huge_sequence_does_not_overflow_the_gap_count() {
+        let mut c = Conditioner::new(2, unfiltered());
+        assert!(c.offer(&sample(0, 1.0, 0.0), 1.0).is_ok());
+        assert!(
+            c.offer(&sample(u64::MAX - 1, 1.0 + DT, 0.0), 1.0 + DT)
+                .is_ok()
+        );
+        // A restart far behind, then another jump to the top.
+        assert!(
+            c.offer(&sample(0, 1.0 + 2.0 * DT, 0.0), 1.0 + 2.0 * DT)
+                .is_ok()
+        );
+        assert!(
+            c.offer(&sample(u64::MAX, 1.0 + 3.0 * DT, 0.0), 1.0 + 3.0 * DT)
+                .is_ok()
+        );
+        assert_eq!(c.counters().sequence_gaps, u64::MAX);
     }
 
     #[test]

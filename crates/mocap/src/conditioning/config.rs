@@ -23,6 +23,14 @@ pub struct ConditioningConfig {
     /// The One Euro filter on rotations and the root translation; `None` passes accepted
     /// samples through unfiltered.
     pub filter: Option<OneEuroConfig>,
+    /// The capture volume: a root further than this from the origin along any axis is
+    /// rejected ([`Rejection::OutsideCaptureVolume`]), metres. Default 1000 (±1 km).
+    pub capture_volume_half_extent_m: f32,
+    /// Metres per unit of the skeleton the samples are on, to judge the capture volume; set by
+    /// whoever knows the units (the scene, the server). Default 0.001 (millimetres, the
+    /// smallest unit skeletons use), so an unknown unit never shrinks the volume below ±1 km.
+    #[serde(skip)]
+    pub metres_per_unit: f32,
 }
 
 impl Default for ConditioningConfig {
@@ -33,6 +41,8 @@ impl Default for ConditioningConfig {
             angular_speed_policy: AngularSpeedPolicy::RejectSample,
             unit_quaternion_tolerance: 1e-3,
             filter: Some(OneEuroConfig::default()),
+            capture_volume_half_extent_m: 1000.0,
+            metres_per_unit: 0.001,
         }
     }
 }
@@ -62,6 +72,10 @@ pub enum Rejection {
     /// A rotation is not a unit quaternion.
     #[error("non-unit quaternion")]
     NonUnitQuaternion,
+    /// The root is outside the capture volume
+    /// ([`ConditioningConfig::capture_volume_half_extent_m`]).
+    #[error("root outside the capture volume")]
+    OutsideCaptureVolume,
     /// The sequence number was already accepted.
     #[error("duplicate sequence number")]
     Duplicate,
@@ -87,6 +101,8 @@ pub struct ConditionCounters {
     pub non_finite: u64,
     /// Rejected: a non-unit quaternion.
     pub non_unit_quaternion: u64,
+    /// Rejected: the root outside the capture volume.
+    pub outside_capture_volume: u64,
     /// Rejected: a sequence number already accepted.
     pub duplicate: u64,
     /// Rejected: a sequence number older than the newest accepted.
@@ -118,6 +134,7 @@ impl ConditionCounters {
             Rejection::WrongJointSet => &mut self.wrong_joint_set,
             Rejection::NonFinite => &mut self.non_finite,
             Rejection::NonUnitQuaternion => &mut self.non_unit_quaternion,
+            Rejection::OutsideCaptureVolume => &mut self.outside_capture_volume,
             Rejection::Duplicate => &mut self.duplicate,
             Rejection::OutOfOrder => &mut self.out_of_order,
             Rejection::Stale => &mut self.stale,
@@ -140,6 +157,7 @@ impl ConditionCounters {
         self.wrong_joint_set
             + self.non_finite
             + self.non_unit_quaternion
+            + self.outside_capture_volume
             + self.duplicate
             + self.out_of_order
             + self.stale

@@ -4,7 +4,7 @@ use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 
 use crate::clock_sync::{ClockMapper, ClockSync};
 use crate::udp::packet::{self, Packet};
-use crate::{LiveSource, Pose, SampleBuffer, Skeleton, SourceCounters};
+use crate::{AllowedSenders, LiveSource, Pose, SampleBuffer, Skeleton, SourceCounters};
 
 /// Datagrams drained per poll at most, so a flood cannot stall the caller.
 const MAX_DATAGRAMS_PER_POLL: usize = 4096;
@@ -31,12 +31,14 @@ pub struct UdpReceiver {
     clock: ClockMapper,
     buffer: Vec<u8>,
     packet: Packet,
+    senders: AllowedSenders,
     counters: SourceCounters,
 }
 
 impl UdpReceiver {
-    /// Binds a non-blocking socket on `addr` (e.g. `"0.0.0.0:9763"`, or port 0 for any) for poses
-    /// on `skeleton`.
+    /// Binds a non-blocking socket on `addr` (e.g. `"127.0.0.1:9763"`, or port 0 for any) for
+    /// poses on `skeleton`, accepting loopback senders only until [`allowing`](Self::allowing)
+    /// says otherwise ([`ReceiverAccess`](crate::ReceiverAccess) gives both).
     pub fn bind(
         addr: impl ToSocketAddrs,
         skeleton: Skeleton,
@@ -54,8 +56,17 @@ impl UdpReceiver {
             clock: ClockMapper::new(clock_sync),
             buffer: vec![0; RECEIVE_BUFFER_LEN],
             packet: Packet::default(),
+            senders: AllowedSenders::Loopback,
             counters: SourceCounters::default(),
         })
+    }
+
+    /// Accepts datagrams from `senders` (made by [`bind`](Self::bind): loopback only); others
+    /// are dropped and counted as `foreign_sender`.
+    #[must_use]
+    pub fn allowing(mut self, senders: AllowedSenders) -> Self {
+        self.senders = senders;
+        self
     }
 
     /// The address the socket is bound to (to learn the port after binding port 0).
@@ -107,11 +118,16 @@ impl LiveSource for UdpReceiver {
 
     fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         for _ in 0..MAX_DATAGRAMS_PER_POLL {
-            let Some(len) =
+            let Some((len, from)) =
                 crate::net::receive_datagram(&self.socket, &mut self.buffer, &self.name)
             else {
                 break;
             };
+            if !self.senders.permits(from.ip()) {
+                self.counters.foreign_sender += 1;
+                tracing::trace!(source = %self.name, %from, "dropped datagram from a sender not allowed");
+                continue;
+            }
             self.handle_datagram(len, now_s, out);
         }
     }

@@ -6,7 +6,7 @@ use glam::{Quat, Vec3};
 
 use crate::osc::{OscMessage, OscPacket, parse_packet};
 use crate::vmc::{BONE_ADDRESS, BoneMap, OK_ADDRESS, ROOT_ADDRESS, VmcConfig};
-use crate::{LiveSource, Pose, SampleBuffer, Skeleton, SourceCounters};
+use crate::{AllowedSenders, LiveSource, Pose, SampleBuffer, Skeleton, SourceCounters};
 
 /// Datagrams drained per poll at most.
 const MAX_DATAGRAMS_PER_POLL: usize = 4096;
@@ -36,12 +36,14 @@ pub struct VmcReceiver {
     hips: (Vec3, Quat),
     pending: bool,
     next_sequence: u64,
+    senders: AllowedSenders,
     counters: SourceCounters,
     unmapped_bones: u64,
 }
 
 impl VmcReceiver {
-    /// Binds a non-blocking socket on `addr` (VMC's usual port is 39539) for `skeleton`.
+    /// Binds a non-blocking socket on `addr` (VMC's usual port is 39539) for `skeleton`,
+    /// accepting loopback senders only until [`allowing`](Self::allowing) says otherwise.
     pub fn bind(
         addr: impl ToSocketAddrs,
         skeleton: Skeleton,
@@ -65,9 +67,18 @@ impl VmcReceiver {
             hips: (root_offset_m, Quat::IDENTITY),
             pending: false,
             next_sequence: 0,
+            senders: AllowedSenders::Loopback,
             counters: SourceCounters::default(),
             unmapped_bones: 0,
         })
+    }
+
+    /// Accepts datagrams from `senders` (made by [`bind`](Self::bind): loopback only); others
+    /// are dropped and counted as `foreign_sender`.
+    #[must_use]
+    pub fn allowing(mut self, senders: AllowedSenders) -> Self {
+        self.senders = senders;
+        self
     }
 
     /// The address the socket is bound to.
@@ -199,11 +210,16 @@ impl LiveSource for VmcReceiver {
 
     fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         for _ in 0..MAX_DATAGRAMS_PER_POLL {
-            let Some(len) =
+            let Some((len, from)) =
                 crate::net::receive_datagram(&self.socket, &mut self.buffer, &self.name)
             else {
                 break;
             };
+            if !self.senders.permits(from.ip()) {
+                self.counters.foreign_sender += 1;
+                tracing::trace!(source = %self.name, %from, "dropped datagram from a sender not allowed");
+                continue;
+            }
             self.handle_datagram(len, now_s, out);
         }
     }
