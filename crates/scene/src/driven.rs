@@ -5,15 +5,13 @@ use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{LiveSource, Sample, SampleBuffer, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
+use crate::fall::{FallDetector, Posture};
 use crate::source_health::SourceHealth;
 use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
 
 /// A target pelvis faster than this between two samples means the performance jumped (a loop
 /// restarting, a source reconnecting): the character is re-placed at the new pose, m/s.
 const MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S: f32 = 15.0;
-
-/// How long the pelvis must stay below half its standing height to count as fallen, seconds.
-const FALL_HOLD_S: f64 = 0.5;
 
 /// How far to raise a performance so that the character's lowest capsule point, posed at
 /// `layout`, rests on the floor y = 0 instead of sinking below it (mocap puts the foot and toe
@@ -120,8 +118,9 @@ pub struct DrivenCharacter {
     state: CharacterState,
     ground_y_m: f32,
     standing_pelvis_height_m: f32,
-    below_since_s: Option<f64>,
-    fell: bool,
+    fall: FallDetector,
+    /// The head segment's index (the top of the trunk, for the fall test).
+    head_segment: usize,
     nan_events: u64,
     max_body_speed_m_per_s: f32,
     pelvis_max_height_m: f32,
@@ -174,6 +173,10 @@ impl DrivenCharacter {
         track.bridge_start_s = first.capture_time_s;
         track.now_time_s = first.capture_time_s;
         let standing = track.latest.com_m.first().map_or(1.0, |p| p.y - ground_y_m);
+        let head_segment = character
+            .spec()
+            .find(kdcap_physics::SegmentKind::Head)
+            .unwrap_or(n.saturating_sub(1));
         Self {
             name,
             metrics: TrackingMetrics::new(n, n.saturating_sub(1)),
@@ -187,8 +190,8 @@ impl DrivenCharacter {
             state: CharacterState::default(),
             ground_y_m,
             standing_pelvis_height_m: standing.max(0.05),
-            below_since_s: None,
-            fell: false,
+            fall: FallDetector::new(standing.max(0.05)),
+            head_segment,
             nan_events: 0,
             max_body_speed_m_per_s: 0.0,
             pelvis_max_height_m: f32::NEG_INFINITY,
@@ -350,14 +353,23 @@ impl DrivenCharacter {
         let pelvis = self.state.segments.first().map_or(Vec3::ZERO, |s| s.com_m);
         let height = pelvis.y - self.ground_y_m;
         self.pelvis_max_height_m = self.pelvis_max_height_m.max(height);
-        if height < 0.5 * self.standing_pelvis_height_m {
-            let since = *self.below_since_s.get_or_insert(now_s);
-            if now_s - since > FALL_HOLD_S {
-                self.fell = true;
-            }
-        } else {
-            self.below_since_s = None;
-        }
+        let head = self.head_segment;
+        let character = Posture {
+            pelvis_m: pelvis,
+            head_m: self.state.segments.get(head).map_or(pelvis, |s| s.com_m),
+        };
+        let target_pelvis = self.track.now.com_m.first().copied().unwrap_or(pelvis);
+        let performance = Posture {
+            pelvis_m: target_pelvis,
+            head_m: self
+                .track
+                .now
+                .com_m
+                .get(head)
+                .copied()
+                .unwrap_or(target_pelvis),
+        };
+        self.fall.observe(now_s, character, performance);
     }
 
     /// Puts the character at rest on the current performance pose and eases the kinematic
@@ -399,14 +411,21 @@ impl DrivenCharacter {
         self.health.rejections(self.source.as_ref())
     }
 
-    /// The pelvis height above the ground the fall test compares against (at the start), m.
+    /// The performance's pelvis height above the ground at the start, m: the fall test's
+    /// measure of how far below the performance counts as fallen.
     pub fn standing_pelvis_height_m(&self) -> f32 {
         self.standing_pelvis_height_m
     }
 
-    /// Whether the character has fallen so far.
+    /// Whether the character has fallen so far: gone down while its performance did not (see
+    /// the fall module).
     pub fn has_fallen(&self) -> bool {
-        self.fell
+        self.fall.fell_at_s().is_some()
+    }
+
+    /// When the character's first fall began, seconds of simulation time.
+    pub fn fell_at_s(&self) -> Option<f64> {
+        self.fall.fell_at_s()
     }
 
     /// This character's part of the report.
@@ -418,7 +437,8 @@ impl DrivenCharacter {
             tracking_max_m: all.max(),
             root_rms_m: self.metrics.body(0).map_or(0.0, kdcap_kd::ErrorStats::rms),
             joint_rms_rad: self.metrics.all_joints().rms(),
-            fell: self.fell,
+            fell: self.has_fallen(),
+            fell_at_s: self.fell_at_s(),
             nan_events: self.nan_events,
             max_body_speed_mps: f64::from(self.max_body_speed_m_per_s),
             pelvis_max_height_m: if self.pelvis_max_height_m.is_finite() {

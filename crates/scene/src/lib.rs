@@ -27,6 +27,7 @@ mod contact;
 mod controller_commands;
 mod driven;
 mod error;
+mod fall;
 mod faults;
 mod file;
 mod file_limits;

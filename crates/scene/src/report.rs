@@ -49,8 +49,12 @@ pub struct CharacterReport {
     pub root_rms_m: f64,
     /// RMS over all non-root joints and steps of the angle between q̂ and q, radians.
     pub joint_rms_rad: f64,
-    /// Whether the pelvis stayed below half its standing height for more than 0.5 s.
+    /// Whether the character went down while its performance did not: its pelvis far below
+    /// the performance's, or lying while the performance is upright, for more than 0.5 s.
     pub fell: bool,
+    /// When the first fall began, seconds of simulation time (`None` when it did not fall).
+    #[serde(default)]
+    pub fell_at_s: Option<f64>,
     /// Steps at which a non-finite state, target or servo output was met (and not applied).
     pub nan_events: u64,
     /// Largest linear speed of any body's centre of mass at any step, m/s.
@@ -119,7 +123,8 @@ mod tests {
                 tracking_max_m: 0.1,
                 root_rms_m: 0.02,
                 joint_rms_rad: 0.1,
-                fell: false,
+                fell: true,
+                fell_at_s: Some(2.5),
                 nan_events: 0,
                 max_body_speed_mps: 2.0,
                 pelvis_max_height_m: 1.0,
@@ -192,6 +197,7 @@ mod tests {
                 "balance_margin_m_median",
                 "com_outside_fraction",
                 "fell",
+                "fell_at_s",
                 "grasps",
                 "impacts",
                 "joint_rms_rad",
