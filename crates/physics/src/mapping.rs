@@ -1,10 +1,12 @@
-//! Which mocap joint starts which segment: name conventions (CMU, Biovision, Mixamo, the
-//! built-in stand-in skeleton) and optional mapping files for any other skeleton.
+//! Which mocap joint starts which segment: the naming conventions of [`kdcap_mocap::naming`]
+//! (CMU, Mixamo, MocapBank / MotionBuilder, Unity / VMC, Blender, the built-in stand-in
+//! skeleton; see `docs/skeletons.md`) and optional mapping files for any other skeleton.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use kdcap_mocap::Skeleton;
+use kdcap_mocap::naming::{HumanoidBone, HumanoidMap, Limb, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::SegmentKind;
@@ -71,49 +73,46 @@ impl SegmentMapping {
     }
 }
 
-/// Candidate joint names per limb segment, left side; the right side swaps `Left` for
-/// `Right`. Listed most specific first: Mixamo's `LeftShoulder` is the collar bone while CMU's
-/// is the upper arm, so `LeftArm` must win where both exist.
-fn limb_candidates(kind: SegmentKind) -> &'static [&'static str] {
+/// The humanoid bone whose joint starts a limb or head segment (the trunk's come from the
+/// spine chain).
+fn bone_of(kind: SegmentKind) -> Option<HumanoidBone> {
     use SegmentKind as K;
-    match kind {
-        K::LeftUpperArm | K::RightUpperArm => &["LeftArm", "LeftUpArm", "LeftShoulder"],
-        K::LeftForearm | K::RightForearm => &["LeftForeArm", "LeftElbow", "LeftLowArm"],
-        K::LeftHand | K::RightHand => &["LeftHand", "LeftWrist"],
-        K::LeftThigh | K::RightThigh => &["LeftUpLeg", "LeftHip", "LeftThigh"],
-        K::LeftShin | K::RightShin => &["LeftLeg", "LeftKnee", "LeftShin", "LeftLowLeg"],
-        K::LeftFoot | K::RightFoot => &["LeftFoot", "LeftAnkle"],
-        K::LeftToe | K::RightToe => &["LeftToeBase", "LeftToe", "LeftForeFoot"],
-        K::Pelvis | K::Abdomen | K::Chest | K::Head => &[],
-    }
-}
-
-/// Head (+neck) segment: the first neck joint, else the head joint.
-const HEAD_CANDIDATES: [&str; 3] = ["Neck", "Neck1", "Head"];
-
-/// A joint name without a namespace prefix (`mixamorig:LeftArm` → `LeftArm`).
-fn bare_name(name: &str) -> &str {
-    name.rsplit(':').next().unwrap_or(name)
-}
-
-fn find_by_names(skeleton: &Skeleton, names: &[String]) -> Option<usize> {
-    names.iter().find_map(|n| {
-        skeleton
-            .joints
-            .iter()
-            .position(|j| bare_name(&j.name).eq_ignore_ascii_case(n))
-    })
-}
-
-fn limb_names(kind: SegmentKind) -> Vec<String> {
-    let side = match kind.side() {
-        Some(crate::Side::Right) => "Right",
-        _ => "Left",
+    let side = match kind.side()? {
+        crate::Side::Left => Side::Left,
+        crate::Side::Right => Side::Right,
     };
-    limb_candidates(kind)
+    let limb = match kind {
+        K::LeftUpperArm | K::RightUpperArm => Limb::UpperArm,
+        K::LeftForearm | K::RightForearm => Limb::LowerArm,
+        K::LeftHand | K::RightHand => Limb::Hand,
+        K::LeftThigh | K::RightThigh => Limb::UpperLeg,
+        K::LeftShin | K::RightShin => Limb::LowerLeg,
+        K::LeftFoot | K::RightFoot => Limb::Foot,
+        K::LeftToe | K::RightToe => Limb::Toes,
+        K::Pelvis | K::Abdomen | K::Chest | K::Head => return None,
+    };
+    Some(HumanoidBone::Limb(side, limb))
+}
+
+/// The joint names that would start segment `kind` by the conventions of
+/// [`kdcap_mocap::naming`], for error messages: `LeftForeArm / LeftElbow / forearm.L …`.
+pub fn convention_names(kind: SegmentKind) -> String {
+    let Some(HumanoidBone::Limb(side, limb)) = bone_of(kind) else {
+        return match kind {
+            SegmentKind::Head => "Neck / Head".to_owned(),
+            _ => "the spine joints between the root and the neck".to_owned(),
+        };
+    };
+    let names: Vec<String> = limb
+        .part_names()
         .iter()
-        .map(|n| n.replacen("Left", side, 1))
-        .collect()
+        .map(|part| format!("{}{part}", side.word()))
+        .collect();
+    let letter = &side.word()[..1];
+    format!(
+        "{}, or sided as {letter}…, ….{letter}, …_{letter}",
+        names.join(" / ")
+    )
 }
 
 /// The path of joint indices from `ancestor` (exclusive) down to `joint` (exclusive), or
@@ -158,17 +157,20 @@ pub fn detect_start_joints(skeleton: &Skeleton, mapping: Option<&SegmentMapping>
     if !skeleton.joints.is_empty() {
         found.entry(SegmentKind::Pelvis).or_insert(0);
     }
+    let humanoid = HumanoidMap::for_skeleton(skeleton);
     for kind in SegmentKind::ALL {
-        if found.contains_key(&kind) || kind.side().is_none() {
+        if found.contains_key(&kind) {
             continue;
         }
-        if let Some(j) = find_by_names(skeleton, &limb_names(kind)) {
+        if let Some(j) = bone_of(kind).and_then(|bone| humanoid.joint(bone)) {
             found.insert(kind, j);
         }
     }
     if let std::collections::btree_map::Entry::Vacant(entry) = found.entry(SegmentKind::Head) {
-        let names: Vec<String> = HEAD_CANDIDATES.iter().map(|s| (*s).to_owned()).collect();
-        if let Some(j) = find_by_names(skeleton, &names) {
+        if let Some(j) = humanoid
+            .joint(HumanoidBone::Neck)
+            .or_else(|| humanoid.joint(HumanoidBone::Head))
+        {
             entry.insert(j);
         }
     }

@@ -39,7 +39,11 @@ impl Default for BuildOptions {
 #[non_exhaustive]
 pub enum BuildError {
     /// No joint was found for these required segments.
-    #[error("the skeleton lacks segments: {}", names(.missing))]
+    #[error(
+        "the skeleton lacks segments: {} (docs/skeletons.md lists the names known; a mapping \
+         file can name the start joints)",
+        missing_with_names(.missing)
+    )]
     MissingSegments {
         /// The segments that could not be found.
         missing: Vec<SegmentKind>,
@@ -90,12 +94,19 @@ pub enum BuildError {
     },
 }
 
-fn names(kinds: &[SegmentKind]) -> String {
+/// Each missing segment with the joint names that would have started it.
+fn missing_with_names(kinds: &[SegmentKind]) -> String {
     kinds
         .iter()
-        .map(|k| k.name())
+        .map(|k| {
+            format!(
+                "{} (named {})",
+                k.name(),
+                crate::mapping::convention_names(*k)
+            )
+        })
         .collect::<Vec<_>>()
-        .join(", ")
+        .join("; ")
 }
 
 /// One rigid segment of the character.

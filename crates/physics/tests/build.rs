@@ -266,7 +266,7 @@ fn missing_segments_are_named_and_a_mapping_file_fills_them() {
     // Rename the knees so that the shins can't be found by convention.
     let mut sk = clip.skeleton().clone();
     for joint in &mut sk.joints {
-        joint.name = joint.name.replace("Knee", "Tibia");
+        joint.name = joint.name.replace("Knee", "Kneecap");
     }
     let err = CharacterSpec::from_skeleton(&sk, metres_per_unit(&sk), &BuildOptions::default())
         .unwrap_err();
@@ -276,9 +276,16 @@ fn missing_segments_are_named_and_a_mapping_file_fills_them() {
             missing: vec![SegmentKind::LeftShin, SegmentKind::RightShin]
         }
     );
-    assert!(err.to_string().contains("left_shin, right_shin"), "{err}");
+    // The message names each missing segment with the names it looked for.
+    let message = err.to_string();
+    assert!(
+        message.contains("left_shin (named LeftLowerLeg / LeftLeg / LeftShin / LeftKnee")
+            && message.contains("right_shin (named RightLowerLeg")
+            && message.contains("sided as R…, ….R, …_R"),
+        "{err}"
+    );
     let mapping = SegmentMapping::from_ron_str(
-        r#"(start_joints: { LeftShin: "LeftTibia", RightShin: "RightTibia" })"#,
+        r#"(start_joints: { LeftShin: "LeftKneecap", RightShin: "RightKneecap" })"#,
         "<test>",
     )
     .unwrap();

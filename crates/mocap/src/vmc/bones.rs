@@ -1,84 +1,17 @@
-//! Which skeleton joint a VMC (Unity humanoid) bone drives, by a name table.
+//! Which skeleton joint a VMC (Unity humanoid) bone drives, by the naming conventions of
+//! [`crate::naming`].
 
 use std::collections::HashMap;
 
 use crate::Skeleton;
-
-/// The VMC/Unity humanoid bones this table maps, each with the joint names that play its part
-/// in common skeletons, most specific first. Matching ignores ASCII case and any namespace
-/// prefix up to the last `:` (`mixamorig:LeftArm`).
-///
-/// The order matters where names collide between conventions: CMU's `LeftShoulder` is the upper
-/// arm (its clavicle is `LeftCollar`), Mixamo's `LeftShoulder` is the clavicle. Bones are
-/// assigned in table order, each to the first candidate not already taken, so on a CMU skeleton
-/// VMC `LeftShoulder` takes `LeftCollar` and `LeftUpperArm` then takes `LeftShoulder`.
-/// Columns: VMC bone; stand-in performer / Mixamo-like; CMU (3ds Max BVH); others.
-pub const HUMANOID_BONES: &[(&str, &[&str])] = &[
-    ("Hips", &["Hips", "Hip", "Pelvis"]),
-    ("Spine", &["Spine", "LowerBack", "Abdomen"]),
-    ("Chest", &["Chest", "Spine1"]),
-    ("UpperChest", &["UpperChest", "Chest2", "Spine2"]),
-    ("Neck", &["Neck"]),
-    ("Head", &["Head"]),
-    (
-        "LeftShoulder",
-        &["LeftCollar", "LCollar", "LeftClavicle", "LeftShoulder"],
-    ),
-    (
-        "LeftUpperArm",
-        &["LeftUpperArm", "LeftArm", "LeftShoulder", "LeftUpArm"],
-    ),
-    (
-        "LeftLowerArm",
-        &["LeftLowerArm", "LeftForeArm", "LeftElbow"],
-    ),
-    ("LeftHand", &["LeftHand", "LeftWrist"]),
-    (
-        "RightShoulder",
-        &["RightCollar", "RCollar", "RightClavicle", "RightShoulder"],
-    ),
-    (
-        "RightUpperArm",
-        &["RightUpperArm", "RightArm", "RightShoulder", "RightUpArm"],
-    ),
-    (
-        "RightLowerArm",
-        &["RightLowerArm", "RightForeArm", "RightElbow"],
-    ),
-    ("RightHand", &["RightHand", "RightWrist"]),
-    (
-        "LeftUpperLeg",
-        &["LeftUpperLeg", "LeftUpLeg", "LeftHip", "LeftThigh"],
-    ),
-    (
-        "LeftLowerLeg",
-        &["LeftLowerLeg", "LeftLeg", "LeftKnee", "LeftShin"],
-    ),
-    ("LeftFoot", &["LeftFoot", "LeftAnkle"]),
-    (
-        "LeftToes",
-        &["LeftToes", "LeftToeBase", "LeftToe", "LeftForeFoot"],
-    ),
-    (
-        "RightUpperLeg",
-        &["RightUpperLeg", "RightUpLeg", "RightHip", "RightThigh"],
-    ),
-    (
-        "RightLowerLeg",
-        &["RightLowerLeg", "RightLeg", "RightKnee", "RightShin"],
-    ),
-    ("RightFoot", &["RightFoot", "RightAnkle"]),
-    (
-        "RightToes",
-        &["RightToes", "RightToeBase", "RightToe", "RightForeFoot"],
-    ),
-];
+use crate::naming::{HumanoidBone, HumanoidMap};
 
 /// The bone ↔ joint assignment for one skeleton, built once.
 ///
-/// Humanoid bone names resolve through [`HUMANOID_BONES`]; any other bone name (fingers, eyes,
-/// custom bones) resolves to the joint of exactly that name, if it is not a joint the table
-/// already gave to a humanoid bone.
+/// Humanoid bone names resolve through [`HumanoidMap`] (CMU, Mixamo, MocapBank, Unity and
+/// Blender names: see [`crate::naming`]); any other bone name (fingers, eyes, custom bones)
+/// resolves to the joint of exactly that name, if it is not a joint already given to a
+/// humanoid bone.
 #[derive(Debug, Clone)]
 pub struct BoneMap {
     joint_of_bone: HashMap<String, usize>,
@@ -90,20 +23,14 @@ impl BoneMap {
     pub fn for_skeleton(skeleton: &Skeleton) -> Self {
         let mut bone_of_joint: Vec<Option<String>> = vec![None; skeleton.joint_count()];
         let mut joint_of_bone = HashMap::new();
-        for (bone, candidates) in HUMANOID_BONES {
-            let found = candidates.iter().find_map(|candidate| {
-                skeleton.joints.iter().enumerate().position(|(j, joint)| {
-                    bone_of_joint[j].is_none() && same_name(&joint.name, candidate)
-                })
-            });
-            if let Some(j) = found {
-                bone_of_joint[j] = Some((*bone).to_owned());
-                joint_of_bone.insert((*bone).to_owned(), j);
-            }
+        for &(bone, j) in HumanoidMap::for_skeleton(skeleton).bones() {
+            let name = bone.unity_name();
+            bone_of_joint[j] = Some(name.clone());
+            joint_of_bone.insert(name, j);
         }
         for (j, joint) in skeleton.joints.iter().enumerate() {
             let taken = bone_of_joint[j].is_some();
-            let humanoid = HUMANOID_BONES.iter().any(|(bone, _)| *bone == joint.name);
+            let humanoid = HumanoidBone::from_unity_name(&joint.name).is_some();
             if !taken && !humanoid && !joint_of_bone.contains_key(&joint.name) {
                 bone_of_joint[j] = Some(joint.name.clone());
                 joint_of_bone.insert(joint.name.clone(), j);
@@ -129,12 +56,6 @@ impl BoneMap {
     pub fn hips_joint(&self) -> Option<usize> {
         self.joint_for_bone("Hips")
     }
-}
-
-/// Joint names compare without ASCII case and without a `namespace:` prefix.
-fn same_name(joint: &str, candidate: &str) -> bool {
-    let bare = joint.rsplit(':').next().unwrap_or(joint);
-    bare.eq_ignore_ascii_case(candidate)
 }
 
 #[cfg(test)]

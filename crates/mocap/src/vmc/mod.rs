@@ -27,7 +27,7 @@ mod sender;
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
-pub use bones::{BoneMap, HUMANOID_BONES};
+pub use bones::BoneMap;
 pub use receiver::VmcReceiver;
 pub use sender::VmcSender;
 
