@@ -8,6 +8,7 @@
 
 use glam::{Vec2, Vec3};
 use image::{Rgba, RgbaImage};
+use kdcap_mocap::naming::{Side, joint_sides};
 use kdcap_mocap::{Pose, Skeleton, WorldPose};
 
 /// Which way the camera looks at the performer.
@@ -189,19 +190,12 @@ fn figure_points<'a>(
         })
 }
 
-/// The colour of the bone ending at joint `name`.
-fn side_colour(name: &str) -> Rgba<u8> {
-    let lower = name.to_ascii_lowercase();
-    if lower.starts_with("left")
-        || lower.starts_with('l') && name.chars().nth(1).is_some_and(char::is_uppercase)
-    {
-        LEFT
-    } else if lower.starts_with("right")
-        || lower.starts_with('r') && name.chars().nth(1).is_some_and(char::is_uppercase)
-    {
-        RIGHT
-    } else {
-        CENTRE
+/// The colour of a bone on `side` (see [`kdcap_mocap::naming::joint_sides`]).
+fn side_colour(side: Option<Side>) -> Rgba<u8> {
+    match side {
+        Some(Side::Left) => LEFT,
+        Some(Side::Right) => RIGHT,
+        None => CENTRE,
     }
 }
 
@@ -212,15 +206,16 @@ fn draw_figure(
     to_px: &dyn Fn(Vec3) -> Vec2,
 ) {
     // The left side first: the side view looks from the right, so the right side is near.
+    let sides = joint_sides(skeleton);
     let mut order: Vec<usize> = (0..skeleton.joint_count()).collect();
-    order.sort_by_key(|&j| match side_colour(&skeleton.joints[j].name) {
-        c if c == LEFT => 0,
-        c if c == RIGHT => 1,
-        _ => 2,
+    order.sort_by_key(|&j| match sides[j] {
+        Some(Side::Left) => 0,
+        Some(Side::Right) => 1,
+        None => 2,
     });
     for j in order {
         let joint = &skeleton.joints[j];
-        let colour = side_colour(&joint.name);
+        let colour = side_colour(sides[j]);
         let p = world.positions[j];
         if let Some(parent) = joint.parent {
             draw_line(image, to_px(world.positions[parent]), to_px(p), 2, colour);
@@ -335,11 +330,37 @@ mod tests {
     }
 
     #[test]
-    fn sides_are_coloured_by_joint_name() {
-        assert_eq!(side_colour("LeftForeArm"), LEFT);
-        assert_eq!(side_colour("RightUpLeg"), RIGHT);
-        assert_eq!(side_colour("lhumerus"), CENTRE);
-        assert_eq!(side_colour("LHipJoint"), LEFT);
-        assert_eq!(side_colour("Head"), CENTRE);
+    fn sides_are_coloured_by_the_naming_conventions() {
+        let colours = |names: &[&str]| {
+            let skeleton = Skeleton {
+                joints: names
+                    .iter()
+                    .enumerate()
+                    .map(|(i, name)| kdcap_mocap::Joint {
+                        name: (*name).into(),
+                        parent: i.checked_sub(1).map(|_| 0),
+                        offset: Vec3::Y,
+                        channels: vec![],
+                        end_site: None,
+                    })
+                    .collect(),
+            };
+            joint_sides(&skeleton)
+                .into_iter()
+                .map(side_colour)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            colours(&[
+                "mixamorig:Hips",
+                "mixamorig:LeftForeArm",
+                "mixamorig:RightUpLeg",
+                "lhumerus",
+                "LHipJoint",
+                "thigh.R",
+                "Head",
+            ]),
+            [CENTRE, LEFT, RIGHT, LEFT, LEFT, RIGHT, CENTRE]
+        );
     }
 }

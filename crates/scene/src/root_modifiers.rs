@@ -6,16 +6,18 @@
 //! the time shift delays the performance (the character does at `t` what the source does at
 //! `t − time_shift_s`; before `time_shift_s` it holds the first pose).
 //!
-//! **Mirror rule.** Each joint takes the motion of its partner: the joint whose name has
-//! `Left` ↔ `Right` (or `left` ↔ `right`) swapped, or the prefix `L` ↔ `R` followed by a capital,
-//! a digit or `_` (`LHipJoint` ↔ `RHipJoint`, `L_Knee`), or the suffix `_L`/`.L` ↔ `_R`/`.R`.
-//! A joint without a partner in the skeleton is its own. Motion is reflected across the
+//! **Mirror rule.** Each joint takes the motion of its partner: the joint whose name has its
+//! side swapped in the same spelling, by the conventions of [`kdcap_mocap::naming`]
+//! (`Left` ↔ `Right` anywhere, `mixamorig:LeftHand`, `LHipJoint` ↔ `RHipJoint`, `L_Knee`,
+//! `thigh.L` ↔ `thigh.R`, `Hip_L`, CMU's `lfemur` ↔ `rfemur`). A joint without a partner in the
+//! skeleton is its own. Motion is reflected across the
 //! skeleton's sagittal plane: the vertical plane through the root's rest position whose
 //! normal is the rest-pose direction from the right joints to their left partners (X when the
 //! skeleton has no pairs). Rotations `R` become `M R M`; translations keep each joint's own
 //! rest offset plus the reflected deviation of its partner's.
 
 use glam::{Quat, Vec3};
+use kdcap_mocap::naming;
 use kdcap_mocap::{LiveSource, Pose, SampleBuffer, Skeleton};
 use serde::{Deserialize, Serialize};
 
@@ -79,34 +81,8 @@ impl RootModifiers {
 /// The partner of joint name `name` under the mirror rule (the swapped name, which may not
 /// exist in the skeleton) and whether `name` is the left one.
 fn partner_name(name: &str) -> Option<(String, bool)> {
-    for (left, right) in [("Left", "Right"), ("left", "right")] {
-        if name.contains(left) {
-            return Some((name.replacen(left, right, 1), true));
-        }
-        if name.contains(right) {
-            return Some((name.replacen(right, left, 1), false));
-        }
-    }
-    let capital_next = |rest: &&str| {
-        rest.chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == '_')
-    };
-    if let Some(rest) = name.strip_prefix('L').filter(capital_next) {
-        return Some((format!("R{rest}"), true));
-    }
-    if let Some(rest) = name.strip_prefix('R').filter(capital_next) {
-        return Some((format!("L{rest}"), false));
-    }
-    for (left, right) in [("_L", "_R"), (".L", ".R")] {
-        if let Some(stem) = name.strip_suffix(left) {
-            return Some((format!("{stem}{right}"), true));
-        }
-        if let Some(stem) = name.strip_suffix(right) {
-            return Some((format!("{stem}{left}"), false));
-        }
-    }
-    None
+    let side = naming::name_side(name)?;
+    Some((naming::mirrored_name(name)?, side == naming::Side::Left))
 }
 
 /// The mirror of one skeleton: each joint's partner and the reflection.
@@ -370,6 +346,9 @@ mod tests {
             ("hand.L", "hand.R"),
             ("thigh_R", "thigh_L"),
             ("upperarm_left", "upperarm_right"),
+            ("mixamorig:LeftToe_End", "mixamorig:RightToe_End"),
+            ("lfemur", "rfemur"),
+            ("Wrist_L", "Wrist_R"),
         ] {
             assert_eq!(partner_name(a).map(|p| p.0).as_deref(), Some(b), "{a}");
         }
