@@ -1,6 +1,8 @@
 //! `kdcap serve` and `kdcap join` as real processes on loopback: two actors play the tug of
 //! war for 30 s and agree with the server on the state; a client killed mid-session comes
-//! back to its character; wrong, missing and untrusted credentials are refused.
+//! back to its character; wrong, missing and untrusted credentials are refused; a played
+//! character is refused to a second join, or with take-over allowed its first client exits
+//! saying why.
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
@@ -27,6 +29,11 @@ struct Served {
 }
 
 fn serve(scene: &Path, seconds: f64, dir: &Path) -> Served {
+    serve_with(scene, seconds, dir, &[])
+}
+
+/// [`serve`] with `extra` arguments.
+fn serve_with(scene: &Path, seconds: f64, dir: &Path, extra: &[&str]) -> Served {
     let report = dir.join("server.json");
     let mut child = kdcap_command()
         .args([
@@ -43,6 +50,7 @@ fn serve(scene: &Path, seconds: f64, dir: &Path) -> Served {
             report.to_str().unwrap(),
         ])
         .args(["--cert-dir", dir.join("certs").to_str().unwrap()])
+        .args(extra)
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
@@ -191,7 +199,8 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("two.ron");
     std::fs::write(&scene, TWO_CHARACTERS).unwrap();
-    let served = serve(&scene, 12.0, dir.path());
+    // The killed client comes back before the server's idle timeout frees its character.
+    let served = serve_with(&scene, 12.0, dir.path(), &["--allow-takeover"]);
     let creds = credentials(&served);
     let report = dir.path().join("left.json");
     let mut first = join(&served, "left", "standin:stroll", &report, &creds)
@@ -267,6 +276,70 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
     assert_eq!(link(&server, "right")["joins"], 0);
     for c in server["scene"]["characters"].as_array().unwrap() {
         assert_eq!(c["nan_events"], 0, "{c}");
+    }
+}
+
+#[test]
+fn a_played_character_is_refused_and_a_replaced_client_exits_saying_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("two.ron");
+    std::fs::write(&scene, TWO_CHARACTERS).unwrap();
+    for takeover in [false, true] {
+        let run = dir
+            .path()
+            .join(if takeover { "takeover" } else { "refuse" });
+        std::fs::create_dir_all(&run).unwrap();
+        let extra: &[&str] = if takeover { &["--allow-takeover"] } else { &[] };
+        let served = serve_with(&scene, 5.0, &run, extra);
+        let creds = credentials(&served);
+        let first = join(
+            &served,
+            "left",
+            "standin:stroll",
+            &run.join("first.json"),
+            &creds,
+        )
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+        std::thread::sleep(Duration::from_millis(1500));
+        let second = join(
+            &served,
+            "left",
+            "standin:stroll",
+            &run.join("second.json"),
+            &creds,
+        )
+        .output()
+        .unwrap();
+        let first = first.wait_with_output().unwrap();
+        let (first_err, second_err) = (
+            String::from_utf8_lossy(&first.stderr),
+            String::from_utf8_lossy(&second.stderr),
+        );
+        let mut child = served.child;
+        assert!(child.wait().unwrap().success());
+        let server = read_json(&served.report);
+        if takeover {
+            ok(&second);
+            assert!(!first.status.success(), "the replaced client: {first_err}");
+            assert!(
+                first_err.contains("replaced: character `left` taken over by a new join"),
+                "{first_err}"
+            );
+            assert_eq!(server["takeovers"], 1, "{server}");
+            assert_eq!(link(&server, "left")["joins"], 2);
+        } else {
+            ok(&first);
+            assert!(!second.status.success(), "the second join: {second_err}");
+            assert!(
+                second_err.contains("character `left` is already played"),
+                "{second_err}"
+            );
+            assert!(second_err.contains("--allow-takeover"), "{second_err}");
+            assert_eq!(server["takeovers"], 0, "{server}");
+            assert_eq!(link(&server, "left")["joins"], 1);
+        }
     }
 }
 

@@ -2,6 +2,8 @@
 //! (and count) datagrams from any sender not on their allow-list — here a second loopback
 //! address, 127.0.0.2, stands in for a machine on the LAN.
 
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
+
 use std::net::{IpAddr, UdpSocket};
 use std::time::{Duration, Instant};
 

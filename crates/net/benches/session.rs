@@ -39,6 +39,8 @@ fn session(clients: usize, seconds: f64) -> (ServerReport, Vec<kdcap_net::Client
         fingerprint: server.fingerprint().to_owned(),
         source: ClientSource::Standin("default".into()),
         seconds: None,
+        receiver_access: kdcap_mocap::ReceiverAccess::default(),
+        source_rate_hz: None,
         view: None,
     };
     let threads: Vec<_> = (0..clients)

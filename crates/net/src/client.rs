@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use kdcap_mocap::{LiveSource, SampleBuffer, monotonic_now_s};
+use kdcap_mocap::{LiveSource, ReceiverAccess, SampleBuffer, monotonic_now_s};
 use tokio::sync::mpsc;
 
 use crate::NetError;
@@ -15,7 +15,9 @@ use crate::client_source::{ClientSource, SourceClock};
 use crate::clock::{ClockEstimator, percentile};
 use crate::control::{ControlMessage, Welcome, read_message, write_message};
 use crate::datagram::{Datagram, SampleDatagram, decode_datagram};
+use crate::pacing::Pacer;
 use crate::report::{ClientReport, ReceivedCharacter, StepHash};
+use crate::server::session::CLOSE_REPLACED;
 use crate::server::session::lock;
 use crate::server::transport_config;
 use crate::tls::{SERVER_NAME, quic_client_config};
@@ -26,6 +28,9 @@ const INITIAL_PROBES: u32 = 8;
 const PROBE_INTERVAL: Duration = Duration::from_millis(250);
 /// How often the streaming thread polls its source.
 const SOURCE_POLL: Duration = Duration::from_micros(500);
+/// The rate a receiver's samples are forwarded at unless told (`--source-rate`): a usual
+/// mocap and VMC rate.
+pub const DEFAULT_RECEIVER_RATE_HZ: f64 = 120.0;
 
 /// Settings of a client.
 #[derive(Debug, Clone)]
@@ -40,6 +45,12 @@ pub struct ClientConfig {
     pub fingerprint: String,
     /// What to stream.
     pub source: ClientSource,
+    /// Where a `udp:`/`vmc:` source listens and whom it hears (default: loopback only).
+    pub receiver_access: ReceiverAccess,
+    /// A `udp:`/`vmc:` source's samples are forwarded at this rate at most (the newest
+    /// go, older ones in between are superseded); `None`: [`DEFAULT_RECEIVER_RATE_HZ`].
+    /// Playback sources run at their own frame rate.
+    pub source_rate_hz: Option<f64>,
     /// Wall-clock seconds to stay; `None`: until the server ends the session.
     pub seconds: Option<f64>,
     /// Where to hand the welcome and every state received (a viewer); `None`: only count.
@@ -182,6 +193,13 @@ async fn answer_ping(send: &mut quinn::SendStream, id: u32, sent_s: f64) -> Resu
 }
 
 async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
+    let rate_hz = config.source_rate_hz.unwrap_or(DEFAULT_RECEIVER_RATE_HZ);
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(NetError::BadOption {
+            field: "--source-rate".into(),
+            reason: format!("{rate_hz} must be a positive number of samples per second"),
+        });
+    }
     let started_s = monotonic_now_s();
     let (endpoint, connection) = connect(config).await?;
     let (mut send, mut recv) = connection
@@ -195,16 +213,19 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
         let _ = view.welcome.send(welcome.clone());
         view.states.clone()
     });
-    let (source, clock) =
-        config
-            .source
-            .open(&welcome.skeleton, welcome.skeleton_id, monotonic_now_s())?;
+    let (source, clock) = config.source.open(
+        &welcome.skeleton,
+        welcome.skeleton_id,
+        monotonic_now_s(),
+        &config.receiver_access,
+    )?;
     let mut estimator = ClockEstimator::default();
     initial_sync(&mut send, &mut recv, &mut estimator).await?;
     let offset = Arc::new(Mutex::new(estimator.offset_s().unwrap_or(0.0)));
     let stop = Arc::new(AtomicBool::new(false));
     let sent = Arc::new(AtomicU64::new(0));
     let unsent = Arc::new(AtomicU64::new(0));
+    let paced = Arc::new(AtomicU64::new(0));
     let streamer = {
         let stream = Streamer {
             connection: connection.clone(),
@@ -213,6 +234,11 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
             stop: stop.clone(),
             sent: sent.clone(),
             unsent: unsent.clone(),
+            paced: paced.clone(),
+            pacer: config
+                .source
+                .is_receiver()
+                .then(|| Pacer::new(rate_hz, monotonic_now_s())),
         };
         std::thread::Builder::new()
             .name("kdcap-net-stream".into())
@@ -228,22 +254,29 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
         downlink.clone(),
         states_feed,
     ));
-    let (end_reason, session_end) =
-        control_loop(config, &mut send, recv, &mut estimator, &offset, started_s).await;
-    // Closed here before the session ended: the viewer went away (see `receive_states`).
-    let end_reason = if matches!(
-        connection.close_reason(),
-        Some(quinn::ConnectionError::LocallyClosed)
-    ) {
-        "viewer closed".to_owned()
-    } else {
-        end_reason
-    };
+    let ended = control_loop(config, &mut send, recv, &mut estimator, &offset, started_s).await;
+    let close_reason = connection.close_reason();
     stop.store(true, Ordering::Relaxed);
     let _ = streamer.join();
     receiver.abort();
     connection.close(0_u32.into(), b"client done");
     let _ = tokio::time::timeout(Duration::from_secs(1), endpoint.wait_idle()).await;
+    let (end_reason, session_end) = match (ended, close_reason) {
+        (Ended::Replaced(reason), _) => return Err(NetError::Replaced(reason)),
+        // Replaced, though the message did not arrive before the close.
+        (_, Some(quinn::ConnectionError::ApplicationClosed(close)))
+            if close.error_code == CLOSE_REPLACED.into() =>
+        {
+            return Err(NetError::Replaced(
+                String::from_utf8_lossy(&close.reason).into_owned(),
+            ));
+        }
+        // Closed here before the session ended: the viewer went away (see `receive_states`).
+        (Ended::Over(_, session_end), Some(quinn::ConnectionError::LocallyClosed)) => {
+            ("viewer closed".to_owned(), session_end)
+        }
+        (Ended::Over(reason, session_end), _) => (reason, session_end),
+    };
     let wall_seconds = monotonic_now_s() - started_s;
     let down = lock(&downlink);
     let every = u64::from(welcome.state_every_steps.max(1));
@@ -259,6 +292,7 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
         client_id: welcome.client_id,
         samples_sent: sent.load(Ordering::Relaxed),
         samples_unsent: unsent.load(Ordering::Relaxed),
+        samples_superseded: paced.load(Ordering::Relaxed),
         states_received: down.states,
         objects_received: down.objects,
         datagrams_malformed: down.malformed,
@@ -286,8 +320,15 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
     })
 }
 
-/// Probes the clock, answers the server's pings, waits for the end; returns why it ended
-/// and the server's end-of-session step and hash when it sent them.
+/// How a client's session ended.
+enum Ended {
+    /// Why, and the server's end-of-session step and hash when it sent them.
+    Over(String, Option<StepHash>),
+    /// Another join took the character over; the server's reason.
+    Replaced(String),
+}
+
+/// Probes the clock, answers the server's pings, waits for the end; says how it ended.
 async fn control_loop(
     config: &ClientConfig,
     send: &mut quinn::SendStream,
@@ -295,7 +336,7 @@ async fn control_loop(
     estimator: &mut ClockEstimator,
     offset: &Mutex<f64>,
     started_s: f64,
-) -> (String, Option<StepHash>) {
+) -> Ended {
     let (tx, mut rx) = mpsc::channel(64);
     let reader = tokio::spawn(async move {
         loop {
@@ -328,6 +369,10 @@ async fn control_loop(
                         *lock(offset) = o;
                     }
                 }
+                Some(Ok(Some(ControlMessage::Replaced { reason }))) => {
+                    reader.abort();
+                    return Ended::Replaced(reason);
+                }
                 Some(Ok(Some(ControlMessage::End { step, state_hash }))) => {
                     session_end = Some(StepHash { step, state_hash: format!("{state_hash:016x}") });
                     break "server ended the session".to_owned();
@@ -354,7 +399,7 @@ async fn control_loop(
         }
     };
     reader.abort();
-    (reason, session_end)
+    Ended::Over(reason, session_end)
 }
 
 async fn receive_states(
@@ -438,10 +483,14 @@ struct Streamer {
     stop: Arc<AtomicBool>,
     sent: Arc<AtomicU64>,
     unsent: Arc<AtomicU64>,
+    /// Samples superseded by newer ones before they could go (pacing).
+    paced: Arc<AtomicU64>,
+    /// Paces a receiver's samples to the source's rate; `None` for playback.
+    pacer: Option<Pacer>,
 }
 
 impl Streamer {
-    fn run(self, mut source: Box<dyn LiveSource>, clock: SourceClock) {
+    fn run(mut self, mut source: Box<dyn LiveSource>, clock: SourceClock) {
         let mut samples = SampleBuffer::new();
         let mut datagram = SampleDatagram {
             client_id: self.client_id,
@@ -458,7 +507,13 @@ impl Streamer {
             samples.clear();
             source.poll(poll_s, &mut samples);
             let offset = *lock(&self.offset);
-            for sample in &samples {
+            let allowed = self
+                .pacer
+                .as_mut()
+                .map_or(samples.len(), |p| p.allow(samples.len(), now));
+            let superseded = samples.len() - allowed;
+            self.paced.fetch_add(superseded as u64, Ordering::Relaxed);
+            for sample in samples.iter().skip(superseded) {
                 let Some(&root) = sample.pose.translations.first() else {
                     continue;
                 };

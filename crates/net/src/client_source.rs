@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use kdcap_mocap::udp::{UdpReceiver, packet::skeleton_id};
 use kdcap_mocap::vmc::{VmcConfig, VmcReceiver};
-use kdcap_mocap::{ClockSync, LiveSource, Skeleton};
+use kdcap_mocap::{ClockSync, LiveSource, ReceiverAccess, Skeleton};
 use kdcap_scene::{SourceSpec, open_source};
 
 use crate::NetError;
@@ -18,9 +18,11 @@ pub enum ClientSource {
     /// `standin:NAME` or `standin:FILE`: the stand-in performer playing a built-in script
     /// (`tug_of_war`, `stroll`, …) or a script file (RON), looping.
     Standin(PathBuf),
-    /// `udp:PORT`: kdcap pose packets received on a local UDP port (`kdcap mocap stream`).
+    /// `udp:PORT`: kdcap pose packets received on a local UDP port (`kdcap mocap stream`);
+    /// bound and filtered by the client's [`ReceiverAccess`].
     Udp(u16),
-    /// `vmc:PORT`: VMC (OSC) bone messages received on a local UDP port, positions in metres.
+    /// `vmc:PORT`: VMC (OSC) bone messages received on a local UDP port, positions in metres;
+    /// bound and filtered by the client's [`ReceiverAccess`].
     Vmc(u16),
 }
 
@@ -57,16 +59,23 @@ pub(crate) enum SourceClock {
 }
 
 impl ClientSource {
+    /// Whether the source is a receiver of samples from another program (whose rate the
+    /// client cannot vouch for), rather than a playback it makes itself.
+    pub fn is_receiver(&self) -> bool {
+        matches!(self, Self::Udp(_) | Self::Vmc(_))
+    }
+
     /// Opens the source for a character on `skeleton` (with id `id`): a clip or script must
-    /// be on the same skeleton; receivers take it as theirs.
+    /// be on the same skeleton; receivers take it as theirs, bound and filtered by `access`.
     pub(crate) fn open(
         &self,
         skeleton: &Skeleton,
         id: u32,
         start_s: f64,
+        access: &ReceiverAccess,
     ) -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
         let receiver_error = |port: u16, e: std::io::Error| NetError::Socket {
-            what: format!("binding UDP port {port}"),
+            what: format!("binding UDP {}", access.socket_addr(port)),
             source: e,
         };
         let playback = |spec: SourceSpec| -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
@@ -95,17 +104,22 @@ impl ClientSource {
             }
             Self::Udp(port) => {
                 let receiver = UdpReceiver::bind(
-                    ("0.0.0.0", *port),
+                    access.socket_addr(*port),
                     skeleton.clone(),
                     ClockSync::EstimateOffset,
                 )
-                .map_err(|e| receiver_error(*port, e))?;
+                .map_err(|e| receiver_error(*port, e))?
+                .allowing(access.senders().clone());
                 Ok((Box::new(receiver), SourceClock::Monotonic))
             }
             Self::Vmc(port) => {
-                let receiver =
-                    VmcReceiver::bind(("0.0.0.0", *port), skeleton.clone(), VmcConfig::default())
-                        .map_err(|e| receiver_error(*port, e))?;
+                let receiver = VmcReceiver::bind(
+                    access.socket_addr(*port),
+                    skeleton.clone(),
+                    VmcConfig::default(),
+                )
+                .map_err(|e| receiver_error(*port, e))?
+                .allowing(access.senders().clone());
                 Ok((Box::new(receiver), SourceClock::Monotonic))
             }
         }
@@ -137,6 +151,20 @@ mod tests {
         for bad in ["clip:", "udp:x", "udp:70000", "tape:1", "nothing"] {
             let err = bad.parse::<ClientSource>().unwrap_err();
             assert!(err.contains(bad), "{err}");
+        }
+    }
+
+    #[test]
+    fn receivers_bind_loopback_unless_told() {
+        let skeleton = Skeleton { joints: vec![] };
+        for source in [ClientSource::Udp(0), ClientSource::Vmc(0)] {
+            let (opened, _) = source
+                .open(&skeleton, 0, 0.0, &ReceiverAccess::default())
+                .unwrap();
+            let port: u16 = opened.name()[4..].parse().unwrap();
+            // Bound to 127.0.0.1 only: the port is still free on another loopback address.
+            std::net::UdpSocket::bind(("127.0.0.2", port))
+                .unwrap_or_else(|e| panic!("{}: {e}", opened.name()));
         }
     }
 }

@@ -54,6 +54,12 @@ pub enum ControlMessage {
         /// Why, in words.
         reason: String,
     },
+    /// Server → client: another join took this client's character over (the server allows
+    /// take-over: `kdcap serve --allow-takeover`); the server closes the connection after it.
+    Replaced {
+        /// Why, in words.
+        reason: String,
+    },
     /// Server → client: the session is over.
     End {
         /// The last step simulated.
@@ -91,6 +97,7 @@ const KIND_PING: u8 = 4;
 const KIND_PONG: u8 = 5;
 const KIND_LEAVE: u8 = 6;
 const KIND_END: u8 = 7;
+const KIND_REPLACED: u8 = 8;
 
 /// Truncates `s` to at most `limit` bytes on a character boundary.
 pub(crate) fn clipped(s: &str, limit: usize) -> &str {
@@ -150,6 +157,10 @@ impl ControlMessage {
             }
             Self::Leave { reason } => {
                 body.u8(KIND_LEAVE);
+                body.string(&short(reason));
+            }
+            Self::Replaced { reason } => {
+                body.u8(KIND_REPLACED);
                 body.string(&short(reason));
             }
             Self::End { step, state_hash } => {
@@ -239,6 +250,9 @@ pub fn decode_control(body: &[u8]) -> Result<ControlMessage, WireError> {
             replied_s: r.f64()?,
         },
         KIND_LEAVE => ControlMessage::Leave {
+            reason: r.string("reason", MAX_SHORT_STRING)?,
+        },
+        KIND_REPLACED => ControlMessage::Replaced {
             reason: r.string("reason", MAX_SHORT_STRING)?,
         },
         KIND_END => ControlMessage::End {
@@ -342,6 +356,9 @@ mod tests {
             },
             ControlMessage::Leave {
                 reason: "bye".into(),
+            },
+            ControlMessage::Replaced {
+                reason: "taken over".into(),
             },
             ControlMessage::End {
                 step: 14_400,

@@ -45,6 +45,9 @@ pub enum NetError {
     /// The server refused the join.
     #[error("the server refused the join: {0}")]
     Refused(String),
+    /// Another join took the character over (the server allows take-over).
+    #[error("replaced: {0}")]
+    Replaced(String),
     /// The scene could not be loaded or built.
     #[error(transparent)]
     Scene(#[from] kdcap_scene::SceneError),

@@ -30,6 +30,7 @@ pub mod control;
 pub mod datagram;
 mod error;
 mod net_source;
+mod pacing;
 mod report;
 mod server;
 mod skeleton_codec;

@@ -96,6 +96,7 @@ impl NetSource {
             wrong_joint_set: a.wrong_joint_set + b.wrong_joint_set,
             non_finite: a.non_finite + b.non_finite,
             non_unit_quaternion: a.non_unit_quaternion + b.non_unit_quaternion,
+            outside_capture_volume: a.outside_capture_volume + b.outside_capture_volume,
             duplicate: a.duplicate + b.duplicate,
             out_of_order: a.out_of_order + b.out_of_order,
             stale: a.stale + b.stale,

@@ -17,6 +17,14 @@ pub struct ServerReport {
     pub refusals: Vec<String>,
     /// Connections that never sent a valid join in time, or broke the protocol.
     pub protocol_errors: u64,
+    /// Connection attempts answered with a QUIC Retry (address validation: a sender must
+    /// prove it receives at its address before the server keeps any state for it).
+    pub retries_sent: u64,
+    /// Validated connection attempts refused because too many handshakes and joins were
+    /// already under way (`ServerConfig::max_pending_handshakes`).
+    pub handshakes_refused: u64,
+    /// Joins that took a played character over (`kdcap serve --allow-takeover`).
+    pub takeovers: u64,
     /// The state went out every this many physics steps.
     pub state_every_steps: u64,
     /// State and objects datagrams sent (all characters and objects, all clients).
@@ -98,6 +106,10 @@ pub struct ClientReport {
     pub samples_sent: u64,
     /// Samples the connection refused to send (too large, no datagram support).
     pub samples_unsent: u64,
+    /// A receiver's samples not forwarded because newer ones superseded them: more arrived
+    /// than the source's rate (`kdcap join --source-rate`).
+    #[serde(default)]
+    pub samples_superseded: u64,
     /// State datagrams received (all characters).
     pub states_received: u64,
     /// Objects datagrams received (scene objects' poses, all batches).

@@ -63,7 +63,7 @@ fn datagram_seeds_decode_as_documented() {
 #[test]
 fn control_seeds_decode_as_documented() {
     let files = seeds("control");
-    assert_eq!(files.len(), 6);
+    assert_eq!(files.len(), 7);
     for (name, bytes) in files {
         let message = decode_control(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
         if let ControlMessage::Welcome(w) = &message {

@@ -199,35 +199,18 @@ const FLOOD: u64 = 400;
 /// samples with another client's id, a state) and a flood of samples, and leaves; returns how
 /// many garbage datagrams it sent.
 fn garbage_client(server: &common::RunningServer) -> u64 {
-    use kdcap_net::control::{ControlMessage, decode_control};
     use kdcap_net::datagram::{SampleDatagram, SegmentPose, StateDatagram};
     let runtime = tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()
         .unwrap();
     runtime.block_on(async {
-        let mut endpoint = quinn::Endpoint::client("127.0.0.1:0".parse().unwrap()).unwrap();
-        endpoint.set_default_client_config(
-            kdcap_net::tls::quic_client_config(&server.fingerprint).unwrap(),
-        );
-        let connection = endpoint
-            .connect(server.addr, kdcap_net::tls::SERVER_NAME)
-            .unwrap()
-            .await
-            .unwrap();
-        let (mut send, mut recv) = connection.open_bi().await.unwrap();
-        let join = ControlMessage::Join {
-            token: server.token.clone(),
-            character: "right".into(),
-        };
-        send.write_all(&join.encode().unwrap()).await.unwrap();
-        let mut prefix = [0; 4];
-        recv.read_exact(&mut prefix).await.unwrap();
-        let mut body = vec![0; u32::from_le_bytes(prefix) as usize];
-        recv.read_exact(&mut body).await.unwrap();
-        let ControlMessage::Welcome(welcome) = decode_control(&body).unwrap() else {
-            panic!("not welcomed");
-        };
+        let common::RawClient {
+            endpoint,
+            connection,
+            welcome,
+            control: _control,
+        } = common::raw_join(server, "right").await;
         let joints = welcome.skeleton.joint_count();
         let mut sent = 0;
         let mut rng = common::Rng(99);
@@ -372,14 +355,18 @@ fn connections_beyond_the_limit_are_refused() {
     let first = client(&server, "left", "tug_of_war");
     let first = std::thread::spawn(move || run_client(&first).unwrap());
     std::thread::sleep(Duration::from_secs(1));
+    // The place is counted once the join is accepted: the second client is told why.
     match run_client(&client(&server, "right", "stroll")) {
-        Err(NetError::Connection(reason)) => assert!(reason.contains("refused"), "{reason}"),
-        other => panic!("a second connection over the limit of one: {other:?}"),
+        Err(NetError::Refused(reason)) => assert!(
+            reason.contains("too many clients (1 at most; kdcap serve --max-clients)"),
+            "{reason}"
+        ),
+        other => panic!("a second client over the limit of one: {other:?}"),
     }
     let first = first.join().unwrap();
     let report = server.thread.join().unwrap();
     assert_eq!(report.refused_joins, 1, "{:?}", report.refusals);
-    assert!(report.refusals[0].contains("too many connections"));
+    assert!(report.refusals[0].contains("too many clients"));
     check_hash_agrees(&first, &report);
     assert_eq!(report.clients[1].joins, 0);
 }

@@ -60,6 +60,6 @@ pub use runner::{
     run_world_observed, run_world_with_commands, world_report,
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
-pub use sources::{OpenedSource, open_source};
+pub use sources::{OpenedSource, open_source, open_source_with};
 pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
 pub use world::{RunOptions, World, open_scene_sources};

@@ -1,5 +1,7 @@
 //! A scene character driven live over the network: `Udp(port: …, skeleton: "…")` opens a
-//! conditioned kdcap UDP receiver for the skeleton of a BVH file.
+//! conditioned kdcap UDP receiver for the skeleton of a BVH file, bound and filtered by the
+//! run's [`ReceiverAccess`] (loopback only unless `kdcap run --bind/--allow-sender`; the
+//! stream is unauthenticated). Roots outside the capture volume are rejected.
 //!
 //! The receiver puts the sender's timestamps on the simulation clock (offset estimation), so a
 //! live source is meant for real-time runs (the GUI); a headless run, faster than real time,
@@ -10,8 +12,8 @@ use std::path::Path;
 
 use kdcap_mocap::udp::UdpReceiver;
 use kdcap_mocap::{
-    ClockSync, ConditionCounters, Conditioned, ConditioningConfig, LiveSource, Pose, Sample,
-    SampleBuffer, Skeleton, SourceCounters, UnitScale, read_bvh_file,
+    ClockSync, ConditionCounters, Conditioned, ConditioningConfig, LiveSource, Pose,
+    ReceiverAccess, Sample, SampleBuffer, Skeleton, SourceCounters, UnitScale, read_bvh_file,
 };
 
 use crate::{OpenedSource, SceneError};
@@ -54,12 +56,13 @@ impl LiveSource for WithStartPose {
     }
 }
 
-/// Opens a UDP receiver on `port` (all interfaces) for the skeleton of the BVH file
-/// `skeleton` (path resolved); `unit_scale` overrides the detected metres per unit.
+/// Opens a UDP receiver on `port` (address and senders from `access`) for the skeleton of the
+/// BVH file `skeleton` (path resolved); `unit_scale` overrides the detected metres per unit.
 pub(crate) fn open_udp(
     port: u16,
     skeleton: &Path,
     unit_scale: Option<f32>,
+    access: &ReceiverAccess,
 ) -> Result<OpenedSource, SceneError> {
     let source_error = |reason: String| SceneError::Source {
         path: skeleton.to_owned(),
@@ -69,15 +72,17 @@ pub(crate) fn open_udp(
     let metres_per_unit =
         unit_scale.unwrap_or_else(|| UnitScale::detect(clip.skeleton()).metres_per_unit as f32);
     let start = clip.pose(0);
-    let receiver = UdpReceiver::bind(
-        ("0.0.0.0", port),
-        clip.skeleton().clone(),
-        ClockSync::EstimateOffset,
-    )
-    .map_err(|e| source_error(format!("cannot receive on UDP port {port}: {e}")))?;
+    let addr = access.socket_addr(port);
+    let receiver = UdpReceiver::bind(addr, clip.skeleton().clone(), ClockSync::EstimateOffset)
+        .map_err(|e| source_error(format!("cannot receive on UDP {addr}: {e}")))?
+        .allowing(access.senders().clone());
+    let conditioning = ConditioningConfig {
+        metres_per_unit,
+        ..ConditioningConfig::default()
+    };
     Ok(OpenedSource {
         source: Box::new(WithStartPose {
-            inner: Conditioned::new(receiver, ConditioningConfig::default()),
+            inner: Conditioned::new(receiver, conditioning),
             start: Some(start),
         }),
         metres_per_unit,

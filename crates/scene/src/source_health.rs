@@ -33,6 +33,10 @@ pub struct SampleRejections {
     pub stale: u64,
     /// A joint turning faster than the plausible limit.
     pub angular_speed: u64,
+    /// A root outside the capture volume (±1 km by default).
+    pub outside_capture_volume: u64,
+    /// Datagrams from a sender not on the receiver's allow-list (network sources).
+    pub foreign_sender: u64,
 }
 
 impl SampleRejections {
@@ -47,6 +51,8 @@ impl SampleRejections {
             + self.out_of_order
             + self.stale
             + self.angular_speed
+            + self.outside_capture_volume
+            + self.foreign_sender
     }
 
     /// Adds `other`'s counts, reason by reason (to sum over characters or runs).
@@ -60,6 +66,8 @@ impl SampleRejections {
         self.out_of_order += other.out_of_order;
         self.stale += other.stale;
         self.angular_speed += other.angular_speed;
+        self.outside_capture_volume += other.outside_capture_volume;
+        self.foreign_sender += other.foreign_sender;
     }
 
     fn add_conditioning(&mut self, c: &ConditionCounters) {
@@ -70,6 +78,7 @@ impl SampleRejections {
         self.out_of_order += c.out_of_order;
         self.stale += c.stale;
         self.angular_speed += c.angular_speed;
+        self.outside_capture_volume += c.outside_capture_volume;
     }
 }
 
@@ -174,6 +183,14 @@ impl SourceHealth {
             (r.out_of_order, "out of order"),
             (r.stale, "too old or from the future (a sender clock jump?)"),
             (r.angular_speed, "turning implausibly fast"),
+            (
+                r.outside_capture_volume,
+                "with the root outside the capture volume",
+            ),
+            (
+                r.foreign_sender,
+                "from senders not allowed (--allow-sender)",
+            ),
         ];
         let rejected: Vec<String> = reasons
             .iter()
@@ -198,6 +215,7 @@ impl SourceHealth {
         let s = source.source_counters();
         all.malformed += s.malformed;
         all.wrong_skeleton += s.wrong_skeleton;
+        all.foreign_sender += s.foreign_sender;
         if let Some(c) = source.condition_counters() {
             all.add_conditioning(&c);
         }
@@ -224,6 +242,8 @@ mod tests {
             out_of_order: 7,
             stale: 8,
             angular_speed: 9,
+            outside_capture_volume: 10,
+            foreign_sender: 11,
         };
         let mut sum = a;
         sum.add(&a);

@@ -1,7 +1,8 @@
 //! Opening a character's live source from its [`SourceSpec`].
 
 use kdcap_mocap::{
-    ClipPlayback, Conditioned, ConditioningConfig, LiveSource, UnitScale, read_bvh_file,
+    ClipPlayback, Conditioned, ConditioningConfig, LiveSource, ReceiverAccess, UnitScale,
+    read_bvh_file,
 };
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance, Performer};
 
@@ -30,9 +31,18 @@ pub(crate) fn file_source_conditioning() -> ConditioningConfig {
 }
 
 /// Opens `spec` (paths already resolved): file sources conditioned with every counting check
-/// but no filter and no angular-speed limit, a `Udp` stream with the live defaults;
-/// `unit_scale` overrides a clip's detected scale.
+/// but no filter and no angular-speed limit, a `Udp` stream with the live defaults on
+/// loopback; `unit_scale` overrides a clip's detected scale.
 pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedSource, SceneError> {
+    open_source_with(spec, unit_scale, &ReceiverAccess::default())
+}
+
+/// [`open_source`] with a `Udp` stream bound and filtered by `receivers`.
+pub fn open_source_with(
+    spec: &SourceSpec,
+    unit_scale: Option<f32>,
+    receivers: &ReceiverAccess,
+) -> Result<OpenedSource, SceneError> {
     match spec {
         SourceSpec::StandIn(name) => performer_source(
             spec,
@@ -47,7 +57,7 @@ pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedS
             unit_scale,
         ),
         SourceSpec::Udp { port, skeleton } => {
-            crate::live_source::open_udp(*port, skeleton, unit_scale)
+            crate::live_source::open_udp(*port, skeleton, unit_scale, receivers)
         }
         SourceSpec::Clip(path) => {
             let clip = read_bvh_file(path).map_err(|e| SceneError::Source {

@@ -12,7 +12,7 @@ use kdcap_physics::{
 };
 
 use crate::driven::lift_onto_floor;
-use crate::sources::{OpenedSource, open_source};
+use crate::sources::{OpenedSource, open_source_with};
 use crate::{DrivenCharacter, Scene, SceneError, SourceSpec};
 
 /// Changes to a scene for one run (the `kdcap run` options).
@@ -35,6 +35,9 @@ pub struct RunOptions {
     /// Which asset paths the scene file may name (read where the scene is loaded:
     /// `kdcap run --allow-outside-paths`).
     pub path_rule: crate::PathRule,
+    /// Where live UDP sources listen and whom they hear (default: loopback only;
+    /// `kdcap run --bind/--allow-sender`).
+    pub receivers: kdcap_mocap::ReceiverAccess,
 }
 
 impl RunOptions {
@@ -323,7 +326,7 @@ pub fn open_scene_sources(
                 .resolved_source(i)
                 .unwrap_or_else(|| spec.source.clone()),
         };
-        let mut opened = open_source(&source_spec, spec.unit_scale)?;
+        let mut opened = open_source_with(&source_spec, spec.unit_scale, &options.receivers)?;
         // The character is `scale` times its source: the offset is in world metres.
         opened.source = spec
             .root

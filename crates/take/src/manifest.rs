@@ -95,6 +95,8 @@ impl RecordedOptions {
             servo: self.servo,
             damping: self.damping,
             path_rule: self.path_rule(),
+            // A replay's sources are its recorded samples: no receiver opens.
+            receivers: Default::default(),
         }
     }
 }

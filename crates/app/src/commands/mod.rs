@@ -13,6 +13,7 @@ mod mocap_synth;
 mod mocap_units;
 mod net_join;
 mod net_serve;
+mod receiver_args;
 mod report_out;
 mod run;
 mod soak;

@@ -45,6 +45,10 @@ pub struct ServeArgs {
     /// Send the state every this many physics steps (default: once per 120 Hz frame).
     #[arg(long, value_name = "STEPS")]
     pub state_every: Option<u16>,
+    /// Let a join take over a character that is already played (the first client is told
+    /// why and exits with an error); without it such a join is refused.
+    #[arg(long)]
+    pub allow_takeover: bool,
 }
 
 pub(super) fn parse_address(text: &str) -> Result<SocketAddr, String> {
@@ -83,6 +87,7 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
     }
     config.token.clone_from(&args.token);
     config.max_connections = args.max_clients;
+    config.allow_takeover = args.allow_takeover;
     config.max_sample_rate_hz = args.max_sample_rate;
     config.state_every_steps = args.state_every;
     let server = Server::bind(&config)?;

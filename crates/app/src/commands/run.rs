@@ -41,6 +41,9 @@ pub struct RunArgs {
     /// Let the scene name assets outside its folder (absolute paths, `..` above it).
     #[arg(long)]
     pub allow_outside_paths: bool,
+    /// Where live UDP sources (`Udp(port: …)` in the scene) listen and whom they hear.
+    #[command(flatten)]
+    pub receivers: super::receiver_args::ReceiverArgs,
     /// Write the report (JSON, fields in docs/report.md) to this file.
     #[arg(long, value_name = "PATH")]
     pub report: Option<PathBuf>,
@@ -89,6 +92,7 @@ impl RunArgs {
             dt_s: self.dt,
             servo: self.servo,
             damping: self.damping,
+            receivers: self.receivers.access()?,
             path_rule: if self.allow_outside_paths {
                 PathRule::AllowOutside
             } else {

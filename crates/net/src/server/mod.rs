@@ -37,15 +37,24 @@ pub struct ServerConfig {
     pub state_every_steps: Option<u16>,
     /// Samples per second accepted from one client at most (more are dropped, counted).
     pub max_sample_rate_hz: f64,
-    /// Connections at once at most (joined or not).
+    /// Joined clients at once at most (`--max-clients`); a connection takes a place only once
+    /// its join (token, character) is accepted.
     pub max_connections: usize,
+    /// Connections between their validated first packet and an accepted join at once at most;
+    /// more are refused at the QUIC level, so unauthenticated traffic cannot hold the
+    /// clients' places.
+    pub max_pending_handshakes: usize,
+    /// Let a join take over a character that is already played (the first client is told
+    /// why and closed); otherwise such a join is refused.
+    pub allow_takeover: bool,
     /// Conditioning of every remote character's samples (on the server's clock).
     pub conditioning: ConditioningConfig,
 }
 
 impl ServerConfig {
     /// Defaults for `scene` on `listen`: certificates in [`default_cert_dir`](crate::tls::default_cert_dir),
-    /// a random token, 480 samples/s per client, 16 connections, freshness window 150 ms.
+    /// a random token, 480 samples/s per client, 16 clients, 32 pending handshakes, no
+    /// take-over, freshness window 150 ms.
     pub fn new(scene: PathBuf, listen: SocketAddr) -> Self {
         Self {
             scene,
@@ -55,6 +64,8 @@ impl ServerConfig {
             state_every_steps: None,
             max_sample_rate_hz: 480.0,
             max_connections: 16,
+            max_pending_handshakes: 32,
+            allow_takeover: false,
             conditioning: ConditioningConfig {
                 freshness_window_s: 0.15,
                 ..ConditioningConfig::default()
@@ -155,10 +166,13 @@ impl Server {
                     .unwrap_or_else(|| spec.source.clone());
                 open_source(&source, spec.unit_scale)?.metres_per_unit * spec.scale
             };
-            let (skeleton, uplink) =
-                swap_in_net_source(character, config.conditioning, &counters, |s| {
-                    spec.root.wrap(s, metres_per_unit)
-                });
+            let (skeleton, uplink) = swap_in_net_source(
+                character,
+                config.conditioning,
+                spec.unit_scale,
+                &counters,
+                |s| spec.root.wrap(s, metres_per_unit),
+            );
             slots.push(Slot::new(
                 character.name.clone(),
                 index as u16,
@@ -203,10 +217,13 @@ impl Server {
             state_every_steps,
             max_sample_rate_hz: config.max_sample_rate_hz,
             max_connections: config.max_connections.max(1),
+            max_pending: config.max_pending_handshakes.max(1),
+            allow_takeover: config.allow_takeover,
             slots,
             counters: Mutex::new(SessionCounters::default()),
             next_client_id: AtomicU32::new(1),
             connections: AtomicUsize::new(0),
+            pending: AtomicUsize::new(0),
             end: end_rx,
         });
         Ok(Self {
@@ -269,7 +286,7 @@ impl Server {
             let shared = shared.clone();
             runtime.spawn(async move {
                 while let Some(incoming) = endpoint.accept().await {
-                    tokio::spawn(session::handle_incoming(incoming, shared.clone()));
+                    session::admit(incoming, &shared);
                 }
             })
         };
@@ -323,6 +340,9 @@ impl Server {
             refused_joins: counters.refused_joins,
             refusals: counters.refusals.clone(),
             protocol_errors: counters.protocol_errors,
+            retries_sent: counters.retries_sent,
+            handshakes_refused: counters.handshakes_refused,
+            takeovers: counters.takeovers,
             state_every_steps: u64::from(shared.state_every_steps),
             states_sent: outcome.states_sent,
             state_send_errors: outcome.state_send_errors,
@@ -336,10 +356,12 @@ impl Server {
 }
 
 /// Puts a network source (wrapped by `wrap`) in place of `character`'s scene source; returns the scene source's
-/// skeleton (what the remote samples must be on) and the source's feed.
+/// skeleton (what the remote samples must be on) and the source's feed. The capture volume
+/// is judged in the skeleton's units: `unit_scale` metres per unit, or as detected.
 fn swap_in_net_source(
     character: &mut kdcap_scene::DrivenCharacter,
     config: ConditioningConfig,
+    unit_scale: Option<f32>,
     counters: &Arc<Mutex<SourceStats>>,
     wrap: impl FnOnce(Box<dyn kdcap_mocap::LiveSource>) -> Box<dyn kdcap_mocap::LiveSource>,
 ) -> (kdcap_mocap::Skeleton, crate::net_source::UplinkSender) {
@@ -353,6 +375,11 @@ fn swap_in_net_source(
     );
     let scene_source = character.replace_source(Box::new(empty));
     let skeleton = scene_source.skeleton().clone();
+    let config = ConditioningConfig {
+        metres_per_unit: unit_scale
+            .unwrap_or_else(|| kdcap_mocap::UnitScale::detect(&skeleton).metres_per_unit as f32),
+        ..config
+    };
     let (source, uplink) = NetSource::new(name, skeleton.clone(), config, counters.clone());
     // The scene's root modifiers (placement, facing, mirror) apply to the remote samples too.
     character.replace_source(wrap(Box::new(source)));
@@ -367,7 +394,7 @@ fn link_report(slot: &Slot, connected_at_end: bool) -> ClientLinkReport {
     let rejected_by_conditioning = conditioning.rejected();
     let samples_rejected =
         rejected_by_conditioning + stats.rate_limited + stats.queue_full + stats.wrong_joint_count;
-    let seen = stats.lost + stats.samples_received;
+    let seen = stats.lost.saturating_add(stats.samples_received);
     ClientLinkReport {
         character: slot.name.clone(),
         joins: stats.joins,
@@ -382,6 +409,7 @@ fn link_report(slot: &Slot, connected_at_end: bool) -> ClientLinkReport {
         samples_dropped_queue_full: stats.queue_full,
         datagrams_malformed: stats.malformed,
         samples_lost: stats.lost,
+        // lost ≤ seen: a fraction in [0, 1].
         uplink_loss_fraction: if seen > 0 {
             stats.lost as f64 / seen as f64
         } else {

@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::Duration;
 
 use kdcap_mocap::{Pose, Sample, Skeleton, monotonic_now_s};
-use tokio::sync::{mpsc, watch};
+use tokio::sync::{mpsc, oneshot, watch};
 
 use crate::clock::ClockEstimator;
 use crate::control::{ControlMessage, Welcome, read_message, write_message};
@@ -47,6 +47,8 @@ pub(crate) struct LinkStats {
 pub(crate) struct Holder {
     pub(crate) client_id: u32,
     pub(crate) connection: quinn::Connection,
+    /// Tells the holder's connection task why it was replaced (take-over allowed).
+    replaced: oneshot::Sender<String>,
 }
 
 /// One character of the scene, as the network sees it.
@@ -92,6 +94,13 @@ pub(crate) struct SessionCounters {
     pub(crate) refused_joins: u64,
     pub(crate) refusals: Vec<String>,
     pub(crate) protocol_errors: u64,
+    /// Connection attempts answered with a QUIC Retry (address not yet validated).
+    pub(crate) retries_sent: u64,
+    /// Validated connection attempts refused because [`Shared::max_pending`] handshakes and
+    /// joins were already under way.
+    pub(crate) handshakes_refused: u64,
+    /// Joins that took a played character over (`allow_takeover`).
+    pub(crate) takeovers: u64,
 }
 
 /// What every connection task shares.
@@ -102,11 +111,19 @@ pub(crate) struct Shared {
     pub(crate) physics_dt_s: f64,
     pub(crate) state_every_steps: u16,
     pub(crate) max_sample_rate_hz: f64,
+    /// Joined clients at once at most (`--max-clients`).
     pub(crate) max_connections: usize,
+    /// Connections between their first packet and an accepted join at once at most.
+    pub(crate) max_pending: usize,
+    /// Whether a join may take a played character over (else it is refused).
+    pub(crate) allow_takeover: bool,
     pub(crate) slots: Vec<Slot>,
     pub(crate) counters: Mutex<SessionCounters>,
     pub(crate) next_client_id: AtomicU32,
+    /// Joined clients now.
     pub(crate) connections: AtomicUsize,
+    /// Handshakes and joins under way now.
+    pub(crate) pending: AtomicUsize,
     /// Set to `Some((step, hash))` when the session ends.
     pub(crate) end: watch::Receiver<Option<(u64, u64)>>,
 }
@@ -150,26 +167,51 @@ fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
     a.len() == b.len() && a.iter().zip(b).fold(0_u8, |acc, (x, y)| acc | (x ^ y)) == 0
 }
 
-/// Frees a connection slot when dropped.
-struct ConnectionCount<'a>(&'a AtomicUsize);
+/// One of a bounded number of places (pending handshakes, joined clients), freed when dropped.
+struct Seat<'a>(&'a AtomicUsize);
 
-impl Drop for ConnectionCount<'_> {
+impl<'a> Seat<'a> {
+    /// A seat of `count`, unless `limit` are taken.
+    fn take(count: &'a AtomicUsize, limit: usize) -> Option<Self> {
+        if count.fetch_add(1, Ordering::SeqCst) >= limit {
+            count.fetch_sub(1, Ordering::SeqCst);
+            return None;
+        }
+        Some(Self(count))
+    }
+}
+
+impl Drop for Seat<'_> {
     fn drop(&mut self) {
         self.0.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
-/// Handles one incoming connection: handshake, join (or refusal), then samples in and clock
-/// probes both ways until the client leaves, the connection drops or the session ends.
-pub(crate) async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Shared>) {
-    let remote = incoming.remote_address();
-    if shared.connections.fetch_add(1, Ordering::SeqCst) >= shared.max_connections {
-        shared.connections.fetch_sub(1, Ordering::SeqCst);
-        shared.refuse_reason(format!("{remote}: too many connections"));
-        incoming.refuse();
+/// What to do with a new connection attempt: an address not yet validated gets a QUIC Retry
+/// (stateless: a forged or spoofed Initial costs the server one small packet and no state);
+/// a validated one is handled on its own task.
+pub(crate) fn admit(incoming: quinn::Incoming, shared: &Arc<Shared>) {
+    if !incoming.remote_address_validated() {
+        if incoming.may_retry() && incoming.retry().is_ok() {
+            lock(&shared.counters).retries_sent += 1;
+        }
         return;
     }
-    let _count = ConnectionCount(&shared.connections);
+    tokio::spawn(handle_incoming(incoming, shared.clone()));
+}
+
+/// Handles one validated connection: handshake, join (or refusal), then samples in and clock
+/// probes both ways until the client leaves, the connection drops or the session ends. Until
+/// its join is accepted it holds one of [`Shared::max_pending`] seats; after, one of
+/// [`Shared::max_connections`] — so connections that never join cannot use up the clients'.
+async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Shared>) {
+    let remote = incoming.remote_address();
+    let Some(pending) = Seat::take(&shared.pending, shared.max_pending) else {
+        lock(&shared.counters).handshakes_refused += 1;
+        tracing::warn!(%remote, "handshake refused: too many under way");
+        incoming.refuse();
+        return;
+    };
     let connection = match incoming.await {
         Ok(c) => c,
         Err(err) => {
@@ -207,7 +249,24 @@ pub(crate) async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Share
             return;
         }
     };
+    let Some(_joined) = Seat::take(&shared.connections, shared.max_connections) else {
+        let reason = shared.refuse_reason(format!(
+            "{remote}: too many clients ({} at most; kdcap serve --max-clients)",
+            shared.max_connections
+        ));
+        refuse(&connection, &mut send, reason).await;
+        return;
+    };
+    drop(pending);
     let client_id = shared.next_client_id.fetch_add(1, Ordering::SeqCst);
+    let replaced = match claim(&shared, slot, client_id, &connection) {
+        Ok(replaced) => replaced,
+        Err(reason) => {
+            let reason = shared.refuse_reason(format!("{remote}: {reason}"));
+            refuse(&connection, &mut send, reason).await;
+            return;
+        }
+    };
     let welcome = ControlMessage::Welcome(Welcome {
         client_id,
         character: slot.index,
@@ -220,9 +279,9 @@ pub(crate) async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Share
     });
     if let Err(err) = write_message(&mut send, &welcome).await {
         tracing::info!(%remote, %err, "client left before its welcome");
+        release(slot, client_id);
         return;
     }
-    take_over(slot, client_id, &connection);
     tracing::info!(%remote, client_id, character = %slot.name, "client joined");
     let datagrams = tokio::spawn(receive_samples(
         shared.clone(),
@@ -230,8 +289,13 @@ pub(crate) async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Share
         client_id,
         connection.clone(),
     ));
-    control_loop(&shared, slot, &connection, send, recv).await;
+    control_loop(&shared, slot, &connection, send, recv, replaced).await;
     datagrams.abort();
+    release(slot, client_id);
+}
+
+/// Frees `slot` if `client_id` still holds it.
+fn release(slot: &Slot, client_id: u32) {
     let mut holder = lock(&slot.holder);
     if holder.as_ref().is_some_and(|h| h.client_id == client_id) {
         *holder = None;
@@ -249,30 +313,65 @@ async fn refuse(connection: &quinn::Connection, send: &mut quinn::SendStream, re
     connection.close(2_u32.into(), b"join refused");
 }
 
-/// Gives `slot` to the new client: an earlier holder is closed, the source restarts its
-/// numbering.
-fn take_over(slot: &Slot, client_id: u32, connection: &quinn::Connection) {
-    let previous = lock(&slot.holder).replace(Holder {
+/// The QUIC close code of a connection whose character was taken over.
+pub(crate) const CLOSE_REPLACED: u32 = 3;
+
+/// Gives `slot` to the new client, or says why not: a played character is refused unless
+/// take-over is allowed, and then its holder is told why it is replaced. The source restarts
+/// its numbering. Returns what tells this client, in turn, that it was replaced.
+fn claim(
+    shared: &Shared,
+    slot: &Slot,
+    client_id: u32,
+    connection: &quinn::Connection,
+) -> Result<oneshot::Receiver<String>, String> {
+    let mut holder = lock(&slot.holder);
+    if let Some(current) = holder.as_ref()
+        && !shared.allow_takeover
+    {
+        return Err(format!(
+            "character `{}` is already played (by client {} from {}); the server refuses take-over unless started with --allow-takeover",
+            slot.name,
+            current.client_id,
+            current.connection.remote_address()
+        ));
+    }
+    let (replaced, replaced_rx) = oneshot::channel();
+    let previous = holder.replace(Holder {
         client_id,
         connection: connection.clone(),
+        replaced,
     });
+    drop(holder);
     if let Some(previous) = previous {
         tracing::info!(character = %slot.name, old = previous.client_id, new = client_id, "character taken over");
-        previous
-            .connection
-            .close(3_u32.into(), b"character taken over by a new join");
+        lock(&shared.counters).takeovers += 1;
+        let reason = format!(
+            "character `{}` taken over by a new join (client {client_id} from {})",
+            slot.name,
+            connection.remote_address()
+        );
+        // Gone already: close it here.
+        if previous.replaced.send(reason).is_err() {
+            previous
+                .connection
+                .close(CLOSE_REPLACED.into(), b"character taken over by a new join");
+        }
     }
     slot.uplink.offer(Uplink::Restart);
     lock(&slot.stats).joins += 1;
+    Ok(replaced_rx)
 }
 
-/// Answers pings, pings the client, forwards the end of the session.
+/// Answers pings, pings the client, forwards the end of the session or why the client was
+/// replaced.
 async fn control_loop(
     shared: &Shared,
     slot: &Slot,
     connection: &quinn::Connection,
     mut send: quinn::SendStream,
     mut recv: quinn::RecvStream,
+    mut replaced: oneshot::Receiver<String>,
 ) {
     let (tx, mut rx) = mpsc::channel(64);
     let reader = tokio::spawn(async move {
@@ -321,6 +420,13 @@ async fn control_loop(
                 let ping = ControlMessage::Ping { id: ping_id, sent_s: monotonic_now_s() };
                 if write_message(&mut send, &ping).await.is_err() { break; }
             }
+            Ok(reason) = &mut replaced => {
+                let _ = write_message(&mut send, &ControlMessage::Replaced { reason }).await;
+                let _ = send.finish();
+                let _ = tokio::time::timeout(Duration::from_secs(1), send.stopped()).await;
+                connection.close(CLOSE_REPLACED.into(), b"character taken over by a new join");
+                break;
+            }
             changed = end.changed() => {
                 let ended = *end.borrow();
                 if let (Ok(()), Some((step, state_hash))) = (changed, ended) {
@@ -356,19 +462,55 @@ impl RateLimit {
     }
 }
 
+/// A sequence number further than this from the span seen so far starts a new span (a sender
+/// that restarted its numbering, or a forged number) instead of counting the gap as lost:
+/// about 36 minutes at 480 samples/s.
+const MAX_SEQUENCE_JUMP: u64 = 1 << 20;
+
 /// Sequence range seen on one connection, for the loss count.
-#[derive(Default)]
+#[derive(Debug, Default)]
 struct SequenceSpan {
     first: Option<u64>,
     newest: u64,
     received: u64,
+    /// Lost in the spans before this one.
+    lost_before: u64,
 }
 
 impl SequenceSpan {
-    fn lost(&self) -> u64 {
+    fn note(&mut self, sequence: u64) {
+        match self.first {
+            Some(first)
+                if (first..=self.newest).contains(&sequence)
+                    || sequence.abs_diff(first).min(sequence.abs_diff(self.newest))
+                        <= MAX_SEQUENCE_JUMP =>
+            {
+                self.first = Some(first.min(sequence));
+                self.newest = self.newest.max(sequence);
+                self.received = self.received.saturating_add(1);
+            }
+            _ => {
+                self.lost_before = self.lost_before.saturating_add(self.span_lost());
+                *self = Self {
+                    first: Some(sequence),
+                    newest: sequence,
+                    received: 1,
+                    lost_before: self.lost_before,
+                };
+            }
+        }
+    }
+
+    fn span_lost(&self) -> u64 {
         self.first.map_or(0, |first| {
-            (self.newest - first + 1).saturating_sub(self.received)
+            (self.newest - first)
+                .saturating_add(1)
+                .saturating_sub(self.received)
         })
+    }
+
+    fn lost(&self) -> u64 {
+        self.lost_before.saturating_add(self.span_lost())
     }
 }
 
@@ -403,14 +545,10 @@ async fn receive_samples(
             }
         };
         stats.samples_received += 1;
-        span.received += 1;
-        if span.first.is_none_or(|f| sample.sequence < f) {
-            span.first = Some(sample.sequence);
-        }
-        span.newest = span.newest.max(sample.sequence);
+        span.note(sample.sequence);
         let lost = span.lost();
         // Late arrivals fill gaps: the connection's share is replaced, not added to.
-        stats.lost = stats.lost - counted_lost + lost;
+        stats.lost = stats.lost.saturating_sub(counted_lost).saturating_add(lost);
         counted_lost = lost;
         if !limit.allow(now_s) {
             stats.rate_limited += 1;
@@ -444,4 +582,38 @@ fn to_sample(slot: &Slot, datagram: &SampleDatagram) -> Option<Sample> {
         capture_time_s: datagram.capture_time_s,
         pose,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn span_of(sequences: &[u64]) -> SequenceSpan {
+        let mut span = SequenceSpan::default();
+        for &s in sequences {
+            span.note(s);
+        }
+        span
+    }
+
+    #[test]
+    fn gaps_are_lost_and_late_arrivals_fill_them() {
+        assert_eq!(span_of(&[5, 6, 9]).lost(), 2);
+        assert_eq!(span_of(&[5, 6, 9, 7, 8]).lost(), 0);
+        assert_eq!(
+            span_of(&[5, 5, 6]).lost(),
+            0,
+            "a duplicate is not a negative loss"
+        );
+    }
+
+    #[test]
+    fn a_forged_extreme_sequence_starts_a_new_span_instead_of_overflowing() {
+        assert_eq!(span_of(&[0, 1, u64::MAX]).lost(), 0);
+        // 0, 1 | MAX | 2, 4: only 3 is missing.
+        assert_eq!(span_of(&[0, 1, u64::MAX, 2, 4]).lost(), 1);
+        assert_eq!(span_of(&[u64::MAX, 0, u64::MAX - 2]).lost(), 0);
+        let far = span_of(&[10, 10 + MAX_SEQUENCE_JUMP + 1]);
+        assert_eq!(far.lost(), 0, "{far:?}");
+    }
 }

@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use kdcap_net::control::{ControlMessage, Welcome, decode_control};
 use kdcap_net::{ClientConfig, ClientSource, Server, ServerConfig, ServerReport};
 
 /// Two characters side by side, 3 m apart, both performed by the idle default script until a
@@ -80,7 +81,50 @@ pub fn client(server: &RunningServer, character: &str, script: &str) -> ClientCo
         fingerprint: server.fingerprint.clone(),
         source: ClientSource::Standin(script.into()),
         seconds: None,
+        receiver_access: kdcap_mocap::ReceiverAccess::default(),
+        source_rate_hz: None,
         view: None,
+    }
+}
+
+/// A raw QUIC connection that joined (for tests that send their own datagrams).
+pub struct RawClient {
+    pub endpoint: quinn::Endpoint,
+    pub connection: quinn::Connection,
+    pub welcome: Welcome,
+    /// The control stream, kept open for the session.
+    pub control: (quinn::SendStream, quinn::RecvStream),
+}
+
+/// A raw QUIC connection to `server` that joined `character` with the server's token.
+pub async fn raw_join(server: &RunningServer, character: &str) -> RawClient {
+    let mut endpoint = quinn::Endpoint::client("127.0.0.1:0".parse().unwrap()).unwrap();
+    endpoint.set_default_client_config(
+        kdcap_net::tls::quic_client_config(&server.fingerprint).unwrap(),
+    );
+    let connection = endpoint
+        .connect(server.addr, kdcap_net::tls::SERVER_NAME)
+        .unwrap()
+        .await
+        .unwrap();
+    let (mut send, mut recv) = connection.open_bi().await.unwrap();
+    let join = ControlMessage::Join {
+        token: server.token.clone(),
+        character: character.into(),
+    };
+    send.write_all(&join.encode().unwrap()).await.unwrap();
+    let mut prefix = [0; 4];
+    recv.read_exact(&mut prefix).await.unwrap();
+    let mut body = vec![0; u32::from_le_bytes(prefix) as usize];
+    recv.read_exact(&mut body).await.unwrap();
+    let ControlMessage::Welcome(welcome) = decode_control(&body).unwrap() else {
+        panic!("not welcomed");
+    };
+    RawClient {
+        endpoint,
+        connection,
+        welcome,
+        control: (send, recv),
     }
 }
 
