@@ -1,8 +1,6 @@
 //! `--bind` and `--allow-sender` on the commands that open live receivers: beyond loopback the
 //! senders must be named (the receivers are unauthenticated), and a bad sender is refused.
 
-#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
-
 #[expect(dead_code, reason = "these tests use only some of the shared helpers")]
 mod common;
 

@@ -46,10 +46,10 @@ pub struct JoinArgs {
     /// Folder of the remembered server fingerprints (default `$XDG_DATA_HOME/kdcap`).
     #[arg(long, value_name = "DIR")]
     pub trust_dir: Option<PathBuf>,
-    /// Where a udp:/vmc: source listens and whom it hears.
+    /// Where a `udp:`/`vmc:` source listens and whom it hears.
     #[command(flatten)]
     pub receivers: super::receiver_args::ReceiverArgs,
-    /// A udp:/vmc: source's samples are forwarded at this rate at most, Hz (the newest go;
+    /// A `udp:`/`vmc:` source's samples are forwarded at this rate at most, Hz (the newest go;
     /// default 120). A burst or flood at the local port cannot crowd out the real samples.
     #[arg(long, value_name = "HZ")]
     pub source_rate: Option<f64>,
