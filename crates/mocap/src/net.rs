@@ -3,6 +3,8 @@
 use std::io::ErrorKind;
 use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 
+use crate::{AllowedSenders, SourceCounters};
+
 /// A UDP socket on an ephemeral local port of the right address family, connected to `to`.
 pub(crate) fn connected_socket(to: impl ToSocketAddrs) -> std::io::Result<UdpSocket> {
     let to = to
@@ -49,4 +51,20 @@ pub(crate) fn receive_datagram(
             }
         }
     }
+}
+
+/// Whether a datagram from `from` may be handled by the receiver called `name`; one from a
+/// sender not in `senders` is counted in `counters.foreign_sender` and dropped.
+pub(crate) fn sender_allowed(
+    senders: &AllowedSenders,
+    from: SocketAddr,
+    counters: &mut SourceCounters,
+    name: &str,
+) -> bool {
+    let allowed = senders.permits(from.ip());
+    if !allowed {
+        counters.foreign_sender += 1;
+        tracing::trace!(source = %name, %from, "dropped datagram from a sender not allowed");
+    }
+    allowed
 }

@@ -215,12 +215,9 @@ impl LiveSource for VmcReceiver {
             else {
                 break;
             };
-            if !self.senders.permits(from.ip()) {
-                self.counters.foreign_sender += 1;
-                tracing::trace!(source = %self.name, %from, "dropped datagram from a sender not allowed");
-                continue;
+            if crate::net::sender_allowed(&self.senders, from, &mut self.counters, &self.name) {
+                self.handle_datagram(len, now_s, out);
             }
-            self.handle_datagram(len, now_s, out);
         }
     }
 
