@@ -37,6 +37,11 @@ impl BinnedMedian {
         self.total += 1;
     }
 
+    /// Whether nothing was counted.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.total == 0
+    }
+
     /// The median of the values counted (the mean of the two middle ones for an even count),
     /// to the bins' resolution; 0 when none were.
     pub(crate) fn median(&self) -> f64 {

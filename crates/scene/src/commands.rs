@@ -36,6 +36,7 @@ use kdcap_kd::{DampingMode, ServoMode};
 use kdcap_physics::{SegmentKind, Side};
 use serde::{Deserialize, Serialize};
 
+use crate::objects::{ObjectCommand, ObjectSpec};
 use crate::{SceneError, World};
 
 /// What a command does.
@@ -141,8 +142,12 @@ impl CommandList {
         Self::parse(&text, path)
     }
 
-    /// Checks every character name, grasp target and gain string against `world`.
+    /// Checks every character name, grasp target, gain string and object command against
+    /// `world`, in order: a command may name an object an earlier one added. One naming an
+    /// object an earlier one removed is left to the run, which records its refusal.
     pub fn check(&self, world: &World) -> Result<(), SceneError> {
+        let mut objects: Vec<ObjectSpec> = world.objects.iter().map(|o| o.spec().clone()).collect();
+        let mut removed: Vec<&str> = Vec::new();
         for (i, c) in self.commands.iter().enumerate() {
             let invalid = |field: &str, reason: String| SceneError::Invalid {
                 path: self.path.clone(),
@@ -150,10 +155,18 @@ impl CommandList {
                 reason,
             };
             if let Command::Object(o) = &c.command {
-                world
-                    .objects
-                    .check(o)
-                    .map_err(|(f, r)| invalid(&format!("command.{f}"), r))?;
+                let name = o.object();
+                let gone = !matches!(o, ObjectCommand::Add(_))
+                    && removed.contains(&name)
+                    && !objects.iter().any(|s| s.name == name);
+                if !gone {
+                    crate::objects::check_command(&objects, o)
+                        .map_err(|(f, r)| invalid(&format!("command.{f}"), r))?;
+                }
+                if matches!(o, ObjectCommand::Remove { .. }) {
+                    removed.push(name);
+                }
+                crate::objects::apply_to_specs(&mut objects, o);
                 continue;
             }
             let Some(character) = world.character(&c.character) else {
@@ -164,7 +177,10 @@ impl CommandList {
             };
             match &c.command {
                 Command::Grasp { target, .. } => {
-                    resolve_target(world, target).map_err(|r| invalid("command.target", r))?;
+                    let added = objects.iter().any(|o| &o.name == target);
+                    if !added {
+                        resolve_target(world, target).map_err(|r| invalid("command.target", r))?;
+                    }
                 }
                 Command::Gains(set) => {
                     character
@@ -191,12 +207,9 @@ pub(crate) fn validate_times(
     list: &str,
 ) -> Result<(), (String, String)> {
     for (i, c) in commands.iter().enumerate() {
-        if !(c.at_s.is_finite() && c.at_s >= 0.0) {
-            return Err((
-                format!("{list}[{i}].at_s"),
-                format!("{} must be a time ≥ 0 s", c.at_s),
-            ));
-        }
+        crate::limits::COMMAND_TIME_S
+            .check(c.at_s)
+            .map_err(|reason| (format!("{list}[{i}].at_s"), reason))?;
         validate_one(&c.command)
             .map_err(|(field, reason)| (format!("{list}[{i}].{field}"), reason))?;
     }

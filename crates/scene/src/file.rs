@@ -28,7 +28,7 @@ use kdcap_kd::{ClassMultipliers, GainPreset, Gains};
 use serde::{Deserialize, Serialize};
 
 use crate::paths::PathRule;
-use crate::{RootModifiers, SceneError};
+use crate::{RootModifiers, SceneError, limits};
 
 /// The default physics step, seconds.
 pub const DEFAULT_PHYSICS_DT_S: f64 = 1.0 / 480.0;
@@ -243,13 +243,9 @@ impl Scene {
 
     /// Checks values serde can't: ranges, finiteness, unique names.
     fn validate(&self) -> Result<(), (String, String)> {
-        let dt = self.physics_dt_s;
-        if !(dt.is_finite() && dt > 0.0 && dt <= 0.02) {
-            return Err((
-                "physics_dt_s".into(),
-                format!("{dt} must be in (0, 0.02] seconds"),
-            ));
-        }
+        limits::PHYSICS_DT_S
+            .check(self.physics_dt_s)
+            .map_err(|reason| ("physics_dt_s".to_owned(), reason))?;
         if !(self.ground.friction.is_finite() && self.ground.friction >= 0.0) {
             return Err(("ground.friction".into(), "must be finite and ≥ 0".into()));
         }
@@ -258,17 +254,18 @@ impl Scene {
         }
         for (i, c) in self.characters.iter().enumerate() {
             let at = |f: &str| format!("characters[{i}].{f}");
-            if c.name.trim().is_empty() {
-                return Err((at("name"), "must not be empty".into()));
-            }
+            limits::check_name(&c.name).map_err(|reason| (at("name"), reason))?;
             if self.characters[..i].iter().any(|o| o.name == c.name) {
                 return Err((at("name"), format!("`{}` is used twice", c.name)));
             }
-            if !(c.mass_kg.is_finite() && c.mass_kg > 0.0) {
-                return Err((at("mass_kg"), format!("{} must be > 0", c.mass_kg)));
-            }
-            if !(c.scale.is_finite() && c.scale > 0.0) {
-                return Err((at("scale"), format!("{} must be > 0", c.scale)));
+            limits::CHARACTER_MASS_KG
+                .check(c.mass_kg)
+                .map_err(|reason| (at("mass_kg"), reason))?;
+            limits::CHARACTER_SCALE
+                .check(c.scale)
+                .map_err(|reason| (at("scale"), reason))?;
+            if let SourceSpec::Udp { port, .. } = c.source {
+                limits::check_port(port).map_err(|reason| (at("source.port"), reason))?;
             }
             if let Some(u) = c.unit_scale
                 && !(u.is_finite() && u > 0.0)

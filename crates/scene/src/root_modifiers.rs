@@ -53,12 +53,9 @@ impl RootModifiers {
                 self.yaw_deg
             ));
         }
-        if !self.offset_m.is_finite() || self.offset_m.length() > 1.0e4 {
-            return Err(format!(
-                "offset_m {} must be finite, within 10 km",
-                self.offset_m
-            ));
-        }
+        crate::limits::POSITION_M
+            .check_vec3(self.offset_m)
+            .map_err(|reason| format!("offset_m {reason}"))?;
         if !(self.time_shift_s.is_finite() && self.time_shift_s.abs() <= MAX_TIME_SHIFT_S) {
             return Err(format!(
                 "time_shift_s {} must be finite, within ±{MAX_TIME_SHIFT_S} s",

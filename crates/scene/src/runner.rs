@@ -3,6 +3,7 @@
 
 use kdcap_mocap::monotonic_now_s;
 
+use crate::binned_median::BinnedMedian;
 use crate::report::median;
 use crate::{CommandList, Report, RunOptions, Scene, SceneError, TimedCommand, World};
 
@@ -73,8 +74,8 @@ pub fn run_world_observed(
     let mut pending = commands.commands.iter().peekable();
     let dt = world.dt_s();
     let steps = (seconds / dt).round().max(0.0) as u64;
-    let mut controller_us = Vec::with_capacity(steps as usize);
-    let mut physics_us = Vec::with_capacity(steps as usize);
+    let mut controller_us = StepTimeMedian::new();
+    let mut physics_us = StepTimeMedian::new();
     let mut nan_met = Vec::with_capacity(world.characters.len());
     let mut clock = monotonic_now_s;
     let start = monotonic_now_s();
@@ -90,13 +91,45 @@ pub fn run_world_observed(
         observer.stepped(world);
     }
     let wall_seconds = monotonic_now_s() - start;
-    world_report(
+    report_with_medians(
         world,
         steps,
         wall_seconds,
-        &mut controller_us,
-        &mut physics_us,
+        controller_us.median(),
+        physics_us.median(),
     )
+}
+
+/// The median of a run's step times (microseconds) in fixed memory, so a run's memory does
+/// not depend on its length: a histogram of their logarithms from 0.01 µs to 1 s, exact to
+/// 0.03 % of the value.
+struct StepTimeMedian(BinnedMedian);
+
+impl StepTimeMedian {
+    const LOW_US: f64 = 1e-2;
+    const HIGH_US: f64 = 1e6;
+    const BINS: usize = 40_000;
+
+    fn new() -> Self {
+        Self(BinnedMedian::new(
+            Self::LOW_US.ln(),
+            Self::HIGH_US.ln(),
+            Self::BINS,
+        ))
+    }
+
+    fn push(&mut self, us: f64) {
+        self.0.push(us.max(Self::LOW_US).ln());
+    }
+
+    /// The median, microseconds; 0 with no steps.
+    fn median(&self) -> f64 {
+        if self.0.is_empty() {
+            0.0
+        } else {
+            self.0.median().exp()
+        }
+    }
 }
 
 /// The report of `world` after `steps` steps that took `wall_seconds`, with the steps'
@@ -108,6 +141,23 @@ pub fn world_report(
     wall_seconds: f64,
     controller_us: &mut [f64],
     physics_us: &mut [f64],
+) -> Report {
+    report_with_medians(
+        world,
+        steps,
+        wall_seconds,
+        median(controller_us),
+        median(physics_us),
+    )
+}
+
+/// [`world_report`] with the medians of the step times given.
+fn report_with_medians(
+    world: &World,
+    steps: u64,
+    wall_seconds: f64,
+    controller_us_median: f64,
+    physics_us_median: f64,
 ) -> Report {
     let sim_seconds = steps as f64 * world.dt_s();
     Report {
@@ -125,8 +175,8 @@ pub fn world_report(
         } else {
             0.0
         },
-        controller_us_median: median(controller_us),
-        physics_us_median: median(physics_us),
+        controller_us_median,
+        physics_us_median,
         state_hash: world.state_hash(),
         objects: world.objects.report(),
         object_refusals: world.objects.refusals().to_vec(),

@@ -41,23 +41,20 @@ pub struct RunOptions {
 }
 
 impl RunOptions {
-    fn check(&self) -> Result<(), SceneError> {
-        let bad = |field: &str, reason: String| SceneError::BadOption {
-            field: field.to_owned(),
-            reason,
+    /// Checks the run length and the physics step against [`crate::limits`]; the error names
+    /// the flag (`--seconds: 1e7 is outside (0, 86400] s`).
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let bad = |field: &'static str| {
+            move |reason| SceneError::BadOption {
+                field: field.to_owned(),
+                reason,
+            }
         };
-        if let Some(s) = self.seconds
-            && !(s.is_finite() && s > 0.0)
-        {
-            return Err(bad(
-                "--seconds",
-                format!("{s} must be a positive number of seconds"),
-            ));
+        if let Some(s) = self.seconds {
+            crate::limits::RUN_S.check(s).map_err(bad("--seconds"))?;
         }
-        if let Some(dt) = self.dt_s
-            && !(dt.is_finite() && dt > 0.0 && dt <= 0.02)
-        {
-            return Err(bad("--dt", format!("{dt} must be in (0, 0.02] seconds")));
+        if let Some(dt) = self.dt_s {
+            crate::limits::PHYSICS_DT_S.check(dt).map_err(bad("--dt"))?;
         }
         Ok(())
     }
@@ -103,7 +100,7 @@ impl World {
         options: &RunOptions,
         sources: Vec<OpenedSource>,
     ) -> Result<Self, SceneError> {
-        options.check()?;
+        options.validate()?;
         if sources.len() != scene.characters.len() {
             return Err(SceneError::BadOption {
                 field: "sources".into(),

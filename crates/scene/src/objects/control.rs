@@ -129,71 +129,94 @@ impl SceneObjects {
     /// Checks `command` against the objects there are now; the error names the field below
     /// the command (`object`, `size`, `shape.radius_m`…) and why.
     pub fn check(&self, command: &ObjectCommand) -> Result<(), (String, String)> {
-        if let ObjectCommand::Add(spec) = command {
-            let earlier: Vec<ObjectSpec> = self.iter().map(|o| o.spec.clone()).collect();
-            return spec.validate(&earlier);
-        }
-        let name = command.object();
-        let Some(object) = self.get(name) else {
-            return refuse("object", format!("no object `{name}` in the scene"));
-        };
-        let c = &object.controls;
-        let missing = |what: &str| refuse("object", format!("`{name}` has no {what}"));
-        match command {
-            ObjectCommand::Buoyancy {
-                lift_n_per_m3,
-                size,
-                ..
-            } => {
-                if c.buoyancy.is_none() {
-                    return missing("buoyancy");
-                }
-                check_range("lift_n_per_m3", *lift_n_per_m3, 0.0, f32::MAX)?;
-                check_range("size", *size, 1e-3, 1e3)?;
-            }
-            ObjectCommand::Drive {
-                amplitude_nm,
-                frequency_hz,
-                ..
-            } => {
-                if c.drive.is_none() {
-                    return missing("hinge drive");
-                }
-                check_range("amplitude_nm", *amplitude_nm, 0.0, f32::MAX)?;
-                check_range("frequency_hz", *frequency_hz, 0.0, 1e3)?;
-            }
-            ObjectCommand::Thrust { force_n, .. } => {
-                if c.thrust.is_none() {
-                    return missing("thrust");
-                }
-                check_range("force_n", Some(*force_n), f32::MIN, f32::MAX)?;
-            }
-            ObjectCommand::Car {
-                throttle, steer, ..
-            } => {
-                if c.car.is_none() {
-                    return missing("car");
-                }
-                check_range("throttle", Some(*throttle), -1.0, 1.0)?;
-                check_range("steer", Some(*steer), -1.0, 1.0)?;
-            }
-            ObjectCommand::Move {
-                position,
-                yaw_pitch_roll_deg,
-                ..
-            } => {
-                if !position.is_finite() {
-                    return refuse("position", "must be finite");
-                }
-                if !yaw_pitch_roll_deg.is_finite() {
-                    return refuse("yaw_pitch_roll_deg", "must be finite");
-                }
-            }
-            ObjectCommand::Remove { .. } | ObjectCommand::Add(_) => {}
-        }
-        Ok(())
+        let objects: Vec<ObjectSpec> = self.iter().map(|o| o.spec.clone()).collect();
+        check_command(&objects, command)
     }
+}
 
+/// What `objects` become once `command` (checked with [`check_command`]) is applied: an
+/// `Add` adds its object, a `Remove` takes one away. A command list is checked in order
+/// with it, so a command may name an object an earlier one added.
+pub(crate) fn apply_to_specs(objects: &mut Vec<ObjectSpec>, command: &ObjectCommand) {
+    match command {
+        ObjectCommand::Add(spec) => objects.push(spec.as_ref().clone()),
+        ObjectCommand::Remove { object } => objects.retain(|o| &o.name != object),
+        _ => {}
+    }
+}
+
+/// Checks `command` against `objects` (the specs of the objects there will be when it
+/// applies); the error names the field below the command and why.
+pub(crate) fn check_command(
+    objects: &[ObjectSpec],
+    command: &ObjectCommand,
+) -> Result<(), Refusal> {
+    if let ObjectCommand::Add(spec) = command {
+        return spec.validate(objects);
+    }
+    let name = command.object();
+    let Some(c) = objects.iter().find(|o| o.name == name) else {
+        return refuse("object", format!("no object `{name}` in the scene"));
+    };
+    let missing = |what: &str| refuse("object", format!("`{name}` has no {what}"));
+    match command {
+        ObjectCommand::Buoyancy {
+            lift_n_per_m3,
+            size,
+            ..
+        } => {
+            if c.buoyancy.is_none() {
+                return missing("buoyancy");
+            }
+            check_range("lift_n_per_m3", *lift_n_per_m3, 0.0, f32::MAX)?;
+            if let Some(size) = size {
+                crate::limits::SHAPE_SCALE
+                    .check(*size)
+                    .map_err(|reason| ("size".to_owned(), reason))?;
+            }
+        }
+        ObjectCommand::Drive {
+            amplitude_nm,
+            frequency_hz,
+            ..
+        } => {
+            if c.drive.is_none() {
+                return missing("hinge drive");
+            }
+            check_range("amplitude_nm", *amplitude_nm, 0.0, f32::MAX)?;
+            check_range("frequency_hz", *frequency_hz, 0.0, 1e3)?;
+        }
+        ObjectCommand::Thrust { force_n, .. } => {
+            if c.thrust.is_none() {
+                return missing("thrust");
+            }
+            check_range("force_n", Some(*force_n), f32::MIN, f32::MAX)?;
+        }
+        ObjectCommand::Car {
+            throttle, steer, ..
+        } => {
+            if c.car.is_none() {
+                return missing("car");
+            }
+            check_range("throttle", Some(*throttle), -1.0, 1.0)?;
+            check_range("steer", Some(*steer), -1.0, 1.0)?;
+        }
+        ObjectCommand::Move {
+            position,
+            yaw_pitch_roll_deg,
+            ..
+        } => {
+            super::spec::check_position("position", *position)?;
+            if !yaw_pitch_roll_deg.is_finite() {
+                return refuse("yaw_pitch_roll_deg", "must be finite");
+            }
+        }
+        ObjectCommand::Remove { .. } | ObjectCommand::Add(_) => {}
+    }
+    Ok(())
+}
+
+impl SceneObjects {
     /// Checks and applies `command` now (at a step boundary); a refusal says why.
     pub fn apply(
         &mut self,

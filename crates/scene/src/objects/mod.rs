@@ -30,6 +30,7 @@ pub use spec::{
     JointTarget, MeshCollider, ObjectSpec, ShapeSpec, ThrustSpec, rotation_from_yaw_pitch_roll_deg,
 };
 
+pub(crate) use control::{apply_to_specs, check_command};
 pub(crate) use spec::SpecError;
 
 use crate::{CharacterSpec, Scene, SceneError, World};

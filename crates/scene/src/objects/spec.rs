@@ -19,6 +19,7 @@ use glam::{EulerRot, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::assets;
+use crate::limits;
 
 /// One scene object as written in the scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -323,8 +324,9 @@ impl ObjectSpec {
     /// targets must be among them). Errors name the field below the object.
     pub(crate) fn validate(&self, earlier: &[ObjectSpec]) -> Result<(), SpecError> {
         let bad = |f: &str, reason: String| Err((f.to_owned(), reason));
-        if self.name.trim().is_empty() || self.name.contains('/') {
-            return bad("name", "must be non-empty and without `/`".into());
+        limits::check_name(&self.name).map_err(|reason| ("name".to_owned(), reason))?;
+        if self.name.contains('/') {
+            return bad("name", "must be without `/`".into());
         }
         if earlier.iter().any(|o| o.name == self.name) {
             return bad("name", format!("`{}` is used twice", self.name));
@@ -342,21 +344,19 @@ impl ObjectSpec {
                 );
             }
             if let Some(m) = mass_kg {
-                check_positive("body.mass_kg", m)?;
+                check_in("body.mass_kg", &limits::OBJECT_MASS_KG, m)?;
             }
             if let Some(d) = density_kg_per_m3 {
-                check_positive("body.density_kg_per_m3", d)?;
+                check_in("body.density_kg_per_m3", &limits::DENSITY_KG_PER_M3, d)?;
             }
         }
-        for (f, v) in [
-            ("position", self.position),
-            ("yaw_pitch_roll_deg", self.yaw_pitch_roll_deg),
-            ("velocity_m_per_s", self.velocity_m_per_s),
-        ] {
-            if !v.is_finite() {
-                return bad(f, "must be finite".into());
-            }
+        check_position("position", self.position)?;
+        if !self.yaw_pitch_roll_deg.is_finite() {
+            return bad("yaw_pitch_roll_deg", "must be finite".into());
         }
+        limits::VELOCITY_M_PER_S
+            .check_vec3(self.velocity_m_per_s)
+            .map_err(|reason| ("velocity_m_per_s".to_owned(), reason))?;
         if self.ccd && self.body == BodySpec::Static {
             return bad(
                 "ccd",
@@ -377,7 +377,7 @@ impl ObjectSpec {
         }
         if let Some(b) = &self.buoyancy {
             check_nonnegative("buoyancy.lift_n_per_m3", b.lift_n_per_m3)?;
-            check_positive("buoyancy.size", b.size)?;
+            check_in("buoyancy.size", &limits::SHAPE_SCALE, b.size)?;
             check_nonnegative("buoyancy.drag_n_s_per_m3", b.drag_n_s_per_m3)?;
         }
         if let Some(d) = &self.drive {
@@ -447,9 +447,9 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
             length_m,
             ..
         } => {
-            check_finite("joint.anchor", *anchor)?;
-            check_finite("joint.attach", *attach)?;
-            check_positive("joint.length_m", *length_m)
+            check_position("joint.anchor", *anchor)?;
+            check_position("joint.attach", *attach)?;
+            check_in("joint.length_m", &limits::OBJECT_SIZE_M, *length_m)
         }
         JointSpec::Hinge {
             anchor,
@@ -460,8 +460,8 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
             damping_nm_s_per_rad,
             ..
         } => {
-            check_finite("joint.anchor", *anchor)?;
-            check_finite("joint.attach", *attach)?;
+            check_position("joint.anchor", *anchor)?;
+            check_position("joint.attach", *attach)?;
             if !(axis.is_finite() && axis.length() > 1e-6) {
                 return Err(("joint.axis".into(), "must be a non-zero vector".into()));
             }
@@ -483,27 +483,27 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
 impl ShapeSpec {
     fn validate(&self) -> Result<(), SpecError> {
         match self {
-            Self::Box { half_extents_m } => {
-                if !(half_extents_m.is_finite() && half_extents_m.min_element() > 0.0) {
-                    return Err((
-                        "shape.half_extents_m".into(),
-                        "every half extent must be > 0".into(),
-                    ));
-                }
-                Ok(())
+            Self::Box { half_extents_m } => limits::OBJECT_SIZE_M
+                .check_vec3(*half_extents_m)
+                .map_err(|reason| ("shape.half_extents_m".to_owned(), reason)),
+            Self::Sphere { radius_m } => {
+                check_in("shape.radius_m", &limits::OBJECT_SIZE_M, *radius_m)
             }
-            Self::Sphere { radius_m } => check_positive("shape.radius_m", *radius_m),
             Self::Capsule {
                 half_height_m,
                 radius_m,
             } => {
-                check_nonnegative("shape.half_height_m", *half_height_m)?;
-                check_positive("shape.radius_m", *radius_m)
+                check_in(
+                    "shape.half_height_m",
+                    &limits::HALF_HEIGHT_M,
+                    *half_height_m,
+                )?;
+                check_in("shape.radius_m", &limits::OBJECT_SIZE_M, *radius_m)
             }
             Self::Mesh {
                 asset, node, scale, ..
             } => {
-                check_positive("shape.scale", *scale)?;
+                check_in("shape.scale", &limits::SHAPE_SCALE, *scale)?;
                 assets::mesh_triangles(asset, node.as_deref(), 1.0)
                     .map(|_| ())
                     .map_err(|reason| ("shape.asset".into(), reason))
@@ -563,10 +563,13 @@ fn check_nonnegative(field: &str, v: f32) -> Result<(), SpecError> {
     }
 }
 
-fn check_finite(field: &str, v: Vec3) -> Result<(), SpecError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err((field.into(), "must be finite".into()))
-    }
+fn check_in(field: &str, range: &limits::Range, v: f32) -> Result<(), SpecError> {
+    range.check(v).map_err(|reason| (field.to_owned(), reason))
+}
+
+/// Checks a position against [`limits::POSITION_M`].
+pub(crate) fn check_position(field: &str, v: Vec3) -> Result<(), SpecError> {
+    limits::POSITION_M
+        .check_vec3(v)
+        .map_err(|reason| (field.to_owned(), reason))
 }
