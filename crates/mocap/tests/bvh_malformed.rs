@@ -230,13 +230,14 @@ fn negative_and_absurd_frame_counts() {
     assert!(matches!(e, BvhError::FrameCount { .. }), "{e}");
     let e = err(&VALID.replace("Frames: 2", "Frames: 99999999999999999999999"));
     assert!(matches!(e, BvhError::FrameCount { .. }), "{e}");
-    // A huge claim with two rows fails where the data ends; it must not allocate for the claim.
-    let e = err(&VALID.replace("Frames: 2", "Frames: 999999999"));
+    // A large claim with two rows fails where the data ends; it must not allocate for the
+    // claim. Past MAX_FRAMES the claim itself is refused.
+    let e = err(&VALID.replace("Frames: 2", "Frames: 999999"));
     assert!(
         matches!(
             e,
             BvhError::MissingFrames {
-                declared: 999_999_999,
+                declared: 999_999,
                 found: 2,
                 ..
             }
@@ -244,7 +245,7 @@ fn negative_and_absurd_frame_counts() {
         "{e}"
     );
     let e = err(&VALID.replace("Frames: 2", &format!("Frames: {}", usize::MAX)));
-    assert!(matches!(e, BvhError::MissingFrames { found: 2, .. }), "{e}");
+    assert!(matches!(e, BvhError::TooManyFrames { .. }), "{e}");
     let e = err(&VALID.replace("Frames: 2", "Frames: 1"));
     assert!(
         matches!(

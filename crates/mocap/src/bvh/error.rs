@@ -128,6 +128,28 @@ pub enum BvhError {
         /// The deepest nesting accepted.
         max_depth: usize,
     },
+    /// A hierarchy with more joints than the reader accepts.
+    #[error("{line}:{col}: more than {max_joints} joints (the most a hierarchy may have)")]
+    TooManyJoints {
+        /// Line of the first joint too many.
+        line: usize,
+        /// Column of that joint.
+        col: usize,
+        /// The most joints accepted.
+        max_joints: usize,
+    },
+    /// `Frames:` declares more frames than the reader accepts.
+    #[error("{line}:{col}: {declared} frames declared, more than the {max_frames} a clip may have")]
+    TooManyFrames {
+        /// Line of the frame count.
+        line: usize,
+        /// Column of the frame count.
+        col: usize,
+        /// Frames declared.
+        declared: usize,
+        /// The most frames accepted.
+        max_frames: usize,
+    },
     /// A hierarchy without any channel declares frames of motion.
     #[error("{line}:{col}: {declared} frames declared but the hierarchy has no channels")]
     FramesWithoutChannels {
@@ -160,6 +182,14 @@ pub enum BvhFileError {
         path: PathBuf,
         /// The I/O error.
         error: std::io::Error,
+    },
+    /// The file is larger than a BVH file may be (or never ends: `/dev/zero`).
+    #[error("{path}: larger than the {limit_bytes} bytes a BVH file may have", path = path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit, bytes.
+        limit_bytes: u64,
     },
     /// The file's text is not valid BVH.
     #[error("{path}:{error}", path = path.display())]

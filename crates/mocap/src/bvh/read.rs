@@ -9,6 +9,12 @@ use crate::{Channel, Clip, Joint, Skeleton};
 /// The deepest joint nesting the reader accepts (real skeletons are under 30 deep).
 pub const MAX_NESTING_DEPTH: usize = 256;
 
+/// The most joints a hierarchy may have (a body with every finger and toe has about 100).
+pub const MAX_JOINTS: usize = 1024;
+
+/// The most frames a clip may declare (2.3 hours at 120 Hz).
+pub const MAX_FRAMES: usize = 1_000_000;
+
 /// Parses BVH text into a [`Clip`].
 pub fn parse_bvh(text: &str) -> Result<Clip, BvhError> {
     parse_bvh_bytes(text.as_bytes())
@@ -170,6 +176,13 @@ fn parse_hierarchy(lexer: &mut Lexer<'_>) -> Result<Skeleton, BvhError> {
         const BODY: &str = "`JOINT`, `End Site` or `}`";
         let t = token(lexer, BODY)?;
         if t.is("JOINT") {
+            if joints.len() >= MAX_JOINTS {
+                return Err(BvhError::TooManyJoints {
+                    line: t.line,
+                    col: t.col,
+                    max_joints: MAX_JOINTS,
+                });
+            }
             if open.len() >= MAX_NESTING_DEPTH {
                 return Err(BvhError::TooDeep {
                     line: t.line,
@@ -211,6 +224,14 @@ fn parse_motion_header(lexer: &mut Lexer<'_>) -> Result<(usize, f64, (usize, usi
             col: t.col,
             found: describe(t.text),
         })?;
+    if frames > MAX_FRAMES {
+        return Err(BvhError::TooManyFrames {
+            line: t.line,
+            col: t.col,
+            declared: frames,
+            max_frames: MAX_FRAMES,
+        });
+    }
     let frames_at = (t.line, t.col);
     keyword(lexer, "Frame", "`Frame Time:`")?;
     keyword(lexer, "Time:", "`Time:` after `Frame`")?;
