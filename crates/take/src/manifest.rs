@@ -7,9 +7,12 @@ use kdcap_scene::{Command, CommandList, PathRule, RunOptions, TimedCommand};
 use serde::{Deserialize, Serialize};
 
 use crate::TakeError;
+use crate::integrity::FileDigest;
 
-/// The version of the take layout this crate writes and reads.
-pub const TAKE_FORMAT: u32 = 1;
+/// The version of the take layout this crate writes and reads (2: `run.ron` lists the
+/// SHA-256 of every file a replay reads; 1, without them, is read only with
+/// [`crate::Integrity::Trust`]).
+pub const TAKE_FORMAT: u32 = 2;
 
 /// `run.ron`: everything besides the scene file and the inputs that a replay needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -28,6 +31,47 @@ pub struct TakeManifest {
     pub options: RecordedOptions,
     /// The characters in scene order, with the file stem of their inputs and outputs.
     pub characters: Vec<TakeCharacter>,
+    /// The SHA-256 of every file a replay reads (`scene.ron`, `commands.ron`, the samples),
+    /// as of the last flush; none in a format 1 take.
+    #[serde(default)]
+    pub files: Vec<FileDigest>,
+}
+
+/// Just the format number of a `run.ron`, read before the rest (whose fields depend on it).
+#[derive(Deserialize)]
+struct FormatOnly {
+    format: u32,
+}
+
+impl TakeManifest {
+    /// Parses `run.ron`'s text (read from `path`): its format number first, then the fields of
+    /// that format, then the length.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, TakeError> {
+        let FormatOnly { format } = parse_ron(text, path)?;
+        if !(1..=TAKE_FORMAT).contains(&format) {
+            return Err(TakeError::UnknownFormat {
+                path: path.to_owned(),
+                found: format,
+            });
+        }
+        let manifest: Self = parse_ron(text, path)?;
+        if manifest.seconds != 0.0 {
+            kdcap_scene::limits::RUN_S
+                .check(manifest.seconds)
+                .map_err(|reason| TakeError::format(path, format!("seconds: {reason}")))?;
+        }
+        Ok(manifest)
+    }
+
+    /// Whether nothing was recorded (the take was killed before its first flush).
+    pub fn is_empty(&self) -> bool {
+        self.seconds == 0.0
+    }
+
+    /// `inputs/<stem>.samples` of `character`, a path inside the take.
+    pub fn samples_file(character: &TakeCharacter) -> String {
+        format!("inputs/{}.samples", character.file_stem)
+    }
 }
 
 /// One character of a take.
@@ -142,10 +186,12 @@ pub(crate) fn to_ron<T: Serialize>(value: &T, path: &Path) -> Result<String, Tak
         .map_err(|e| TakeError::format(path, e.to_string()))
 }
 
-/// Reads the RON file at `path` into a `T`.
-pub(crate) fn read_ron<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, TakeError> {
-    let text = std::fs::read_to_string(path).map_err(|e| TakeError::io(path, e))?;
-    ron::from_str(&text).map_err(|e| {
+/// Parses RON `text` (of the file `path`) into a `T`.
+pub(crate) fn parse_ron<T: for<'de> Deserialize<'de>>(
+    text: &str,
+    path: &Path,
+) -> Result<T, TakeError> {
+    ron::from_str(text).map_err(|e| {
         TakeError::format(
             path,
             format!("{}:{}: {}", e.position.line, e.position.col, e.code),
@@ -203,11 +249,13 @@ mod tests {
                 name: "a b".into(),
                 file_stem: "a_b".into(),
             }],
+            files: vec![FileDigest::of("scene.ron", b"()")],
         };
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("run.ron");
         write_atomically(&path, &to_ron(&manifest, &path).unwrap()).unwrap();
-        let back: TakeManifest = read_ron(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let back = TakeManifest::parse(&text, &path).unwrap();
         assert_eq!(back, manifest);
         assert_eq!(back.seconds.to_bits(), (1.0_f64 / 3.0).to_bits());
 

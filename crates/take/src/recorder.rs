@@ -11,6 +11,7 @@ use kdcap_scene::{Report, RunObserver, TimedCommand, World};
 use crate::bvh_stream::BvhStream;
 use crate::frame_grid::FrameGrid;
 use crate::gltf_out::ObjectsGltf;
+use crate::integrity::FileDigest;
 use crate::manifest::{
     RecordedCommand, TAKE_FORMAT, TakeCharacter, TakeManifest, file_stem, to_ron, write_atomically,
 };
@@ -109,6 +110,9 @@ pub struct TakeRecorder {
     objects: ObjectsGltf,
     commands: Vec<RecordedCommand>,
     commands_written: Option<usize>,
+    /// The digests of `scene.ron` and of `commands.ron` as last written.
+    scene_digest: FileDigest,
+    commands_digest: FileDigest,
     /// `run.ron`; its `seconds` follow the recording (rewritten at each flush).
     manifest: TakeManifest,
     /// Simulated time of the last step recorded, seconds.
@@ -159,6 +163,7 @@ impl TakeRecorder {
         let scene_copy = dir.join("scene.ron");
         std::fs::write(&scene_copy, &setup.scene_text)
             .map_err(|e| TakeError::io(&scene_copy, e))?;
+        let scene_digest = FileDigest::of("scene.ron", setup.scene_text.as_bytes());
         let manifest = TakeManifest {
             format: TAKE_FORMAT,
             scene_file: setup.scene_file.clone(),
@@ -166,6 +171,7 @@ impl TakeRecorder {
             seconds: setup.seconds,
             options: setup.options.clone(),
             characters: names.clone(),
+            files: Vec::new(),
         };
         write_manifest(dir, &manifest)?;
         let mut characters = Vec::with_capacity(world.characters.len());
@@ -179,9 +185,7 @@ impl TakeRecorder {
                 duration_s,
                 skeleton: spec.skeleton.clone(),
             };
-            let samples_path = dir
-                .join("inputs")
-                .join(format!("{}.samples", name.file_stem));
+            let samples_path = dir.join(TakeManifest::samples_file(name));
             let bvh_path = dir.join(format!("{}.bvh", name.file_stem));
             characters.push(CharacterTake {
                 samples: SamplesWriter::create(&samples_path, &header)?,
@@ -199,6 +203,8 @@ impl TakeRecorder {
             objects: ObjectsGltf::create(dir)?,
             commands: Vec::new(),
             commands_written: None,
+            scene_digest,
+            commands_digest: FileDigest::of("commands.ron", b""),
             manifest,
             recorded_s: world.time_s(),
             object_keys: 0,
@@ -397,13 +403,22 @@ impl TakeRecorder {
             c.bvh.flush(closing, self.dt_s)?;
         }
         self.objects.flush()?;
+        let mut files = vec![self.scene_digest.clone()];
         if self.commands_written != Some(self.commands.len()) {
             let path = self.dir.join("commands.ron");
-            write_atomically(&path, &to_ron(&self.commands, &path)?)?;
+            let text = to_ron(&self.commands, &path)?;
+            write_atomically(&path, &text)?;
             self.commands_written = Some(self.commands.len());
+            self.commands_digest = FileDigest::of("commands.ron", text.as_bytes());
         }
-        if self.manifest.seconds != self.recorded_s {
+        files.push(self.commands_digest.clone());
+        for (c, name) in self.characters.iter().zip(&self.manifest.characters) {
+            files.push(c.samples.digest(&TakeManifest::samples_file(name)));
+        }
+        // Last: what run.ron vouches for is on disk before it.
+        if self.manifest.seconds != self.recorded_s || self.manifest.files != files {
             self.manifest.seconds = self.recorded_s;
+            self.manifest.files = files;
             write_manifest(&self.dir, &self.manifest)?;
         }
         self.flushes += 1;

@@ -12,6 +12,7 @@ use kdcap_mocap::{
 };
 
 use crate::TakeError;
+use crate::integrity::{FileDigest, RunningDigest};
 
 /// The first bytes of a samples file.
 pub const SAMPLES_MAGIC: &[u8; 8] = b"KDCAPSMP";
@@ -57,9 +58,9 @@ pub struct SamplesFile {
 }
 
 impl SamplesFile {
-    /// Reads the samples file at `path`.
+    /// Reads the samples file at `path` (at most [`crate::MAX_SAMPLES_BYTES`]).
     pub fn read(path: &Path) -> Result<Self, TakeError> {
-        let bytes = std::fs::read(path).map_err(|e| TakeError::io(path, e))?;
+        let bytes = crate::integrity::read_limited(path, crate::MAX_SAMPLES_BYTES)?;
         Self::parse(&bytes, path)
     }
 
@@ -220,6 +221,7 @@ pub struct SamplesWriter {
     file: File,
     pending: Vec<u8>,
     bytes_written: u64,
+    digest: RunningDigest,
 }
 
 impl SamplesWriter {
@@ -242,6 +244,7 @@ impl SamplesWriter {
             file,
             pending,
             bytes_written: 0,
+            digest: RunningDigest::default(),
         };
         writer.flush()?;
         Ok(writer)
@@ -280,6 +283,7 @@ impl SamplesWriter {
             .write_all(&self.pending)
             .map_err(|e| TakeError::io(&self.path, e))?;
         self.bytes_written += self.pending.len() as u64;
+        self.digest.update(&self.pending);
         self.pending.clear();
         Ok(())
     }
@@ -287,6 +291,11 @@ impl SamplesWriter {
     /// Bytes written to the file so far.
     pub fn bytes_written(&self) -> u64 {
         self.bytes_written
+    }
+
+    /// The SHA-256 of what was written so far, for the take's file `name`.
+    pub(crate) fn digest(&self, name: &str) -> FileDigest {
+        self.digest.digest(name)
     }
 }
 

@@ -9,7 +9,10 @@ use kdcap_scene::{
 };
 
 use crate::TakeError;
-use crate::manifest::{RecordedCommand, TakeManifest, read_ron};
+use crate::integrity::{
+    Extent, Integrity, MAX_COMMANDS_BYTES, MAX_RON_BYTES, read_limited, read_vouched,
+};
+use crate::manifest::{RecordedCommand, TakeManifest, parse_ron};
 use crate::recorder::{TakeRecorder, TakeSetup, TakeSummary};
 use crate::samples::{RecordedSource, SamplesFile};
 
@@ -34,6 +37,8 @@ pub struct ReplayChanges {
     pub commands: Option<CommandList>,
     /// Record the replay as a new take here.
     pub record: Option<PathBuf>,
+    /// Whether the take's files must match their SHA-256 (`kdcap replay --force` trusts them).
+    pub integrity: Integrity,
 }
 
 /// A take folder read back.
@@ -50,20 +55,39 @@ pub struct TakeContents {
 }
 
 impl TakeContents {
-    /// Reads the take folder `dir` (a take cut short reads back up to its last flush).
+    /// Reads the take folder `dir` (a take cut short reads back up to its last flush), every
+    /// file checked against its SHA-256 in `run.ron`.
     pub fn read(dir: &Path) -> Result<Self, TakeError> {
-        let manifest: TakeManifest = read_ron(&dir.join("run.ron"))?;
-        let scene_path = dir.join("scene.ron");
-        let scene_text =
-            std::fs::read_to_string(&scene_path).map_err(|e| TakeError::io(&scene_path, e))?;
+        Self::read_with(dir, Integrity::Verify)
+    }
+
+    /// [`TakeContents::read`], the files checked or trusted as `integrity` says. Every file
+    /// name stays inside `dir` and every file has a size limit, checked or not.
+    pub fn read_with(dir: &Path, integrity: Integrity) -> Result<Self, TakeError> {
+        let manifest_path = dir.join("run.ron");
+        let manifest = TakeManifest::parse(
+            &utf8(read_limited(&manifest_path, MAX_RON_BYTES)?, &manifest_path)?,
+            &manifest_path,
+        )?;
+        let read = |name: &str, limit: (u64, Extent)| {
+            read_vouched(dir, name, limit, &manifest.files, integrity).map(|b| (dir.join(name), b))
+        };
+        let (scene_path, scene_bytes) = read("scene.ron", (MAX_RON_BYTES, Extent::Exact))?;
+        let scene_text = utf8(scene_bytes, &scene_path)?;
+        let (commands_path, commands_bytes) =
+            read("commands.ron", (MAX_COMMANDS_BYTES, Extent::Exact))?;
+        let commands = parse_ron(&utf8(commands_bytes, &commands_path)?, &commands_path)?;
         let samples = manifest
             .characters
             .iter()
             .map(|c| {
-                SamplesFile::read(&dir.join("inputs").join(format!("{}.samples", c.file_stem)))
+                let (path, bytes) = read(
+                    &TakeManifest::samples_file(c),
+                    (crate::MAX_SAMPLES_BYTES, Extent::Prefix),
+                )?;
+                SamplesFile::parse(&bytes, &path)
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let commands = read_ron(&dir.join("commands.ron"))?;
         Ok(Self {
             manifest,
             scene_text,
@@ -108,7 +132,12 @@ pub fn replay_take(
     changes: &ReplayChanges,
     on_error: impl FnMut(&TakeError) + Send + 'static,
 ) -> Result<RunOutcome, TakeError> {
-    let take = TakeContents::read(dir)?;
+    let take = TakeContents::read_with(dir, changes.integrity)?;
+    if take.manifest.is_empty() {
+        return Err(TakeError::Empty {
+            dir: dir.to_owned(),
+        });
+    }
     let manifest = &take.manifest;
     let scene = Scene::parse_with(
         &take.scene_text,
@@ -154,6 +183,16 @@ pub fn replay_take(
         changes.record.as_deref(),
         on_error,
     )
+}
+
+/// The text of a file's `bytes`; not UTF-8 is a format error of `path`.
+fn utf8(bytes: Vec<u8>, path: &Path) -> Result<String, TakeError> {
+    String::from_utf8(bytes).map_err(|e| {
+        TakeError::format(
+            path,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
+    })
 }
 
 fn run_with_sources(

@@ -267,6 +267,18 @@ fn a_missing_or_damaged_take_is_an_error_naming_the_file() {
         .unwrap_err()
         .to_string();
     assert!(
+        damaged.contains("actor.samples") && damaged.contains("does not match its SHA-256"),
+        "{damaged}"
+    );
+    // Trusted, the file itself is found wrong.
+    let trusted = ReplayChanges {
+        integrity: kdcap_take::Integrity::Trust,
+        ..ReplayChanges::default()
+    };
+    let damaged = replay_take(&take, &trusted, |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
         damaged.contains("actor.samples") && damaged.contains("magic"),
         "{damaged}"
     );
