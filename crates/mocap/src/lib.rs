@@ -27,6 +27,7 @@ mod clock;
 mod clock_sync;
 mod conditioning;
 mod euler;
+pub mod loop_seam;
 pub mod naming;
 mod net;
 pub mod osc;

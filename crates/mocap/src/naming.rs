@@ -197,6 +197,135 @@ impl HumanoidBone {
     }
 }
 
+/// A common skeleton convention, as [`Convention::spell`] writes its bone names (the tests of
+/// every reader synthesize clips on each; `docs/skeletons.md` has the table).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Convention {
+    /// CMU's 3ds Max BVH export (the CMU clips): `LeftHip LeftKnee LeftAnkle LeftToe`,
+    /// `LeftCollar LeftShoulder LeftElbow LeftWrist`.
+    Cmu,
+    /// cgspeed's CMU conversion: `LeftUpLeg LeftLeg LeftFoot LeftToeBase`, `LeftShoulder LeftArm
+    /// LeftForeArm LeftHand`, `LowerBack Spine1`.
+    Cgspeed,
+    /// Mixamo: the cgspeed limb names behind `mixamorig:`.
+    Mixamo,
+    /// MocapBank / MotionBuilder style: `Hips Chest Chest2`, `LCollar LShoulder LElbow LWrist`,
+    /// `LHip LKnee LAnkle`, no toes.
+    MocapBank,
+    /// Unity's humanoid names, as VMC sends them.
+    Unity,
+    /// Blender's `.L`/`.R`: `thigh.L shin.L foot.L toe.L`, `shoulder.L upper_arm.L forearm.L
+    /// hand.L`.
+    Blender,
+}
+
+impl Convention {
+    /// Every convention.
+    pub const ALL: [Self; 6] = [
+        Self::Cmu,
+        Self::Cgspeed,
+        Self::Mixamo,
+        Self::MocapBank,
+        Self::Unity,
+        Self::Blender,
+    ];
+
+    /// The convention's short name: `cmu`, `cgspeed`, `mixamo`, `mocapbank`, `unity`,
+    /// `blender`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Cmu => "cmu",
+            Self::Cgspeed => "cgspeed",
+            Self::Mixamo => "mixamo",
+            Self::MocapBank => "mocapbank",
+            Self::Unity => "unity",
+            Self::Blender => "blender",
+        }
+    }
+
+    /// The convention called `name` (as [`Convention::name`] spells it).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// Whether the convention's skeletons have toe joints.
+    pub fn has_toes(self) -> bool {
+        self != Self::MocapBank
+    }
+
+    /// How the convention names `bone` (the spine's `Chest` is the joint above the lower back).
+    pub fn spell(self, bone: HumanoidBone) -> String {
+        match bone {
+            HumanoidBone::Limb(side, limb) => self.spell_limb(side, limb),
+            trunk => self.spell_trunk(trunk).to_owned(),
+        }
+    }
+
+    fn spell_trunk(self, bone: HumanoidBone) -> &'static str {
+        use HumanoidBone as B;
+        match (self, bone) {
+            (Self::Cmu, B::Spine) => "lowerback",
+            (Self::Cgspeed, B::Spine) => "LowerBack",
+            (Self::Cgspeed, B::Chest) => "Spine1",
+            (Self::Mixamo, B::Chest) => "mixamorig:Spine1",
+            (Self::Mixamo, B::Hips) => "mixamorig:Hips",
+            (Self::Mixamo, B::Spine) => "mixamorig:Spine",
+            (Self::Mixamo, B::Neck) => "mixamorig:Neck",
+            (Self::Mixamo, B::Head) => "mixamorig:Head",
+            (Self::Mixamo, B::UpperChest) => "mixamorig:Spine2",
+            (Self::MocapBank, B::Spine) => "Chest",
+            (Self::MocapBank, B::Chest) => "Chest2",
+            (Self::Blender, B::Hips) => "hips",
+            (Self::Blender, B::Spine) => "spine",
+            (Self::Blender, B::Chest) => "chest",
+            (Self::Blender, B::Neck) => "neck",
+            (Self::Blender, B::Head) => "head",
+            (_, B::Hips) => "Hips",
+            (_, B::Spine) => "Spine",
+            (_, B::Chest) => "Chest",
+            (_, B::UpperChest) => "UpperChest",
+            (_, B::Neck) => "Neck",
+            (_, B::Head | B::Limb(..)) => "Head",
+        }
+    }
+
+    fn spell_limb(self, side: Side, limb: Limb) -> String {
+        use Limb as L;
+        let word = side.word();
+        let letter = &word[..1];
+        let part = match (self, limb) {
+            (Self::Cmu | Self::MocapBank, L::Shoulder) => "Collar",
+            (Self::Cmu | Self::MocapBank, L::UpperArm) => "Shoulder",
+            (Self::Cmu | Self::MocapBank, L::LowerArm) => "Elbow",
+            (Self::Cmu | Self::MocapBank, L::Hand) => "Wrist",
+            (Self::Cmu | Self::MocapBank, L::UpperLeg) => "Hip",
+            (Self::Cmu | Self::MocapBank, L::LowerLeg) => "Knee",
+            (Self::Cmu | Self::MocapBank, L::Foot) => "Ankle",
+            (Self::Cmu | Self::MocapBank, L::Toes) => "Toe",
+            (Self::Cgspeed | Self::Mixamo, L::UpperArm) => "Arm",
+            (Self::Cgspeed | Self::Mixamo, L::LowerArm) => "ForeArm",
+            (Self::Cgspeed | Self::Mixamo, L::UpperLeg) => "UpLeg",
+            (Self::Cgspeed | Self::Mixamo, L::LowerLeg) => "Leg",
+            (Self::Cgspeed | Self::Mixamo, L::Toes) => "ToeBase",
+            (Self::Blender, L::Shoulder) => "shoulder",
+            (Self::Blender, L::UpperArm) => "upper_arm",
+            (Self::Blender, L::LowerArm) => "forearm",
+            (Self::Blender, L::Hand) => "hand",
+            (Self::Blender, L::UpperLeg) => "thigh",
+            (Self::Blender, L::LowerLeg) => "shin",
+            (Self::Blender, L::Foot) => "foot",
+            (Self::Blender, L::Toes) => "toe",
+            (_, limb) => limb.name(),
+        };
+        match self {
+            Self::Mixamo => format!("mixamorig:{word}{part}"),
+            Self::MocapBank => format!("{letter}{part}"),
+            Self::Blender => format!("{part}.{letter}"),
+            Self::Cmu | Self::Cgspeed | Self::Unity => format!("{word}{part}"),
+        }
+    }
+}
+
 /// A joint name without its namespace (`mixamorig:LeftArm` → `LeftArm`).
 pub fn bare_name(name: &str) -> &str {
     name.rsplit(':').next().unwrap_or(name)
@@ -578,5 +707,65 @@ mod tests {
             joint_sides(&s),
             [None, Some(Side::Right), Some(Side::Right), None]
         );
+    }
+
+    #[test]
+    fn every_convention_is_read_back_bone_for_bone() {
+        for convention in Convention::ALL {
+            // A humanoid chain per limb, the trunk in a column, spelled by the convention.
+            let mut joints: Vec<(String, Option<usize>)> = Vec::new();
+            let trunk = [
+                HumanoidBone::Hips,
+                HumanoidBone::Spine,
+                HumanoidBone::Chest,
+                HumanoidBone::Neck,
+                HumanoidBone::Head,
+            ];
+            for (i, bone) in trunk.into_iter().enumerate() {
+                joints.push((convention.spell(bone), i.checked_sub(1)));
+            }
+            // The spine's joints are told apart by the chain they form (the segment mapping),
+            // not by name: MocapBank's `Chest Chest2` are VMC's `Chest UpperChest`.
+            let mut expected: Vec<(HumanoidBone, usize)> = trunk
+                .into_iter()
+                .zip(0..)
+                .filter(|(b, _)| !matches!(b, HumanoidBone::Spine | HumanoidBone::Chest))
+                .collect();
+            for side in [Side::Left, Side::Right] {
+                let arm = [Limb::Shoulder, Limb::UpperArm, Limb::LowerArm, Limb::Hand];
+                let leg = [Limb::UpperLeg, Limb::LowerLeg, Limb::Foot, Limb::Toes];
+                for (chain, root) in [(&arm[..], 2), (&leg[..], 0)] {
+                    let mut parent = root;
+                    for &limb in chain {
+                        if limb == Limb::Toes && !convention.has_toes() {
+                            continue;
+                        }
+                        let bone = HumanoidBone::Limb(side, limb);
+                        joints.push((convention.spell(bone), Some(parent)));
+                        parent = joints.len() - 1;
+                        expected.push((bone, parent));
+                    }
+                }
+            }
+            let named: Vec<(&str, Option<usize>)> =
+                joints.iter().map(|(n, p)| (n.as_str(), *p)).collect();
+            let s = skeleton(&named);
+            let map = HumanoidMap::for_skeleton(&s);
+            for (bone, joint) in expected {
+                assert_eq!(
+                    map.joint(bone),
+                    Some(joint),
+                    "{}: {bone:?} ({})",
+                    convention.name(),
+                    s.joints[joint].name
+                );
+                assert_eq!(
+                    joint_sides(&s)[joint],
+                    bone.side(),
+                    "{}",
+                    s.joints[joint].name
+                );
+            }
+        }
     }
 }

@@ -4,6 +4,7 @@
 
 use std::sync::Arc;
 
+use crate::loop_seam::LoopSeam;
 use crate::{Clip, LiveSource, SampleBuffer, Skeleton, monotonic_now_s};
 
 /// Slack when turning a time into a frame index, in frames, so that polling exactly at a
@@ -17,10 +18,13 @@ const FRAME_EPSILON: f64 = 1e-6;
 /// (frames skipped by slow polling are skipped, as a live stream would be sampled). Its
 /// sequence number is `k` and its capture time is its due time. Without looping, the clip
 /// ends after its last frame and the source falls silent (conditioning holds the last pose).
+/// Looping, every pass after the first is re-anchored where the last ended and eased in from
+/// its last frame (see [`crate::loop_seam`]): a loop never teleports.
 #[derive(Debug, Clone)]
 pub struct ClipPlayback {
     name: String,
     clip: Arc<Clip>,
+    seam: Option<LoopSeam>,
     looping: bool,
     start_s: f64,
     paused_at_s: Option<f64>,
@@ -35,9 +39,11 @@ impl ClipPlayback {
         start_s: f64,
         looping: bool,
     ) -> Self {
+        let clip: Arc<Clip> = clip.into();
         Self {
             name: name.into(),
-            clip: clip.into(),
+            seam: (clip.frame_count() > 0).then(|| LoopSeam::new(&clip)),
+            clip,
             looping,
             start_s,
             paused_at_s: None,
@@ -125,10 +131,14 @@ impl LiveSource for ClipPlayback {
         self.last_frame = Some(k);
         let frames = self.clip.frame_count() as u64;
         let capture_time_s = self.due_time_s(k);
+        let (clip, seam) = (&self.clip, &mut self.seam);
         out.push_with(|sample| {
             sample.sequence = k;
             sample.capture_time_s = capture_time_s;
-            self.clip.pose_into((k % frames) as usize, &mut sample.pose);
+            clip.pose_into((k % frames) as usize, &mut sample.pose);
+            if let Some(seam) = seam {
+                seam.bridge(k / frames, k % frames, &mut sample.pose);
+            }
         });
     }
 }
@@ -214,10 +224,11 @@ mod tests {
         let s = poll(&mut p, 10.75);
         assert_eq!(s[0].sequence, 3);
         assert_eq!(s[0].pose.translations[0].x, 3.0);
-        // Frame 5 is the clip's frame 1 on the second loop; frame 4 was skipped.
+        // Frame 5 is the clip's frame 1 on the second loop; frame 4 was skipped. The second
+        // pass starts where the first ended (x = 3): its frame 1 stands at x = 4.
         let s = poll(&mut p, 11.3);
         assert_eq!((s[0].sequence, s[0].capture_time_s), (5, 11.25));
-        assert_eq!(s[0].pose.translations[0].x, 1.0);
+        assert_eq!(s[0].pose.translations[0].x, 4.0);
     }
 
     #[test]

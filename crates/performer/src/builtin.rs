@@ -22,6 +22,10 @@ const SCRIPTS: &[(&str, &str)] = &[
         include_str!("../../../assets/performances/glider.ron"),
     ),
     (
+        "squat",
+        include_str!("../../../assets/performances/squat.ron"),
+    ),
+    (
         "stapler",
         include_str!("../../../assets/performances/stapler.ron"),
     ),
@@ -36,6 +40,10 @@ const SCRIPTS: &[(&str, &str)] = &[
     (
         "tug_of_war",
         include_str!("../../../assets/performances/tug_of_war.ron"),
+    ),
+    (
+        "turn_in_place",
+        include_str!("../../../assets/performances/turn_in_place.ron"),
     ),
 ];
 

@@ -35,6 +35,7 @@ mod performer;
 mod plan;
 pub mod plausibility;
 pub mod preview;
+mod renamed;
 mod script;
 mod skeleton;
 mod strike;
@@ -43,6 +44,7 @@ pub use builtin::{builtin_names, builtin_script};
 pub use error::ScriptError;
 pub use performance::Performance;
 pub use performer::{DEFAULT_RATE_HZ, Performer};
+pub use renamed::RenamedSkeleton;
 pub use script::{
     Action, DEFAULT_BLEND_S, Foot, Hands, MAX_HAND_SPEED_M_S, MAX_WALK_SPEED_M_S, Script,
     ScriptEntry,

@@ -73,6 +73,7 @@ pub(crate) fn build(
     let owner = owners(skeleton, &kinds, &starts);
     let parents = segment_parents(skeleton, &kinds, &starts, &owner, &index_of)?;
 
+    let forward = facing(&world, &starts);
     let mut frame_joints = Vec::with_capacity(kinds.len());
     let mut bones = Vec::with_capacity(kinds.len());
     let mut soles = Vec::with_capacity(kinds.len());
@@ -81,7 +82,10 @@ pub(crate) fn build(
             frame_and_bone(skeleton, &world, kind, s, &starts, &owner, metres_per_unit)?;
         frame_joints.push(frame);
         let sole = matches!(kind, SegmentKind::LeftFoot | SegmentKind::RightFoot)
-            .then(|| heel_to_toe_axis(kind, bone, height_m, with_toes))
+            .then(|| {
+                heel_to_toe_axis(kind, bone, height_m, with_toes)
+                    .or_else(|| proportional_sole(kind, bone[0], bone[1], forward?, height_m))
+            })
             .flatten();
         soles.push(sole.is_some());
         bones.push(sole.unwrap_or(bone));
@@ -368,6 +372,46 @@ fn heel_to_toe_axis(
     let front = Vec3::new(far.x, axis_y, far.z);
     let axis = [heel + forward * radius, front - forward * radius];
     ((axis[1] - axis[0]).dot(forward) > MIN_LENGTH_M * 10.0).then_some(axis)
+}
+
+/// Foot length (heel to toe tip) as a fraction of the standing height (Drillis & Contini
+/// 1966, via Winter 2009, Fig. 4.1).
+const FOOT_LENGTH_FRACTION: f32 = 0.152;
+/// Ankle height above the floor with the foot flat, fraction of the standing height (same
+/// table).
+const ANKLE_HEIGHT_FRACTION: f32 = 0.039;
+/// Where the ankle lies along the foot from the heel (the usual anatomical landmark).
+const ANKLE_ALONG_FOOT: f32 = 0.25;
+
+/// The direction the skeleton faces in the reference pose, horizontal: its left (right hip to
+/// left hip) turned a quarter about the vertical. `None` without both hips.
+fn facing(world: &WorldPose, starts: &BTreeMap<SegmentKind, usize>) -> Option<Vec3> {
+    let left = world.positions[*starts.get(&SegmentKind::LeftThigh)?]
+        - world.positions[*starts.get(&SegmentKind::RightThigh)?];
+    let forward = left.cross(Vec3::Y);
+    let horizontal = Vec3::new(forward.x, 0.0, forward.z);
+    (horizontal.length() > MIN_LENGTH_M).then(|| horizontal.normalize())
+}
+
+/// The sole of a foot that has nothing ahead of its ankle (no toe joint, its far point below
+/// it or missing: MocapBank's `Ankle` ends in a site straight down): heel to toe tip along
+/// `forward` from the body's proportions, the ankle a quarter of the foot from the heel, the
+/// underside at the far point's height or the ankle height below the ankle, whichever is lower.
+fn proportional_sole(
+    kind: SegmentKind,
+    ankle: Vec3,
+    far: Vec3,
+    forward: Vec3,
+    height_m: f32,
+) -> Option<[Vec3; 2]> {
+    let radius = kind.radius_fraction_of_height() * height_m;
+    let length = FOOT_LENGTH_FRACTION * height_m;
+    let sole_y = far.y.min(ankle.y - ANKLE_HEIGHT_FRACTION * height_m);
+    let centre = Vec3::new(ankle.x, sole_y + radius, ankle.z);
+    let heel = centre - forward * (ANKLE_ALONG_FOOT * length);
+    let tip = centre + forward * ((1.0 - ANKLE_ALONG_FOOT) * length);
+    let axis = [heel + forward * radius, tip - forward * radius];
+    ((axis[1] - axis[0]).length() > MIN_LENGTH_M * 10.0).then_some(axis)
 }
 
 struct CapsuleGeometry {
