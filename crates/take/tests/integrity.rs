@@ -4,6 +4,7 @@
 
 #![expect(clippy::unwrap_used, reason = "tests panic on broken fixtures")]
 
+#[expect(dead_code, reason = "these tests use only some of the shared helpers")]
 mod common;
 
 use std::path::Path;

@@ -7,7 +7,7 @@ use anyhow::Context as _;
 use clap::Args;
 use kdcap_kd::Gains;
 use kdcap_scene::{CommandList, Report, RunOptions, World};
-use kdcap_take::{ReplayChanges, RunOutcome, TakeError, replay_take, run_scene};
+use kdcap_take::{Integrity, ReplayChanges, RunOutcome, TakeError, replay_take, run_scene};
 
 /// The options of `kdcap replay`.
 #[derive(Args, Debug)]
@@ -26,6 +26,9 @@ pub struct ReplayArgs {
     /// Write the report (JSON, fields in docs/report.md) to this file instead of stdout.
     #[arg(long, value_name = "PATH")]
     pub report: Option<PathBuf>,
+    /// Replay even where a file does not match its SHA-256 in run.ron (or has none).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Prints a take's write error the moment it happens (the run goes on, recording stops).
@@ -75,6 +78,11 @@ pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
         set: args.set.clone(),
         commands,
         record: args.record.clone(),
+        integrity: if args.force {
+            Integrity::Trust
+        } else {
+            Integrity::Verify
+        },
     };
     let outcome = replay_take(&args.take, &changes, print_at_once)
         .with_context(|| format!("replaying the take {}", args.take.display()))?;
