@@ -11,7 +11,7 @@
 //!   ltoes`, `lclavicle lhumerus lradius lhand`);
 //! - **Mixamo**: the cgspeed names behind a `mixamorig:` namespace, with `HeadTop_End`, eyes,
 //!   toe ends and finger joints (which ride on the hand);
-//! - **MocapBank / MotionBuilder style**: `Hips Chest Chest2`, `Collar Shoulder Elbow Wrist`,
+//! - **`MocapBank` / `MotionBuilder` style**: `Hips Chest Chest2`, `Collar Shoulder Elbow Wrist`,
 //!   `Hip Knee Ankle`, sided by `L`/`R` or `Left`/`Right` prefixes or `_L`/`_R` suffixes;
 //! - **Unity / VMC humanoid**: `LeftUpperLeg LeftLowerLeg LeftFoot LeftToes`, `LeftShoulder
 //!   LeftUpperArm LeftLowerArm LeftHand`, `Spine Chest UpperChest Neck Head`;
@@ -35,6 +35,7 @@ pub enum Side {
 
 impl Side {
     /// The other side.
+    #[must_use]
     pub fn other(self) -> Self {
         match self {
             Self::Left => Self::Right,
@@ -209,7 +210,7 @@ pub enum Convention {
     Cgspeed,
     /// Mixamo: the cgspeed limb names behind `mixamorig:`.
     Mixamo,
-    /// MocapBank / MotionBuilder style: `Hips Chest Chest2`, `LCollar LShoulder LElbow LWrist`,
+    /// `MocapBank` / `MotionBuilder` style: `Hips Chest Chest2`, `LCollar LShoulder LElbow LWrist`,
     /// `LHip LKnee LAnkle`, no toes.
     MocapBank,
     /// Unity's humanoid names, as VMC sends them.
@@ -644,7 +645,7 @@ mod tests {
             m.joint(HumanoidBone::Limb(Side::Left, limb))
                 .map(|j| s.joints[j].name.clone())
         };
-        // MocapBank / CMU: Collar, Shoulder, Elbow, Wrist.
+        // `MocapBank` / CMU: Collar, Shoulder, Elbow, Wrist.
         let s = skeleton(&[
             ("Hips", None),
             ("LCollar", Some(0)),
@@ -725,7 +726,7 @@ mod tests {
                 joints.push((convention.spell(bone), i.checked_sub(1)));
             }
             // The spine's joints are told apart by the chain they form (the segment mapping),
-            // not by name: MocapBank's `Chest Chest2` are VMC's `Chest UpperChest`.
+            // not by name: `MocapBank`'s `Chest Chest2` are VMC's `Chest UpperChest`.
             let mut expected: Vec<(HumanoidBone, usize)> = trunk
                 .into_iter()
                 .zip(0..)

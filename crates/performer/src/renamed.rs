@@ -1,7 +1,7 @@
 //! The stand-in's motion on another convention's skeleton: its joints renamed by
 //! [`Convention::spell`], with the joints that convention adds (Mixamo's `HeadTop_End`, eyes,
 //! fingers and toe ends; CMU's `lhand`/`LFingers`/`LThumb`; cgspeed's finger base and thumb)
-//! and without those it lacks (MocapBank's toes: its ankle ends in a site straight down). The
+//! and without those it lacks (`MocapBank`'s toes: its ankle ends in a site straight down). The
 //! added joints keep their rest pose; every other joint moves as the stand-in's does, so the
 //! same performance can be written as BVH in every naming the character must understand.
 

@@ -1,5 +1,5 @@
 //! Which mocap joint starts which segment: the naming conventions of [`kdcap_mocap::naming`]
-//! (CMU, Mixamo, MocapBank / MotionBuilder, Unity / VMC, Blender, the built-in stand-in
+//! (CMU, Mixamo, `MocapBank` / `MotionBuilder`, Unity / VMC, Blender, the built-in stand-in
 //! skeleton; see `docs/skeletons.md`) and optional mapping files for any other skeleton.
 
 use std::collections::BTreeMap;
@@ -166,13 +166,12 @@ pub fn detect_start_joints(skeleton: &Skeleton, mapping: Option<&SegmentMapping>
             found.insert(kind, j);
         }
     }
-    if let std::collections::btree_map::Entry::Vacant(entry) = found.entry(SegmentKind::Head) {
-        if let Some(j) = humanoid
+    if let std::collections::btree_map::Entry::Vacant(entry) = found.entry(SegmentKind::Head)
+        && let Some(j) = humanoid
             .joint(HumanoidBone::Neck)
             .or_else(|| humanoid.joint(HumanoidBone::Head))
-        {
-            entry.insert(j);
-        }
+    {
+        entry.insert(j);
     }
     detect_spine(skeleton, &mut found);
     let missing = SegmentKind::ALL

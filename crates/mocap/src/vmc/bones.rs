@@ -8,7 +8,7 @@ use crate::naming::{HumanoidBone, HumanoidMap};
 
 /// The bone ↔ joint assignment for one skeleton, built once.
 ///
-/// Humanoid bone names resolve through [`HumanoidMap`] (CMU, Mixamo, MocapBank, Unity and
+/// Humanoid bone names resolve through [`HumanoidMap`] (CMU, Mixamo, `MocapBank`, Unity and
 /// Blender names: see [`crate::naming`]); any other bone name (fingers, eyes, custom bones)
 /// resolves to the joint of exactly that name, if it is not a joint already given to a
 /// humanoid bone.
