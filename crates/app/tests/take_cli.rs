@@ -91,7 +91,7 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
             "scenes/tetherball.ron",
             "--headless",
             "--seconds",
-            "100000",
+            "86400",
             "--record",
             text(&take),
         ])

@@ -54,9 +54,15 @@ impl TakeSetup {
         seconds: f64,
         sources: &[kdcap_scene::OpenedSource],
     ) -> Result<Self, TakeError> {
-        let scene_text =
-            std::fs::read_to_string(scene_file).map_err(|e| TakeError::io(scene_file, e))?;
-        let base = scene_file.parent().unwrap_or(Path::new(""));
+        let bytes =
+            crate::integrity::read_limited(scene_file, kdcap_scene::MAX_SCENE_BYTES as u64)?;
+        let scene_text = String::from_utf8(bytes)
+            .map_err(|_| TakeError::format(scene_file, "not UTF-8 text"))?;
+        // A bare file name's folder is the current one.
+        let base = match scene_file.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
         let base_dir = std::path::absolute(base).map_err(|e| TakeError::io(base, e))?;
         Ok(Self {
             scene_file: scene_file.to_owned(),
