@@ -52,8 +52,9 @@ pub struct CharacterReport {
     /// Whether the character went down while its performance did not: its pelvis far below
     /// the performance's, or lying while the performance is upright, for more than 0.5 s.
     pub fell: bool,
-    /// When the first fall began, seconds of simulation time (`None` when it did not fall).
-    #[serde(default)]
+    /// When the first fall began, seconds of simulation time (`None`, and absent from the
+    /// JSON, when it did not fall).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fell_at_s: Option<f64>,
     /// Steps at which a non-finite state, target or servo output was met (and not applied).
     pub nan_events: u64,
