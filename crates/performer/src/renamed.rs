@@ -241,3 +241,45 @@ impl Performance {
         Clip::from_poses(renamed.skeleton().clone(), 1.0 / rate_hz, &poses)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use kdcap_mocap::naming::HumanoidMap;
+
+    use super::*;
+    use crate::{DEFAULT_HEIGHT_M, humanoid_skeleton};
+
+    #[test]
+    fn the_naming_module_reads_the_stand_in_and_every_respelling_alike() {
+        let standin = humanoid_skeleton(DEFAULT_HEIGHT_M);
+        let map = HumanoidMap::for_skeleton(&standin);
+        for j in 0..standin.joint_count() {
+            let bone = standin_bone(j);
+            if !matches!(bone, HumanoidBone::Spine | HumanoidBone::Chest) {
+                assert_eq!(map.joint(bone), Some(j), "{}", standin.joints[j].name);
+            }
+        }
+        for convention in Convention::ALL {
+            let renamed = RenamedSkeleton::new(&standin, convention);
+            let map = HumanoidMap::for_skeleton(renamed.skeleton());
+            for (j, source) in renamed.source.iter().enumerate() {
+                let Some(bone) = source.map(standin_bone) else {
+                    continue;
+                };
+                if !matches!(bone, HumanoidBone::Spine | HumanoidBone::Chest) {
+                    let name = &renamed.skeleton().joints[j].name;
+                    assert_eq!(map.joint(bone), Some(j), "{}: {name}", convention.name());
+                }
+            }
+            // The rest pose is the stand-in's: every moving joint where the stand-in's is.
+            let rest = Pose::rest(&standin);
+            let world = rest.forward_kinematics(&standin);
+            let renamed_world = renamed.pose(&rest).forward_kinematics(renamed.skeleton());
+            for (j, source) in renamed.source.iter().enumerate() {
+                if let Some(s) = source {
+                    assert!(renamed_world.positions[j].distance(world.positions[*s]) < 1e-6);
+                }
+            }
+        }
+    }
+}
