@@ -1,6 +1,6 @@
 //! The character on every common skeleton naming (kdcap_mocap::naming): the stand-in's
 //! performances written as BVH on each convention's skeleton (renamed joints, Mixamo's
-//! namespace, end joints, eyes and fingers, MocapBank's missing toes) at 30, 60 and 120 Hz,
+//! namespace, end joints, eyes and fingers, `MocapBank`'s missing toes) at 30, 60 and 120 Hz,
 //! looped in scenes/default.ron.
 
 use std::path::{Path, PathBuf};
@@ -102,7 +102,9 @@ fn a_deep_squat_is_followed_not_a_fall() {
         let pose = performance.pose_at(t);
         pose.forward_kinematics(performance.skeleton()).positions[0].y
     };
-    let lowest = (0..60).map(|i| hips_y(f64::from(i) * 0.1)).fold(f32::MAX, f32::min);
+    let lowest = (0..60)
+        .map(|i| hips_y(f64::from(i) * 0.1))
+        .fold(f32::MAX, f32::min);
     assert!(lowest < 0.65 * hips_y(0.0), "hips down to {lowest} m");
     let dir = tempfile::tempdir().unwrap();
     for convention in [Convention::Mixamo, Convention::MocapBank] {
