@@ -394,7 +394,7 @@ fn facing(world: &WorldPose, starts: &BTreeMap<SegmentKind, usize>) -> Option<Ve
 }
 
 /// The sole of a foot that has nothing ahead of its ankle (no toe joint, its far point below
-/// it or missing: MocapBank's `Ankle` ends in a site straight down): heel to toe tip along
+/// it or missing: `MocapBank`'s `Ankle` ends in a site straight down): heel to toe tip along
 /// `forward` from the body's proportions, the ankle a quarter of the foot from the heel, the
 /// underside at the far point's height or the ankle height below the ankle, whichever is lower.
 fn proportional_sole(
