@@ -206,8 +206,9 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
     let mut first = join(&served, "left", "standin:stroll", &report, &creds)
         .spawn()
         .unwrap();
-    // Refusals meanwhile: wrong token, none, an untrusted certificate.
-    let refused = |extra: &[&str], expect: &str| {
+    // Refusals meanwhile: wrong token, none (bad input: exit 2), an untrusted certificate (the
+    // connection fails: exit 1).
+    let refused = |extra: &[&str], expect: &str, code: i32| {
         let out = join(
             &served,
             "right",
@@ -218,7 +219,7 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
         .output()
         .unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert_eq!(out.status.code(), Some(code), "{stderr}");
         assert!(stderr.contains(expect), "{expect}: {stderr}");
     };
     refused(
@@ -229,8 +230,9 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
             &served.fingerprint,
         ],
         "wrong token",
+        2,
     );
-    refused(&["--trust-fingerprint", &served.fingerprint], "no token");
+    refused(&["--trust-fingerprint", &served.fingerprint], "no token", 2);
     refused(
         &[
             "--token",
@@ -239,6 +241,7 @@ fn a_killed_client_comes_back_and_bad_credentials_are_refused() {
             &"ab".repeat(32),
         ],
         "fingerprint",
+        1,
     );
     std::thread::sleep(Duration::from_secs(2));
     first.kill().unwrap();

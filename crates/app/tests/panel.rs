@@ -15,8 +15,10 @@ use glam::Vec3;
 use kdcap::sim::{GraspKind, SceneSim, SimHandle, SimOptions, Snapshot, TakeConfig};
 use kdcap::ui::panel::OperatorPanel;
 use kdcap::ui::shortcuts;
+use kdcap_mocap::testdata::skip;
 use kdcap_physics::SegmentKind;
 use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
+use kdcap_render::{OffscreenOptions, OffscreenRenderer, RenderError};
 use kdcap_scene::{RunOptions, Scene, World};
 
 struct State {
@@ -334,6 +336,7 @@ fn r_records_a_take_from_the_scene_start_that_replays_bit_for_bit() {
     let scene_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
     let config = TakeConfig {
         scene_file: scene_file.clone(),
+        scene_text: None,
         options: RunOptions::default(),
         takes_dir: takes.path().to_owned(),
     };
@@ -389,8 +392,31 @@ fn r_records_a_take_from_the_scene_start_that_replays_bit_for_bit() {
     assert_eq!(replay.report.state_hash, recorded.state_hash);
 }
 
+/// Whether a graphics adapter exists to render on; where none does, the calling test skips with
+/// the reason printed (under `CI` that fails).
+fn adapter_available() -> bool {
+    match OffscreenRenderer::new(OffscreenOptions::default()) {
+        Ok(_) => true,
+        Err(err @ RenderError::NoAdapter { .. }) => {
+            skip(&format!(
+                "no graphics adapter to render the panel on ({err}); apt-get install mesa-vulkan-drivers"
+            ));
+            false
+        }
+        Err(err) => panic!("{err}"),
+    }
+}
+
+/// The panel's golden image (`tests/snapshots/operator_panel.png`) was rendered on lavapipe, the
+/// CPU Vulkan driver, and holds there (`egui_kittest`'s default threshold). On a machine with a
+/// hardware GPU, text anti-aliasing and blending differ by vendor, so a failure there is not by
+/// itself a regression: look at the `.diff.png` it writes beside the golden, or run with
+/// lavapipe (`VK_ICD_FILENAMES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json`).
 #[test]
 fn panel_snapshot() {
+    if !adapter_available() {
+        return;
+    }
     let mut harness = harness();
     wait_for(&harness.state().sim, |s| s.stats.steps > 0);
     harness.run();

@@ -129,6 +129,7 @@ fn multiplier_damping_servo_and_time_offset_edits_are_recorded_and_replay_bit_fo
     let takes = tempfile::tempdir().unwrap();
     let config = TakeConfig {
         scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
+        scene_text: None,
         options: RunOptions::default(),
         takes_dir: takes.path().to_owned(),
     };

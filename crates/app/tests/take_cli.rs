@@ -199,7 +199,7 @@ fn an_unwritable_take_folder_fails_before_the_run() {
 
 #[cfg(unix)]
 #[test]
-fn a_write_error_mid_run_is_printed_and_the_run_finishes_with_status_2() {
+fn a_write_error_mid_run_is_printed_and_the_run_finishes_with_status_1() {
     let tmp = tempfile::tempdir().unwrap();
     let take = tmp.path().join("take");
     std::fs::create_dir(&take).unwrap();
@@ -218,7 +218,8 @@ fn a_write_error_mid_run_is_printed_and_the_run_finishes_with_status_2() {
         "--report",
         text(&report_path),
     ]);
-    assert_eq!(out.status.code(), Some(2));
+    // A runtime failure, not bad input.
+    assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         stderr.contains("take recording stopped") && stderr.contains("actor.bvh"),

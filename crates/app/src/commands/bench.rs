@@ -4,7 +4,7 @@
 use anyhow::Context as _;
 use clap::Args;
 use kdcap_bench::BenchOptions;
-use kdcap_scene::Scene;
+use kdcap_scene::PathRule;
 
 /// The options of `kdcap bench`.
 #[derive(Args, Debug)]
@@ -20,18 +20,22 @@ pub struct BenchArgs {
 
 /// Runs the benchmark on the default scene and prints its figures.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    let path = super::gui::default_scene_path();
-    let scene = Scene::load(&path).with_context(|| format!("loading {}", path.display()))?;
+    let source = super::default_scene::default_scene();
+    let scene = source
+        .load(PathRule::default())
+        .with_context(|| format!("loading {}", source.path().display()))?;
     let options = if args.quick {
         BenchOptions::QUICK
     } else {
         BenchOptions::FULL
     };
-    let report = kdcap_bench::run(&scene, &options)?;
+    let spinner = super::progress::spinner("benchmarking");
+    let report = kdcap_bench::run(&scene, &options);
+    spinner.finish_and_clear();
+    let report = report?;
     if args.json {
-        println!("{}", report.to_json());
+        super::report_out::print(&format!("{}\n", report.to_json()))
     } else {
-        print!("{}", report.table());
+        super::report_out::print(&report.table())
     }
-    Ok(())
 }

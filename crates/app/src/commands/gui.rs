@@ -1,43 +1,39 @@
 //! Opening the GUI: `kdcap` with no command (the default scene with the stand-in performer)
 //! and `kdcap run SCENE` without `--headless`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context as _;
 use kdcap::sim::{SceneSim, SimHandle, SimOptions, TakeConfig};
-use kdcap::ui::app::run_gui;
+use kdcap::ui::app::{GuiError, run_gui};
 use kdcap::ui::gui_args::GuiArgs;
-use kdcap_scene::{RunOptions, Scene, World};
+use kdcap_scene::{RunOptions, World};
 
-/// The scene `kdcap` opens without arguments.
-const DEFAULT_SCENE: &str = "scenes/default.ron";
+use super::default_scene::SceneSource;
 
-/// `scenes/default.ron` from the working directory, else from the source tree the binary
-/// was built from.
-pub fn default_scene_path() -> PathBuf {
-    let here = PathBuf::from(DEFAULT_SCENE);
-    if here.exists() {
-        return here;
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(DEFAULT_SCENE)
-}
+use crate::failure::{InputResult as _, as_bad_input, bad_input};
 
-/// Opens the GUI on `scene_path` with `options`; returns when the window closes.
-pub fn open(scene_path: &Path, options: &RunOptions, gui: &GuiArgs) -> anyhow::Result<()> {
-    let unattended = gui.unattended().map_err(anyhow::Error::msg)?;
-    let scene = Scene::load_with(scene_path, options.path_rule)?;
-    let world = World::from_scene(&scene, options)?;
+/// Opens the GUI on `scene` with `options`; returns when the window closes.
+pub fn open(scene: &SceneSource, options: &RunOptions, gui: &GuiArgs) -> anyhow::Result<()> {
+    let unattended = gui.unattended().map_err(bad_input)?;
+    let scene_path = scene.path();
+    let world = scene
+        .load(options.path_rule)
+        .and_then(|loaded| World::from_scene(&loaded, options))
+        .bad_input()?;
     let name = scene_path
         .file_stem()
         .map_or_else(|| "scene".to_owned(), |s| s.to_string_lossy().into_owned());
     let sim = SceneSim::new(world, &name).with_takes(TakeConfig {
         scene_file: scene_path.to_owned(),
+        scene_text: scene.built_in_text().map(str::to_owned),
         options: options.clone(),
         takes_dir: PathBuf::from("takes"),
     });
     let handle =
         SimHandle::spawn(sim, SimOptions::default()).context("starting the simulation thread")?;
-    run_gui(handle, &format!("kdcap — {name}"), unattended).context("the GUI failed")
+    run_gui(handle, &format!("kdcap — {name}"), unattended).map_err(|e| match e {
+        GuiError::NoDisplay(_) => as_bad_input(e),
+        e => anyhow::Error::new(e).context("the GUI failed"),
+    })
 }

@@ -11,7 +11,9 @@ use kdcap_mocap::read_bvh_file;
 use kdcap_mocap::units::UnitScale;
 use kdcap_physics::{BuildOptions, CharacterSpec, SegmentMapping};
 
-use super::mocap_units::{UnitsArg, parse_positive, parse_units};
+use super::mocap_units::{UnitsArg, parse_units};
+use super::number_args::parse_positive;
+use crate::failure::InputResult as _;
 
 /// Arguments of `kdcap mocap character`.
 #[derive(Args, Debug)]
@@ -19,10 +21,10 @@ pub struct CharacterArgs {
     /// The BVH file.
     pub file: PathBuf,
     /// Total body mass at scale 1, kilograms.
-    #[arg(long, default_value_t = 70.0, value_parser = parse_positive)]
+    #[arg(long, default_value_t = 70.0, value_parser = parse_positive, allow_negative_numbers = true)]
     pub mass: f64,
     /// Character scale: lengths × S, mass × S³.
-    #[arg(long, default_value_t = 1.0, value_parser = parse_positive)]
+    #[arg(long, default_value_t = 1.0, value_parser = parse_positive, allow_negative_numbers = true)]
     pub scale: f64,
     /// File units instead of detecting them: m, cm, mm, in, cmu, or metres per unit.
     #[arg(long, value_parser = parse_units)]
@@ -37,7 +39,7 @@ pub struct CharacterArgs {
 
 /// Runs `kdcap mocap character`.
 pub fn run(args: &CharacterArgs) -> anyhow::Result<()> {
-    let clip = read_bvh_file(&args.file)?;
+    let clip = read_bvh_file(&args.file).bad_input()?;
     let units = args
         .units
         .map_or_else(|| UnitScale::detect(clip.skeleton()), UnitsArg::scale);
@@ -45,7 +47,8 @@ pub fn run(args: &CharacterArgs) -> anyhow::Result<()> {
         .mapping
         .as_deref()
         .map(SegmentMapping::from_ron_file)
-        .transpose()?;
+        .transpose()
+        .bad_input()?;
     let options = BuildOptions {
         total_mass_kg: args.mass,
         scale: args.scale as f32,
@@ -54,17 +57,14 @@ pub fn run(args: &CharacterArgs) -> anyhow::Result<()> {
     };
     let spec =
         CharacterSpec::from_skeleton(clip.skeleton(), units.metres_per_unit as f32, &options)
-            .with_context(|| format!("{}: can't build a character", args.file.display()))?;
+            .with_context(|| format!("{}: can't build a character", args.file.display()))
+            .bad_input()?;
     let report = if args.json {
         serde_json::to_string_pretty(&json_report(&spec)).context("formatting the JSON report")?
     } else {
         text_report(&spec)
     };
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        println!("{report}");
-    }
-    Ok(())
+    super::report_out::print(&format!("{report}\n"))
 }
 
 fn joint_names(spec: &CharacterSpec, joints: &[usize]) -> Vec<String> {

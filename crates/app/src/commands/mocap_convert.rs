@@ -7,7 +7,8 @@ use clap::Args;
 use kdcap_mocap::units::UnitScale;
 use kdcap_mocap::{read_bvh_file, write_bvh_file};
 
-use super::mocap_units::parse_positive;
+use super::number_args::parse_positive;
+use crate::failure::InputResult as _;
 
 /// Arguments of `kdcap mocap convert`.
 #[derive(Args, Debug)]
@@ -44,11 +45,12 @@ fn parse_scale(text: &str) -> Result<Scale, String> {
 
 /// Runs `kdcap mocap convert`.
 pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
-    let mut clip = read_bvh_file(&args.input)?;
+    let mut clip = read_bvh_file(&args.input).bad_input()?;
     if let Some(rate_hz) = args.rate {
         clip = clip
             .resampled(rate_hz)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.display()))?;
+            .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.display()))
+            .bad_input()?;
     }
     if let Some(scale) = args.scale {
         let factor = match scale {
@@ -57,7 +59,8 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
         };
         clip = clip
             .scaled(factor)
-            .map_err(|e| anyhow::anyhow!("{}: --scale {factor}: {e}", args.input.display()))?;
+            .map_err(|e| anyhow::anyhow!("{}: --scale {factor}: {e}", args.input.display()))
+            .bad_input()?;
     }
     write_bvh_file(&clip, &args.output)?;
     Ok(())

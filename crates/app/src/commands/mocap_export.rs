@@ -5,6 +5,7 @@
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::failure::InputResult as _;
 use anyhow::Context as _;
 use clap::Args;
 use kdcap_mocap::{Clip, Pose, WorldPose, read_bvh_file};
@@ -21,7 +22,7 @@ pub struct ExportArgs {
 
 /// Runs `kdcap mocap export`.
 pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
-    let clip = read_bvh_file(&args.file)?;
+    let clip = read_bvh_file(&args.file).bad_input()?;
     write_positions_csv(&clip, &args.positions)
         .with_context(|| format!("{}: cannot write", args.positions.display()))
 }

@@ -9,6 +9,7 @@ use kdcap_mocap::units::{LengthUnit, UnitScale, standing_height_m, standing_heig
 use kdcap_mocap::{Clip, read_bvh_file};
 
 use super::mocap_units::{UnitsArg, parse_units};
+use crate::failure::InputResult as _;
 
 /// Arguments of `kdcap mocap info`.
 #[derive(Args, Debug)]
@@ -25,7 +26,7 @@ pub struct InfoArgs {
 
 /// Runs `kdcap mocap info`.
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
-    let clip = read_bvh_file(&args.file)?;
+    let clip = read_bvh_file(&args.file).bad_input()?;
     let scale = args
         .units
         .map_or_else(|| UnitScale::detect(clip.skeleton()), UnitsArg::scale);
@@ -34,11 +35,7 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     } else {
         text_report(&clip, scale)
     };
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        println!("{report}");
-    }
-    Ok(())
+    super::report_out::print(&format!("{report}\n"))
 }
 
 fn scale_description(scale: UnitScale) -> String {

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use crate::failure::InputResult as _;
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
 use kdcap_mocap::read_bvh_file;
@@ -37,7 +38,7 @@ pub enum ViewArg {
 
 /// Runs `kdcap mocap preview`.
 pub fn run(args: &PreviewArgs) -> anyhow::Result<()> {
-    let clip = read_bvh_file(&args.input)?;
+    let clip = read_bvh_file(&args.input).bad_input()?;
     let poses: Vec<_> = (0..clip.frame_count()).map(|f| clip.pose(f)).collect();
     let view = match args.view {
         ViewArg::Front => View::Front,
@@ -50,7 +51,8 @@ pub fn run(args: &PreviewArgs) -> anyhow::Result<()> {
         ..StripOptions::default()
     };
     let image = filmstrip(clip.skeleton(), &poses, &options)
-        .with_context(|| format!("{}", args.input.display()))?;
+        .with_context(|| format!("{}", args.input.display()))
+        .bad_input()?;
     image
         .save(&args.out)
         .with_context(|| format!("{}: cannot write the PNG", args.out.display()))?;

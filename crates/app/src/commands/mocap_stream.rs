@@ -13,7 +13,10 @@ use kdcap_mocap::units::UnitScale;
 use kdcap_mocap::vmc::{VmcAxes, VmcConfig, VmcSender};
 use kdcap_mocap::{ClipPlayback, LiveSource, Sample, SampleBuffer, monotonic_now_s, read_bvh_file};
 
-use super::mocap_units::{UnitsArg, parse_positive, parse_units};
+use super::mocap_units::{UnitsArg, parse_units};
+use super::number_args::parse_positive;
+use super::progress;
+use crate::failure::{InputResult as _, bad_input};
 
 /// Arguments of `kdcap mocap stream`.
 #[derive(Args, Debug)]
@@ -98,14 +101,18 @@ impl Sender {
 
 /// Runs `kdcap mocap stream`.
 pub fn run(args: &StreamArgs) -> anyhow::Result<()> {
-    let mut clip = read_bvh_file(&args.file)?;
+    let mut clip = read_bvh_file(&args.file).bad_input()?;
     if let Some(rate_hz) = args.rate {
         clip = clip
             .resampled(rate_hz)
-            .map_err(|e| anyhow::anyhow!("{}: --rate {rate_hz}: {e}", args.file.display()))?;
+            .map_err(|e| anyhow::anyhow!("{}: --rate {rate_hz}: {e}", args.file.display()))
+            .bad_input()?;
     }
     if clip.frame_count() == 0 {
-        anyhow::bail!("{}: the clip has no frames to stream", args.file.display());
+        return Err(bad_input(format!(
+            "{}: the clip has no frames to stream",
+            args.file.display()
+        )));
     }
     let mut sender = match args.format {
         StreamFormat::Kdcap => Sender::Kdcap(UdpSender::connect(args.to, clip.skeleton())?),
@@ -124,8 +131,13 @@ pub fn run(args: &StreamArgs) -> anyhow::Result<()> {
     let name = args.file.display().to_string();
     let mut playback = ClipPlayback::new(name, clip, monotonic_now_s(), args.looping);
     tracing::info!(frames, to = %args.to, format = ?args.format, "streaming");
+    let bar = if args.looping {
+        progress::spinner(&format!("streaming to {} (looping)", args.to))
+    } else {
+        progress::bar(&format!("streaming to {}", args.to), frames, "frames")
+    };
     let mut due = SampleBuffer::new();
-    let mut sent = 0_u64;
+    let mut tally = FrameTally::default();
     loop {
         due.clear();
         playback.poll(monotonic_now_s(), &mut due);
@@ -133,20 +145,86 @@ pub fn run(args: &StreamArgs) -> anyhow::Result<()> {
             sender
                 .send(sample)
                 .with_context(|| format!("sending frame {} to {}", sample.sequence, args.to))?;
-            sent += 1;
+            tally.sent(sample.sequence);
         }
-        let next = due.last().map_or(0, |s| s.sequence + 1);
-        if !args.looping && next >= frames {
+        bar.set_position(tally.next);
+        if !args.looping && tally.next >= frames {
             break;
         }
-        let wait_s = playback.due_time_s(next) - monotonic_now_s();
+        let now_s = monotonic_now_s();
+        if !args.looping && now_s >= playback.due_time_s(frames) {
+            // Woken after the clip's end: its last frames were never due while awake.
+            tally.ended(frames);
+            break;
+        }
+        let wait_s = playback.due_time_s(tally.next) - now_s;
         if wait_s > 0.0 {
             std::thread::sleep(Duration::from_secs_f64(wait_s));
         }
     }
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        println!("sent {sent} frames to {}", args.to);
+    bar.finish_and_clear();
+    if tally.skipped > 0 {
+        tracing::warn!(
+            skipped = tally.skipped,
+            "the sender fell behind the clip's frame rate"
+        );
+        #[expect(clippy::print_stderr, reason = "the sender says it fell behind")]
+        {
+            eprintln!(
+                "fell behind: {} of {} frames not sent (they were due while the sender was still busy or asleep)",
+                tally.skipped,
+                tally.sent + tally.skipped
+            );
+        }
     }
-    Ok(())
+    super::report_out::print(&format!("sent {} frames to {}\n", tally.sent, args.to))
+}
+
+/// Frames sent and frames passed over (due while the sender was late: the playback yields only
+/// the newest due frame, as a live stream is sampled).
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+struct FrameTally {
+    /// Frames sent.
+    sent: u64,
+    /// Frames not sent.
+    skipped: u64,
+    /// The frame expected next (counted across loops).
+    next: u64,
+}
+
+impl FrameTally {
+    /// Frame `sequence` was sent; frames between the last one and it were not.
+    fn sent(&mut self, sequence: u64) {
+        self.skipped += sequence.saturating_sub(self.next);
+        self.sent += 1;
+        self.next = sequence + 1;
+    }
+
+    /// The clip of `frames` frames ended: frames from the next one on were not sent.
+    fn ended(&mut self, frames: u64) {
+        self.skipped += frames.saturating_sub(self.next);
+        self.next = self.next.max(frames);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames_passed_over_are_counted() {
+        let mut tally = FrameTally::default();
+        for sequence in [0, 1, 4, 5] {
+            tally.sent(sequence);
+        }
+        tally.ended(8);
+        assert_eq!(
+            tally,
+            FrameTally {
+                sent: 4,
+                skipped: 4,
+                next: 8
+            }
+        );
+    }
 }

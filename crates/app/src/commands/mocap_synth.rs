@@ -8,7 +8,8 @@ use clap::Args;
 use kdcap_mocap::{Clip, write_bvh_file};
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance};
 
-use super::mocap_units::parse_positive;
+use super::number_args::parse_positive;
+use crate::failure::InputResult as _;
 
 /// Arguments of `kdcap mocap synth`.
 #[derive(Args, Debug)]
@@ -41,21 +42,17 @@ fn parse_rate(text: &str) -> Result<f64, String> {
 
 /// Runs `kdcap mocap synth`.
 pub fn run(args: &SynthArgs) -> anyhow::Result<()> {
-    let performance = Performance::from_file(&args.script, args.height as f32)?;
+    let performance = Performance::from_file(&args.script, args.height as f32).bad_input()?;
     let poses = performance.sample(args.rate);
     let clip = Clip::from_poses(performance.skeleton().clone(), 1.0 / args.rate, &poses)
         .with_context(|| format!("{}: cannot build the clip", args.script.display()))?;
     write_bvh_file(&clip, &args.out)?;
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        println!(
-            "{}: {} frames at {} Hz ({:.2} s) on the built-in {} m skeleton",
-            args.out.display(),
-            clip.frame_count(),
-            args.rate,
-            performance.duration_s(),
-            args.height
-        );
-    }
-    Ok(())
+    super::report_out::print(&format!(
+        "{}: {} frames at {} Hz ({:.2} s) on the built-in {} m skeleton\n",
+        args.out.display(),
+        clip.frame_count(),
+        args.rate,
+        performance.duration_s(),
+        args.height
+    ))
 }

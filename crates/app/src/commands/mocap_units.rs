@@ -25,11 +25,3 @@ pub fn parse_units(text: &str) -> Result<UnitsArg, String> {
         )),
     }
 }
-
-/// Parses a positive finite number (a scale factor or a rate).
-pub fn parse_positive(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("expected a positive number, got `{text}`")),
-    }
-}

@@ -1,6 +1,7 @@
 //! The command groups of the `kdcap` CLI.
 
 mod bench;
+mod default_scene;
 mod gui;
 mod mocap;
 mod mocap_character;
@@ -11,8 +12,11 @@ mod mocap_preview;
 mod mocap_stream;
 mod mocap_synth;
 mod mocap_units;
+mod net_failure;
 mod net_join;
 mod net_serve;
+mod number_args;
+mod progress;
 mod receiver_args;
 mod report_out;
 mod run;
@@ -44,7 +48,8 @@ pub enum Command {
     Join(net_join::JoinArgs),
 }
 
-/// Runs `command`; with none, opens the tool on the default scene (`gui`: the GUI's options).
+/// Runs `command`; with none, opens the tool on the default scene (`gui`: the GUI's options,
+/// given before any command).
 pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
     match command {
         Some(Command::Mocap(cmd)) => mocap::run(cmd),
@@ -52,15 +57,12 @@ pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
         Some(Command::Replay(args)) => take::replay(&args),
         Some(Command::Soak(args)) => soak::run(&args),
         Some(Command::Serve(args)) => net_serve::run(&args),
-        Some(Command::Join(args)) => net_join::run(&args, gui),
+        Some(Command::Join(args)) => net_join::run(&args),
         Some(Command::Run(args)) => {
-            let headless_shot = args.headless.then_some(gui.screenshot.as_deref()).flatten();
-            run::run(&args, headless_shot, |scene, options| {
-                gui::open(scene, options, gui)
-            })
+            run::run(&args, |scene, options| gui::open(scene, options, &args.gui))
         }
         None => gui::open(
-            &gui::default_scene_path(),
+            &default_scene::default_scene(),
             &kdcap_scene::RunOptions::default(),
             gui,
         ),

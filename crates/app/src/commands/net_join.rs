@@ -12,6 +12,7 @@ use kdcap::ui::gui_args::GuiArgs;
 use kdcap_net::{ClientConfig, ClientReport, ClientSource, NetError, ViewFeed, run_client, tls};
 
 use super::net_serve::parse_address;
+use crate::failure::{InputResult as _, bad_input};
 
 /// The options of `kdcap join`.
 #[derive(Args, Debug)]
@@ -38,7 +39,7 @@ pub struct JoinArgs {
     #[arg(long)]
     pub headless: bool,
     /// Wall-clock seconds to stay (default: until the server ends the session).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub seconds: Option<f64>,
     /// Write the report (JSON) to this file.
     #[arg(long, value_name = "PATH")]
@@ -53,6 +54,9 @@ pub struct JoinArgs {
     /// default 120). A burst or flood at the local port cannot crowd out the real samples.
     #[arg(long, value_name = "HZ")]
     pub source_rate: Option<f64>,
+    /// The window's options (without `--headless` only).
+    #[command(flatten)]
+    pub gui: GuiArgs,
 }
 
 fn parse_source(text: &str) -> Result<ClientSource, String> {
@@ -134,15 +138,23 @@ fn remember_fingerprint(server: SocketAddr, fingerprint: &str, dir: &Path) -> an
         .with_context(|| format!("remembering the fingerprint in {}", path.display()))
 }
 
-/// Runs `kdcap join`: headless, or with the shared scene in the GUI (`gui`: its options).
-pub fn run(args: &JoinArgs, gui: &GuiArgs) -> anyhow::Result<()> {
-    if let Some(s) = args.seconds
-        && !(s.is_finite() && s > 0.0)
+/// Runs `kdcap join`: headless, or with the shared scene in the GUI.
+pub fn run(args: &JoinArgs) -> anyhow::Result<()> {
+    if args.headless
+        && let Some(flag) = args.gui.given().first()
     {
-        anyhow::bail!("--seconds: {s} must be a positive number of seconds");
+        return Err(bad_input(format!(
+            "{flag} acts on the window: leave out --headless, or the flag"
+        )));
+    }
+    if !args.headless
+        && let Some(missing) = kdcap::ui::display::missing_display()
+    {
+        return Err(bad_input(missing));
     }
     let dir = args.trust_dir.clone().unwrap_or_else(tls::default_cert_dir);
-    let fingerprint = trusted_fingerprint(args.server, args.trust_fingerprint.as_deref(), &dir)?;
+    let fingerprint =
+        trusted_fingerprint(args.server, args.trust_fingerprint.as_deref(), &dir).bad_input()?;
     let mut config = ClientConfig {
         server: args.server,
         character: args.character.clone(),
@@ -157,13 +169,13 @@ pub fn run(args: &JoinArgs, gui: &GuiArgs) -> anyhow::Result<()> {
     let result = if args.headless {
         run_client(&config)
     } else {
-        run_with_view(&mut config, gui)
+        run_with_view(&mut config, &args.gui)
     };
     // A refusal comes after the handshake: the certificate was the trusted one.
     if matches!(result, Ok(_) | Err(NetError::Refused(_))) && args.trust_fingerprint.is_some() {
         remember_fingerprint(args.server, &config.fingerprint, &dir)?;
     }
-    let report = result?;
+    let report = result.map_err(super::net_failure::classified)?;
     super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     Ok(())
 }

@@ -2,7 +2,6 @@
 //! one simulation of the scene, remote actors driving its characters (see
 //! `crates/net/PROTOCOL.md`).
 
-use std::io::Write as _;
 use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::PathBuf;
 
@@ -21,7 +20,7 @@ pub struct ServeArgs {
     #[arg(long)]
     pub headless: bool,
     /// Simulated seconds, in real time (default one hour).
-    #[arg(long, value_name = "S", default_value_t = 3600.0)]
+    #[arg(long, value_name = "S", default_value_t = 3600.0, value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub seconds: f64,
     /// Write the report (JSON: the scene report plus per-client link figures) to this file.
     #[arg(long, value_name = "PATH")]
@@ -37,10 +36,10 @@ pub struct ServeArgs {
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub max_clients: usize,
     /// Samples per second accepted from one client at most.
-    #[arg(long, value_name = "HZ", default_value_t = 480.0)]
+    #[arg(long, value_name = "HZ", default_value_t = 480.0, value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub max_sample_rate: f64,
     /// Seconds between status lines on stderr (per client: round trip, latency, loss, counts).
-    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    #[arg(long, value_name = "S", default_value_t = 5.0, value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub status_every: f64,
     /// Send the state every this many physics steps (default: once per 120 Hz frame).
     #[arg(long, value_name = "STEPS")]
@@ -90,22 +89,23 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
     config.allow_takeover = args.allow_takeover;
     config.max_sample_rate_hz = args.max_sample_rate;
     config.state_every_steps = args.state_every;
-    let server = Server::bind(&config)?;
-    {
-        let mut out = std::io::stdout().lock();
-        writeln!(out, "listening: {}", server.local_addr())?;
-        writeln!(out, "token: {}", server.token())?;
-        writeln!(out, "fingerprint: {}", server.fingerprint())?;
-        out.flush()?;
-    }
+    let server = Server::bind(&config).map_err(super::net_failure::classified)?;
+    super::report_out::print(&format!(
+        "listening: {}\ntoken: {}\nfingerprint: {}\n",
+        server.local_addr(),
+        server.token(),
+        server.fingerprint()
+    ))?;
     let every = std::time::Duration::from_secs_f64(args.status_every.max(0.1));
-    let report = server.run_with_status(args.seconds, every, |links| {
-        let line: Vec<String> = links.iter().map(status_of).collect();
-        #[expect(clippy::print_stderr, reason = "the server's status line")]
-        {
-            eprintln!("status: {}", line.join(" | "));
-        }
-    })?;
+    let report = server
+        .run_with_status(args.seconds, every, |links| {
+            let line: Vec<String> = links.iter().map(status_of).collect();
+            #[expect(clippy::print_stderr, reason = "the server's status line")]
+            {
+                eprintln!("status: {}", line.join(" | "));
+            }
+        })
+        .map_err(super::net_failure::classified)?;
     super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     Ok(())
 }

@@ -4,21 +4,32 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use indicatif::ProgressBar;
 use kdcap::sim::{Snapshot, fill_world_view};
+use kdcap::ui::gui_args::GuiArgs;
 use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
-use kdcap_scene::{CommandList, PathRule, RunOptions, Scene, run_headless_keeping_world};
+use kdcap_scene::{
+    CommandList, PathRule, Report, RunObserver, RunOptions, Scene, SceneError, World,
+    run_world_observed,
+};
+
+use super::default_scene::SceneSource;
+use super::progress;
+
+use crate::failure::{InputResult as _, bad_input};
 
 /// The options of `kdcap run`.
 #[derive(Args, Debug)]
 pub struct RunArgs {
-    /// The scene file (RON), e.g. scenes/default.ron.
-    pub scene: PathBuf,
+    /// The scene file (RON), e.g. scenes/giant.ron [default: the default scene, found next to
+    /// the binary, in its install prefix or here, else the built-in copy].
+    pub scene: Option<PathBuf>,
     /// A BVH clip that replaces the source of the next character in scene order (repeatable).
     #[arg(long = "clip", value_name = "PATH")]
     pub clips: Vec<PathBuf>,
     /// Simulated seconds (default: one pass through the longest source).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub seconds: Option<f64>,
     /// Run without a window, as fast as possible, on the simulation clock alone.
     #[arg(long)]
@@ -30,7 +41,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "NAME", value_parser = parse_preset)]
     pub preset: Option<GainPreset>,
     /// Physics step in seconds (default: the scene's, 1/480).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Servo integration: stable (default) or explicit (the paper's).
     #[arg(long, value_parser = parse_servo)]
@@ -55,13 +66,19 @@ pub struct RunArgs {
     /// see `kdcap replay`); headless only.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
-    /// Size of the headless `--screenshot` of the final frame, `WIDTHxHEIGHT`.
-    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = screenshot::parse_size)]
-    pub size: (u32, u32),
-    /// Camera of the headless `--screenshot`.
-    #[arg(long, value_enum, default_value_t)]
-    pub camera: ShotCamera,
+    /// Size of the headless `--screenshot` of the final frame, `WIDTHxHEIGHT` [default: 1280x720].
+    #[arg(long, value_name = "WxH", value_parser = screenshot::parse_size, requires = "screenshot")]
+    pub size: Option<(u32, u32)>,
+    /// Camera of the headless `--screenshot` [default: orbit].
+    #[arg(long, value_enum, requires = "screenshot")]
+    pub camera: Option<ShotCamera>,
+    /// The window's options; headless, `--screenshot` alone acts (the final frame).
+    #[command(flatten)]
+    pub gui: GuiArgs,
 }
+
+/// The headless `--screenshot`'s size without `--size`.
+const DEFAULT_SHOT_SIZE: (u32, u32) = (1280, 720);
 
 fn parse_preset(s: &str) -> Result<GainPreset, String> {
     s.parse().map_err(|e: kdcap_kd::KdError| e.to_string())
@@ -76,13 +93,20 @@ fn parse_damping(s: &str) -> Result<DampingMode, String> {
 }
 
 impl RunArgs {
+    /// The scene to run: the file given, or the default scene.
+    pub fn scene_source(&self) -> SceneSource {
+        self.scene
+            .clone()
+            .map_or_else(super::default_scene::default_scene, SceneSource::File)
+    }
+
     /// The scene-independent run options; `--set` is checked here so a bad value fails before
     /// anything is built.
     pub fn options(&self) -> anyhow::Result<RunOptions> {
         if let Some(set) = &self.set {
             Gains::default()
                 .with_overrides(set)
-                .map_err(|e| anyhow::anyhow!("--set: {e}"))?;
+                .map_err(|e| bad_input(format!("--set: {e}")))?;
         }
         Ok(RunOptions {
             clips: self.clips.clone(),
@@ -103,40 +127,123 @@ impl RunArgs {
 }
 
 /// Runs `kdcap run`; without `--headless` the scene opens through `open_gui`. Headless,
-/// `screenshot` (the global `--screenshot`) receives the final frame.
+/// `--screenshot` receives the final frame.
 pub fn run(
     args: &RunArgs,
-    screenshot: Option<&Path>,
-    open_gui: impl FnOnce(&Path, &RunOptions) -> anyhow::Result<()>,
+    open_gui: impl FnOnce(&SceneSource, &RunOptions) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
     let options = args.options()?;
-    if !args.headless {
+    if args.headless {
+        for (flag, given) in [
+            ("--screenshot-after", args.gui.screenshot_after.is_some()),
+            ("--exit-after", args.gui.exit_after.is_some()),
+        ] {
+            if given {
+                return Err(bad_input(format!(
+                    "{flag} acts on the window: leave out --headless (headless, --screenshot alone writes the final frame)"
+                )));
+            }
+        }
+    } else {
+        if args.size.is_some() || args.camera.is_some() {
+            return Err(bad_input(
+                "--size and --camera shape the headless --screenshot: add --headless",
+            ));
+        }
         if args.commands.is_some() {
-            anyhow::bail!("--commands needs --headless (in the GUI the operator panel commands)");
+            return Err(bad_input(
+                "--commands needs --headless (in the GUI the operator panel commands)",
+            ));
         }
         if args.record.is_some() {
-            anyhow::bail!("--record needs --headless (in the GUI the operator panel records)");
+            return Err(bad_input(
+                "--record needs --headless (in the GUI the operator panel records)",
+            ));
         }
-        return open_gui(&args.scene, &options);
+        return open_gui(&args.scene_source(), &options);
     }
-    let scene = Scene::load_with(&args.scene, options.path_rule)?;
+    let source = args.scene_source();
+    let scene = source.load(options.path_rule).bad_input()?;
     let commands = match &args.commands {
-        Some(path) => CommandList::load(path)?,
+        Some(path) => CommandList::load(path).bad_input()?,
         None => CommandList::default(),
     };
     let (world, report, take_error) = if let Some(dir) = &args.record {
-        super::take::run_recorded(&args.scene, &options, &commands, dir)?
+        let SceneSource::File(scene_file) = &source else {
+            return Err(bad_input(
+                "--record copies the scene file into the take: name one (e.g. scenes/default.ron)",
+            ));
+        };
+        super::take::run_recorded(scene_file, &options, &commands, dir)?
     } else {
-        let (world, report) = run_headless_keeping_world(&scene, &options, &commands)?;
+        let (world, report) = run_with_progress(&scene, &options, &commands).bad_input()?;
         (world, report, None)
     };
-    if let Some(path) = screenshot {
+    if let Some(path) = &args.gui.screenshot {
         let mut snap = Snapshot::default();
         fill_world_view(&world, &mut snap);
-        let (width, height) = args.size;
-        let camera = screenshot::camera_for(&snap, args.camera);
+        let (width, height) = args.size.unwrap_or(DEFAULT_SHOT_SIZE);
+        let camera = screenshot::camera_for(&snap, args.camera.unwrap_or_default());
         screenshot::write_png(&snap, &camera, width, height, path)?;
     }
     super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
+    #[expect(
+        clippy::print_stderr,
+        reason = "the run's summary, away from the report on stdout"
+    )]
+    {
+        eprintln!("{}", summary(&report, args.report.as_deref()));
+    }
     take_error.map_or(Ok(()), Err)
+}
+
+/// Advances a progress bar with the simulation's steps.
+struct StepProgress(ProgressBar);
+
+impl RunObserver for StepProgress {
+    fn stepped(&mut self, _world: &World) {
+        self.0.inc(1);
+    }
+}
+
+/// Builds `scene` and runs it headless with `commands` (as `run_headless_keeping_world` does),
+/// a progress bar on a terminal's stderr following the steps.
+fn run_with_progress(
+    scene: &Scene,
+    options: &RunOptions,
+    commands: &CommandList,
+) -> Result<(World, Report), SceneError> {
+    let mut world = World::from_scene(scene, options)?;
+    commands.check(&world)?;
+    let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
+    let steps = (seconds / world.dt_s()).round().max(0.0) as u64;
+    tracing::info!(
+        scene = %scene.origin.display(),
+        characters = world.characters.len(),
+        seconds,
+        dt_s = world.dt_s(),
+        steps,
+        commands = commands.commands.len(),
+        "headless run"
+    );
+    let mut progress = StepProgress(progress::bar("simulating", steps, "steps"));
+    let report = run_world_observed(&mut world, seconds, commands, &mut progress);
+    progress.0.finish_and_clear();
+    tracing::debug!(
+        wall_s = report.wall_seconds,
+        state_hash = %report.state_hash,
+        "headless run done"
+    );
+    Ok((world, report))
+}
+
+/// The one-line summary of a headless run for stderr.
+fn summary(report: &Report, report_path: Option<&Path>) -> String {
+    let falls = report.characters.iter().filter(|c| c.fell).count();
+    let resets: u64 = report.characters.iter().map(|c| c.watchdog_resets).sum();
+    let to = report_path.map_or_else(|| "stdout".to_owned(), |p| p.display().to_string());
+    format!(
+        "simulated {:.2} s in {:.2} s wall ({:.1}× real time), {falls} fell, {resets} watchdog resets; report: {to}",
+        report.sim_seconds, report.wall_seconds, report.realtime_factor
+    )
 }

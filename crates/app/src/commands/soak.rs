@@ -18,6 +18,8 @@ use kdcap_scene::{
 };
 use serde::Serialize;
 
+use crate::failure::{InputResult as _, bad_input};
+
 /// Largest RSS growth from the end of the first round to the end that counts as flat.
 const MAX_RSS_GROWTH: f64 = 0.05;
 
@@ -25,7 +27,7 @@ const MAX_RSS_GROWTH: f64 = 0.05;
 #[derive(Args, Debug)]
 pub struct SoakArgs {
     /// Wall-clock minutes to run (at least two rounds through every scene and preset run).
-    #[arg(long, default_value_t = 10.0, value_name = "N")]
+    #[arg(long, default_value_t = 10.0, value_name = "N", value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub minutes: f64,
     /// Write the soak report (JSON) to this file instead of stdout.
     #[arg(long, value_name = "PATH")]
@@ -34,7 +36,7 @@ pub struct SoakArgs {
     #[arg(long, default_value = "scenes", value_name = "DIR")]
     pub scenes: PathBuf,
     /// Simulated seconds per scene and preset.
-    #[arg(long, default_value_t = 4.0, value_name = "S")]
+    #[arg(long, default_value_t = 4.0, value_name = "S", value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub cycle_seconds: f64,
 }
 
@@ -126,7 +128,7 @@ fn scene_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
 /// Loads every scene (with its name) and builds it once; those that fail are skipped.
 fn load_scenes(dir: &Path, report: &mut SoakReport) -> anyhow::Result<Vec<(String, Scene)>> {
     let mut scenes = Vec::new();
-    for path in scene_files(dir)? {
+    for path in scene_files(dir).bad_input()? {
         let built = Scene::load(&path)
             .and_then(|scene| World::from_scene(&scene, &RunOptions::default()).map(|_| scene));
         match built {
@@ -220,15 +222,12 @@ fn add_report(total: &mut SoakReport, report: &Report) {
 
 /// Runs the soak described by `args` and returns its report (failures listed in it).
 pub fn soak(args: &SoakArgs) -> anyhow::Result<SoakReport> {
-    if !(args.minutes.is_finite() && args.minutes > 0.0) {
-        anyhow::bail!("--minutes: {} must be a positive number", args.minutes);
-    }
-    if !(args.cycle_seconds.is_finite() && args.cycle_seconds > 0.0 && args.cycle_seconds <= 600.0)
-    {
-        anyhow::bail!(
+    // Both are positive (their parser checks); a cycle is bounded too.
+    if args.cycle_seconds > 600.0 {
+        return Err(bad_input(format!(
             "--cycle-seconds: {} must be in (0, 600]",
             args.cycle_seconds
-        );
+        )));
     }
     let mut report = SoakReport {
         presets: GainPreset::ALL
@@ -239,14 +238,24 @@ pub fn soak(args: &SoakArgs) -> anyhow::Result<SoakReport> {
     };
     let scenes = load_scenes(&args.scenes, &mut report)?;
     if scenes.is_empty() {
-        anyhow::bail!("no scene in {} could be loaded", args.scenes.display());
+        return Err(bad_input(format!(
+            "no scene in {} could be loaded",
+            args.scenes.display()
+        )));
     }
     let faults = Arc::new(InjectedFaults::default());
     let start = Instant::now();
     let deadline_s = args.minutes * 60.0;
+    let bar = super::progress::bar("soak", deadline_s.ceil() as u64, "s");
     while report.rounds < 2 || start.elapsed().as_secs_f64() < deadline_s {
         for (name, scene) in &scenes {
             for preset in GainPreset::ALL {
+                bar.set_message(format!(
+                    "soak round {}: {name} {}",
+                    report.rounds + 1,
+                    preset.name()
+                ));
+                bar.set_position(start.elapsed().as_secs());
                 let cycle = catch_unwind(AssertUnwindSafe(|| {
                     run_cycle(scene, preset, args.cycle_seconds, &faults)
                 }));
@@ -270,6 +279,7 @@ pub fn soak(args: &SoakArgs) -> anyhow::Result<SoakReport> {
             report.rss_mb_start = rss_mb()?;
         }
     }
+    bar.finish_and_clear();
     report.wall_seconds = start.elapsed().as_secs_f64();
     report.rss_mb_end = rss_mb()?;
     report.rss_growth = report.rss_mb_end / report.rss_mb_start - 1.0;
@@ -328,16 +338,7 @@ fn check(report: &mut SoakReport) {
 pub fn run(args: &SoakArgs) -> anyhow::Result<()> {
     let report = soak(args)?;
     let json = serde_json::to_string_pretty(&report)?;
-    match &args.report {
-        Some(path) => std::fs::write(path, format!("{json}\n"))
-            .with_context(|| format!("writing the soak report to {}", path.display()))?,
-        None => {
-            #[expect(clippy::print_stdout, reason = "the report is the command's output")]
-            {
-                println!("{json}");
-            }
-        }
-    }
+    super::report_out::write_json(&json, args.report.as_deref())?;
     if !report.failures.is_empty() {
         anyhow::bail!("soak failed: {}", report.failures.join("; "));
     }

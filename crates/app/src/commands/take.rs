@@ -9,6 +9,8 @@ use kdcap_kd::Gains;
 use kdcap_scene::{CommandList, Report, RunOptions, World};
 use kdcap_take::{Integrity, ReplayChanges, RunOutcome, TakeError, replay_take, run_scene};
 
+use crate::failure::{InputResult as _, bad_input};
+
 /// The options of `kdcap replay`.
 #[derive(Args, Debug)]
 pub struct ReplayArgs {
@@ -58,7 +60,8 @@ pub(super) fn run_recorded(
     dir: &Path,
 ) -> anyhow::Result<(World, Report, Option<anyhow::Error>)> {
     let outcome = run_scene(scene, options, commands, Some(dir), print_at_once)
-        .with_context(|| format!("recording the take {}", dir.display()))?;
+        .with_context(|| format!("recording the take {}", dir.display()))
+        .bad_input()?;
     Ok(split(outcome))
 }
 
@@ -67,13 +70,14 @@ pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
     if let Some(set) = &args.set {
         Gains::default()
             .with_overrides(set)
-            .map_err(|e| anyhow::anyhow!("--set: {e}"))?;
+            .map_err(|e| bad_input(format!("--set: {e}")))?;
     }
     let commands = args
         .commands
         .as_deref()
         .map(CommandList::load)
-        .transpose()?;
+        .transpose()
+        .bad_input()?;
     let changes = ReplayChanges {
         set: args.set.clone(),
         commands,
@@ -85,7 +89,8 @@ pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
         },
     };
     let outcome = replay_take(&args.take, &changes, print_at_once)
-        .with_context(|| format!("replaying the take {}", args.take.display()))?;
+        .with_context(|| format!("replaying the take {}", args.take.display()))
+        .bad_input()?;
     let (_, report, error) = split(outcome);
     super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     error.map_or(Ok(()), Err)

@@ -15,6 +15,9 @@ use kdcap_take::{RecordedOptions, TakeManifest, TakeRecorder, TakeSetup};
 pub struct TakeConfig {
     /// The scene file the GUI runs (copied into each take).
     pub scene_file: PathBuf,
+    /// The scene's text when it is not to be read from `scene_file`: the built-in copy of the
+    /// default scene, for a binary installed without the scenes folder.
+    pub scene_text: Option<String>,
     /// The run options the GUI was started with.
     pub options: RunOptions,
     /// The folder takes are written under, one sub-folder per take.
@@ -42,8 +45,11 @@ impl TakeConfig {
     /// Builds the scene afresh and opens a take folder for it under `takes_dir`; returns the
     /// new world (at time 0) and the take.
     pub(crate) fn start(&self, scene_name: &str) -> Result<(World, ActiveTake), String> {
-        let scene_text = std::fs::read_to_string(&self.scene_file)
-            .map_err(|e| format!("{}: {e}", self.scene_file.display()))?;
+        let scene_text = match &self.scene_text {
+            Some(text) => text.clone(),
+            None => std::fs::read_to_string(&self.scene_file)
+                .map_err(|e| format!("{}: {e}", self.scene_file.display()))?,
+        };
         let base = self.scene_file.parent().unwrap_or(Path::new(""));
         let base_dir = std::path::absolute(base).map_err(|e| format!("{}: {e}", base.display()))?;
         let scene = Scene::parse_with(

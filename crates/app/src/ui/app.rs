@@ -268,6 +268,9 @@ impl eframe::App for KdcapApp {
 /// Why the GUI failed.
 #[derive(Debug, thiserror::Error)]
 pub enum GuiError {
+    /// No display to open a window on (what is missing and what to do).
+    #[error("{0}")]
+    NoDisplay(String),
     /// The window or its renderer could not be created or failed.
     #[error("{0}")]
     Window(#[from] eframe::Error),
@@ -279,6 +282,9 @@ pub enum GuiError {
 /// Opens the GUI on `sim` and blocks until its window closes; an unattended run fails when a
 /// requested screenshot was not written.
 pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<(), GuiError> {
+    if let Some(missing) = super::display::missing_display() {
+        return Err(GuiError::NoDisplay(missing));
+    }
     let options = eframe::NativeOptions {
         viewport: ViewportBuilder::default()
             .with_title(title)
@@ -302,7 +308,13 @@ pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<()
             app.shots = app_shots;
             Ok(Box::new(app))
         }),
-    )?;
+    )
+    .map_err(|e| match e {
+        eframe::Error::WinitEventLoop(e) => {
+            GuiError::NoDisplay(super::display::event_loop_failure(&e.to_string()))
+        }
+        e => GuiError::Window(e),
+    })?;
     let outcomes = shots.lock().unwrap_or_else(PoisonError::into_inner).clone();
     if let Some(Err(e)) = outcomes.iter().find(|o| o.is_err()) {
         return Err(GuiError::Screenshot(e.clone()));

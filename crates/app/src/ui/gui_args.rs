@@ -1,4 +1,6 @@
-//! Command-line options of the GUI, for unattended checks.
+//! Command-line options of the GUI, for unattended checks. They are flattened into the commands
+//! that open a window (`kdcap` alone, `kdcap run`, `kdcap join`), nowhere else, so that a command
+//! without a window refuses them as a usage error instead of ignoring them.
 
 use std::path::PathBuf;
 
@@ -8,18 +10,33 @@ use super::app::Unattended;
 #[derive(Debug, Clone, Default, PartialEq, clap::Args)]
 pub struct GuiArgs {
     /// Take screenshots of both windows this many seconds after the GUI opens.
-    #[arg(long, value_name = "SECONDS", global = true, value_parser = non_negative_seconds)]
+    #[arg(long, value_name = "SECONDS", value_parser = non_negative_seconds, allow_negative_numbers = true)]
     pub screenshot_after: Option<f64>,
     /// Where the operator window's screenshot goes (PNG); the actor window's goes beside it
     /// as `STEM-actor.png`.
-    #[arg(long, value_name = "OUT.png", global = true)]
+    #[arg(long, value_name = "OUT.png")]
     pub screenshot: Option<PathBuf>,
     /// Close the GUI this many seconds after it opens (after writing pending screenshots).
-    #[arg(long, value_name = "SECONDS", global = true, value_parser = non_negative_seconds)]
+    #[arg(long, value_name = "SECONDS", value_parser = non_negative_seconds, allow_negative_numbers = true)]
     pub exit_after: Option<f64>,
 }
 
 impl GuiArgs {
+    /// The flags given, by name (for the error where they can't act, e.g. headless).
+    pub fn given(&self) -> Vec<&'static str> {
+        let mut given = Vec::new();
+        if self.screenshot_after.is_some() {
+            given.push("--screenshot-after");
+        }
+        if self.screenshot.is_some() {
+            given.push("--screenshot");
+        }
+        if self.exit_after.is_some() {
+            given.push("--exit-after");
+        }
+        given
+    }
+
     /// The unattended-run plan, or an error when the options do not fit together.
     pub fn unattended(&self) -> Result<Unattended, String> {
         if self.screenshot.is_some() != self.screenshot_after.is_some() {

@@ -4,6 +4,7 @@ pub mod actor;
 pub mod app;
 pub mod body_map;
 pub mod controls;
+pub mod display;
 pub mod gain_file;
 pub mod gains_section;
 pub mod gui_args;

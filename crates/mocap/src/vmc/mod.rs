@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 
 pub use bones::BoneMap;
 pub use receiver::VmcReceiver;
-pub use sender::VmcSender;
+pub use sender::{MAX_DATAGRAM_BYTES, VmcSender};
 
 /// The OSC address of the avatar root transform.
 pub const ROOT_ADDRESS: &str = "/VMC/Ext/Root/Pos";

@@ -16,7 +16,10 @@ const RECEIVE_BUFFER_LEN: usize = 65_536;
 /// Receives VMC bone messages over UDP and turns each completed frame into a [`Sample`](crate::Sample).
 ///
 /// A frame is complete at `/VMC/Ext/OK`, or at the end of a top-level bundle that carried root
-/// or bone messages without one. Bones a frame does not mention keep their last value (their
+/// or bone messages without one — unless the sender marks frame ends with OK and the bundle
+/// brought fewer root/bone messages than its last OK-ended frame: then the bundle is one
+/// datagram of a frame split to fit the network's datagram size (as [`super::VmcSender`] and
+/// other VMC senders split them), and the frame goes on to its OK. Bones a frame does not mention keep their last value (their
 /// rest rotation until first received). VMC carries no sequence numbers or capture stamps, so
 /// frames are numbered in arrival order and stamped with the poll's `now_s` (receive time).
 /// Undecodable datagrams and root/bone messages with the wrong arguments count as `malformed`;
@@ -35,6 +38,13 @@ pub struct VmcReceiver {
     /// The Hips bone's transform relative to the root (kdcap frame, metres).
     hips: (Vec3, Quat),
     pending: bool,
+    /// The sender marks frame ends with `/VMC/Ext/OK` (it has sent one).
+    ends_with_ok: bool,
+    /// Root/bone messages since the last frame was completed.
+    frame_messages: usize,
+    /// Root/bone messages of the last frame an OK completed: a bundle without OK that brings
+    /// fewer is part of a frame split over several datagrams, not a frame of its own.
+    full_frame_messages: Option<usize>,
     next_sequence: u64,
     senders: AllowedSenders,
     counters: SourceCounters,
@@ -66,6 +76,9 @@ impl VmcReceiver {
             root: (Vec3::ZERO, Quat::IDENTITY),
             hips: (root_offset_m, Quat::IDENTITY),
             pending: false,
+            ends_with_ok: false,
+            frame_messages: 0,
+            full_frame_messages: None,
             next_sequence: 0,
             senders: AllowedSenders::Loopback,
             counters: SourceCounters::default(),
@@ -102,7 +115,11 @@ impl VmcReceiver {
         match parse_packet(&buffer[..len]) {
             Ok(packet) => {
                 self.handle_packet(&packet, now_s, out);
-                if matches!(packet, OscPacket::Bundle(_)) {
+                let whole_frame = !self.ends_with_ok
+                    || self
+                        .full_frame_messages
+                        .is_some_and(|full| self.frame_messages >= full);
+                if matches!(packet, OscPacket::Bundle(_)) && whole_frame {
                     self.complete_frame(now_s, out);
                 }
             }
@@ -129,6 +146,10 @@ impl VmcReceiver {
     fn handle_message(&mut self, message: &OscMessage<'_>, now_s: f64, out: &mut SampleBuffer) {
         let address = message.address();
         if address == OK_ADDRESS {
+            self.ends_with_ok = true;
+            if self.pending {
+                self.full_frame_messages = Some(self.frame_messages);
+            }
             self.complete_frame(now_s, out);
             return;
         }
@@ -156,6 +177,7 @@ impl VmcReceiver {
             }
         }
         self.pending = true;
+        self.frame_messages += 1;
     }
 
     fn complete_frame(&mut self, now_s: f64, out: &mut SampleBuffer) {
@@ -163,6 +185,7 @@ impl VmcReceiver {
             return;
         }
         self.pending = false;
+        self.frame_messages = 0;
         let (root_p, root_q) = self.root;
         let (hips_p, hips_q) = self.hips;
         if let (Some(t), Some(r)) = (

@@ -6,9 +6,18 @@ use crate::osc::{OscArg, TIME_TAG_IMMEDIATELY, begin_bundle, encode_bundle_messa
 use crate::vmc::{BONE_ADDRESS, BoneMap, OK_ADDRESS, ROOT_ADDRESS, TIME_ADDRESS, VmcConfig};
 use crate::{Pose, Skeleton};
 
-/// Sends poses on one skeleton as VMC frames: one OSC bundle per pose holding `/VMC/Ext/Root/Pos`
-/// (identity), a `/VMC/Ext/Bone/Pos` per joint that has a bone name (see [`BoneMap`]; the
-/// root joint's carries the root translation), `/VMC/Ext/T` and `/VMC/Ext/OK`. Reuses one
+/// The largest datagram a [`VmcSender`] sends: the UDP payload of a 1500-byte Ethernet frame
+/// (1500 − 20 IPv4 header − 8 UDP header), so that no frame is fragmented on the way.
+pub const MAX_DATAGRAM_BYTES: usize = 1472;
+
+/// Sends poses on one skeleton as VMC frames: `/VMC/Ext/OK` (see below),
+/// `/VMC/Ext/Root/Pos` (identity), a `/VMC/Ext/Bone/Pos` per joint that has a bone name (see [`BoneMap`]; the root joint's
+/// carries the root translation), `/VMC/Ext/T` and `/VMC/Ext/OK`, in that order, in as many OSC
+/// bundles as it takes to keep each datagram within [`MAX_DATAGRAM_BYTES`] (as VMC senders do:
+/// a 21-joint frame takes two, a 31-joint CMU frame two). A receiver collects bones across
+/// datagrams and completes the frame at `/VMC/Ext/OK`, which is in the last one; the OK that
+/// opens the first one ends the frame before (a no-op where its last datagram arrived) and
+/// tells a receiver that this sender ends frames with OK. Reuses one
 /// buffer: no allocation per pose once it has grown.
 #[derive(Debug)]
 pub struct VmcSender {
@@ -16,7 +25,7 @@ pub struct VmcSender {
     map: BoneMap,
     config: VmcConfig,
     joints: usize,
-    bytes: Vec<u8>,
+    datagram: Datagram,
     refused: u64,
 }
 
@@ -34,12 +43,13 @@ impl VmcSender {
             map: BoneMap::for_skeleton(skeleton),
             config,
             joints: skeleton.joint_count(),
-            bytes: Vec::new(),
+            datagram: Datagram::default(),
             refused: 0,
         })
     }
 
-    /// Sends the system refused because nobody was listening (the stream goes on regardless).
+    /// Datagrams the system refused because nobody was listening (the stream goes on
+    /// regardless).
     pub fn refused_sends(&self) -> u64 {
         self.refused
     }
@@ -54,29 +64,73 @@ impl VmcSender {
         }
         let axes = self.config.axes;
         let metres_per_unit = 1.0 / self.config.skeleton_units_per_metre;
-        self.bytes.clear();
-        begin_bundle(&mut self.bytes, TIME_TAG_IMMEDIATELY);
-        encode_bundle_message(
-            &mut self.bytes,
+        let mut send = |bytes: &[u8]| -> std::io::Result<()> {
+            if !crate::net::send_datagram(&self.socket, bytes)? {
+                self.refused += 1;
+            }
+            Ok(())
+        };
+        let datagram = &mut self.datagram;
+        datagram.begin();
+        // Opening with OK (it ends the frame before, already ended) tells a receiver from the
+        // first datagram on that this sender ends frames with OK, so that it does not take the
+        // end of this frame's first bundle for the end of the frame.
+        datagram.push(OK_ADDRESS, &[OscArg::Int(1)], &mut send)?;
+        datagram.push(
             ROOT_ADDRESS,
             &transform_args("root", glam::Vec3::ZERO, glam::Quat::IDENTITY),
-        );
+            &mut send,
+        )?;
         for joint in 0..self.joints {
             let Some(bone) = self.map.bone_for_joint(joint) else {
                 continue;
             };
             let p = axes.position(pose.translations[joint] * metres_per_unit);
             let q = axes.rotation(pose.rotations[joint]);
-            encode_bundle_message(&mut self.bytes, BONE_ADDRESS, &transform_args(bone, p, q));
+            datagram.push(BONE_ADDRESS, &transform_args(bone, p, q), &mut send)?;
         }
-        encode_bundle_message(
-            &mut self.bytes,
-            TIME_ADDRESS,
-            &[OscArg::Float(time_s as f32)],
-        );
-        encode_bundle_message(&mut self.bytes, OK_ADDRESS, &[OscArg::Int(1)]);
-        if !crate::net::send_datagram(&self.socket, &self.bytes)? {
-            self.refused += 1;
+        datagram.push(TIME_ADDRESS, &[OscArg::Float(time_s as f32)], &mut send)?;
+        datagram.push(OK_ADDRESS, &[OscArg::Int(1)], &mut send)?;
+        send(datagram.bytes())
+    }
+}
+
+/// The bundle being built for the next datagram; one buffer, reused.
+#[derive(Debug, Default)]
+struct Datagram {
+    bytes: Vec<u8>,
+    /// Where the elements start (after `#bundle` and the time tag).
+    elements_at: usize,
+}
+
+impl Datagram {
+    /// Starts an empty bundle.
+    fn begin(&mut self) {
+        self.bytes.clear();
+        begin_bundle(&mut self.bytes, TIME_TAG_IMMEDIATELY);
+        self.elements_at = self.bytes.len();
+    }
+
+    /// The bundle so far.
+    fn bytes(&self) -> &[u8] {
+        &self.bytes
+    }
+
+    /// Appends one message; when that would take the datagram past [`MAX_DATAGRAM_BYTES`],
+    /// first `send`s the bundle without it and starts the next bundle (same header) with it.
+    fn push(
+        &mut self,
+        address: &str,
+        args: &[OscArg<'_>],
+        send: &mut impl FnMut(&[u8]) -> std::io::Result<()>,
+    ) -> std::io::Result<()> {
+        let at = self.bytes.len();
+        encode_bundle_message(&mut self.bytes, address, args);
+        if self.bytes.len() > MAX_DATAGRAM_BYTES && at > self.elements_at {
+            send(&self.bytes[..at])?;
+            self.bytes.copy_within(at.., self.elements_at);
+            let carried = self.bytes.len() - at;
+            self.bytes.truncate(self.elements_at + carried);
         }
         Ok(())
     }

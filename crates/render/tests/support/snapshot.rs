@@ -17,6 +17,13 @@ pub struct Tolerance {
 
 /// The one blessed tolerance for render goldens: lavapipe renders identically from run to
 /// run, so this only absorbs rounding differences between Mesa/LLVM versions.
+///
+/// The goldens are lavapipe renders and are meant to be compared on lavapipe: the tests ask for
+/// the software adapter ([`kdcap_render::AdapterPreference::Software`]), which a machine with a
+/// hardware GPU also has once `mesa-vulkan-drivers` is installed. Where no CPU adapter exists the
+/// tests fall back to the GPU, whose rasterisation and blending differ from lavapipe's by more
+/// than this tolerance at edges: a failure there is to be judged from the `.diff.png` it writes,
+/// not taken as a regression.
 pub const TOLERANCE: Tolerance = Tolerance { mean: 0.5, max: 48 };
 
 /// Mean and max per-pixel difference of two equally sized images, plus a visual diff.
