@@ -233,26 +233,31 @@ fn tampered_takes_are_refused_naming_the_file_and_force_replays() {
         ),
     );
 
-    let format = copy("format");
-    edit_manifest(&format, "format: ", "format: 9");
-    refused(
-        &kdcap(&["replay", text(&format), "--force"]),
-        "take format 9; this kdcap reads format 2",
-    );
-
-    let outside = copy("outside");
-    edit_manifest(&outside, "file_stem: ", "file_stem: \"../../actor\"");
-    refused(
-        &kdcap(&["replay", text(&outside), "--force"]),
-        "file name `inputs/../../actor.samples` leaves the take folder",
-    );
-
-    let long = copy("long");
-    edit_manifest(&long, "seconds: ", "seconds: 1e12");
-    refused(
-        &kdcap(&["replay", text(&long), "--force"]),
-        "seconds: 1e12 is outside (0, 86400] s",
-    );
+    // Refused even with --force: what the take says is not a take this kdcap reads.
+    for (name, field, value, expected) in [
+        (
+            "format",
+            "format: ",
+            "format: 9",
+            "take format 9; this kdcap reads format 2",
+        ),
+        (
+            "outside",
+            "file_stem: ",
+            "file_stem: \"../../actor\"",
+            "file name `inputs/../../actor.samples` leaves the take folder",
+        ),
+        (
+            "long",
+            "seconds: ",
+            "seconds: 1e12",
+            "seconds: 1e12 is outside (0, 86400] s",
+        ),
+    ] {
+        let dir = copy(name);
+        edit_manifest(&dir, field, value);
+        refused(&kdcap(&["replay", text(&dir), "--force"]), expected);
+    }
 
     // What a take killed before its first flush after time 0 says.
     let empty = copy("empty");

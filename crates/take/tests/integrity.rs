@@ -89,7 +89,7 @@ fn a_flipped_byte_or_an_edited_scene_is_named_and_force_replays_anyway() {
     record(&take);
     let scene = take.join("scene.ron");
     let text = std::fs::read_to_string(&scene).unwrap();
-    std::fs::write(&scene, text.replacen("(", "( ", 1)).unwrap();
+    std::fs::write(&scene, text.replacen('(', "( ", 1)).unwrap();
     let err = replay_error(&take, Integrity::Verify).to_string();
     assert!(
         err.starts_with(&format!("{}: does not match", scene.display())),
