@@ -24,7 +24,9 @@
 //!
 //! [`replay_take`] rebuilds the world from the recorded samples ([`RecordedSource`]) and
 //! commands: with no change it reproduces the run bit for bit (same `state_hash`, same
-//! output bytes).
+//! output bytes). What it reads proves its integrity: `run.ron` gives the SHA-256 of every
+//! such file ([`FileDigest`]), checked as the take is read ([`TakeContents::read_with`],
+//! [`Integrity`]), with the format number, file names confined to the take and size limits.
 //!
 //! ```
 //! use kdcap_take::{RecordedSource, SamplesFile, SourceHeader};
