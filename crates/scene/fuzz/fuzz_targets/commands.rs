@@ -19,11 +19,15 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         }
         Ok(list) => {
             for c in &list.commands {
-                assert!(kdcap_scene::limits::COMMAND_TIME_S.contains(c.at_s), "{}", c.at_s);
+                assert!(
+                    kdcap_scene::limits::COMMAND_TIME_S.contains(c.at_s),
+                    "{}",
+                    c.at_s
+                );
             }
             let written = ron::to_string(&list.commands).expect("parsed commands serialise");
-            let again = CommandList::parse(&written, origin)
-                .unwrap_or_else(|e| panic!("{written}\n{e}"));
+            let again =
+                CommandList::parse(&written, origin).unwrap_or_else(|e| panic!("{written}\n{e}"));
             assert_eq!(again.commands, list.commands, "{written}");
         }
     }

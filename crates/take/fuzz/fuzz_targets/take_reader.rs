@@ -15,7 +15,10 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     match SamplesFile::parse(data, samples) {
         Err(err) => {
             let message = err.to_string();
-            assert!(message.starts_with("inputs/fuzz.samples: byte "), "{message}");
+            assert!(
+                message.starts_with("inputs/fuzz.samples: byte "),
+                "{message}"
+            );
         }
         Ok(file) => {
             // 13 bytes a poll record, 24 a sample without its pose.
