@@ -45,6 +45,29 @@ fn receive(source: &mut dyn LiveSource, count: usize) -> Vec<Sample> {
     out.to_vec()
 }
 
+/// The receiver settings for `clip` (its detected unit), and that unit.
+fn vmc_config_for(clip: &Clip) -> (VmcConfig, UnitScale) {
+    let scale = UnitScale::detect(clip.skeleton());
+    let config = VmcConfig {
+        skeleton_units_per_metre: (1.0 / scale.metres_per_unit) as f32,
+        ..VmcConfig::default()
+    };
+    (config, scale)
+}
+
+/// Runs `kdcap mocap stream FILE --to TO --format vmc` to its end.
+fn stream_vmc(file: &Path, to: &str) -> std::process::Output {
+    kdcap(&[
+        "mocap",
+        "stream",
+        file.to_str().unwrap(),
+        "--to",
+        to,
+        "--format",
+        "vmc",
+    ])
+}
+
 #[test]
 fn kdcap_format_delivers_every_frame_exactly() {
     let dir = tempfile::tempdir().unwrap();
@@ -79,22 +102,10 @@ fn kdcap_format_delivers_every_frame_exactly() {
 fn vmc_format_delivers_rotations_and_root_in_metres() {
     let dir = tempfile::tempdir().unwrap();
     let (file, clip) = clip_file(dir.path());
-    let scale = UnitScale::detect(clip.skeleton());
-    let config = VmcConfig {
-        skeleton_units_per_metre: (1.0 / scale.metres_per_unit) as f32,
-        ..VmcConfig::default()
-    };
+    let (config, _) = vmc_config_for(&clip);
     let mut receiver = VmcReceiver::bind("127.0.0.1:0", clip.skeleton().clone(), config).unwrap();
     let to = receiver.local_addr().unwrap().to_string();
-    let out = kdcap(&[
-        "mocap",
-        "stream",
-        file.to_str().unwrap(),
-        "--to",
-        &to,
-        "--format",
-        "vmc",
-    ]);
+    let out = stream_vmc(&file, &to);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -241,15 +252,7 @@ fn short_clip(source: &Path, frames: usize, dir: &Path, name: &str) -> (std::pat
 fn vmc_datagrams(file: &Path) -> Vec<Vec<u8>> {
     let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
     let to = socket.local_addr().unwrap().to_string();
-    let out = kdcap(&[
-        "mocap",
-        "stream",
-        file.to_str().unwrap(),
-        "--to",
-        &to,
-        "--format",
-        "vmc",
-    ]);
+    let out = stream_vmc(file, &to);
     assert!(
         out.status.success(),
         "{}",
@@ -294,11 +297,7 @@ fn assert_vmc_frames_fit_and_reassemble(file: &Path, clip: &Clip) -> usize {
     // One opens each frame (telling the receiver that OK ends frames), one ends it.
     assert_eq!(oks, 2 * frames);
     // Re-sent from a loopback socket, in order, to a receiver on the clip's skeleton.
-    let scale = UnitScale::detect(clip.skeleton());
-    let config = VmcConfig {
-        skeleton_units_per_metre: (1.0 / scale.metres_per_unit) as f32,
-        ..VmcConfig::default()
-    };
+    let (config, scale) = vmc_config_for(clip);
     let mut receiver = VmcReceiver::bind("127.0.0.1:0", clip.skeleton().clone(), config).unwrap();
     let relay = UdpSocket::bind("127.0.0.1:0").unwrap();
     relay.connect(receiver.local_addr().unwrap()).unwrap();
