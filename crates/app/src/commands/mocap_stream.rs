@@ -164,10 +164,6 @@ pub fn run(args: &StreamArgs) -> anyhow::Result<()> {
     }
     bar.finish_and_clear();
     if tally.skipped > 0 {
-        tracing::warn!(
-            skipped = tally.skipped,
-            "the sender fell behind the clip's frame rate"
-        );
         #[expect(clippy::print_stderr, reason = "the sender says it fell behind")]
         {
             eprintln!(
