@@ -158,3 +158,98 @@ fn a_character_pushed_over_while_the_performance_stands_fell() {
     assert!((0.5..4.0).contains(&at), "fell at {at} s");
     assert!(report.characters[0].fell && report.characters[0].fell_at_s == Some(at));
 }
+
+/// A performance that kneels down with its buttocks towards its heels (hips flexed 50°, knees
+/// 140°, shins flat on the floor, the trunk upright), holds it, and stands up again: the stand-in
+/// skeleton's standing pose with those joint angles eased in and out, lowered so the knees touch
+/// the floor. Its pelvis drops to about a third of its standing height.
+fn kneeling_clip(dir: &Path) -> PathBuf {
+    use kdcap_performer::joint;
+    let performance = Performance::builtin("squat", DEFAULT_HEIGHT_M).unwrap();
+    let skeleton = performance.skeleton().clone();
+    let standing = performance.pose_at(0.0);
+    let rate_hz = 60.0;
+    let kneel_depth = |t: f64| -> f32 {
+        // 0 standing, 1 kneeling: down over 1.5 s from 1 s, held to 6 s, up by 7.5 s.
+        let ease = |x: f64| {
+            let x = x.clamp(0.0, 1.0);
+            x * x * (3.0 - 2.0 * x)
+        };
+        (ease((t - 1.0) / 1.5) - ease((t - 6.0) / 1.5)) as f32
+    };
+    let floor_y = |pose: &kdcap_mocap::Pose| {
+        let world = pose.forward_kinematics(&skeleton);
+        [joint::LEG, joint::FOOT, joint::TOE]
+            .iter()
+            .flatten()
+            .map(|&j| world.positions[j].y)
+            .fold(f32::MAX, f32::min)
+    };
+    let standing_floor = floor_y(&standing);
+    let poses: Vec<_> = (0..(9.0 * rate_hz) as usize)
+        .map(|frame| {
+            let k = kneel_depth(frame as f64 / rate_hz);
+            let mut pose = standing.clone();
+            let hip = (-50.0_f32).to_radians() * k;
+            let knee = 140.0_f32.to_radians() * k;
+            let ankle = 60.0_f32.to_radians() * k;
+            for side in 0..2 {
+                for (j, angle) in [
+                    (joint::UP_LEG[side], hip),
+                    (joint::LEG[side], knee),
+                    (joint::FOOT[side], ankle),
+                ] {
+                    pose.rotations[j] *= glam::Quat::from_rotation_x(angle);
+                }
+            }
+            // Knees (and feet) on the floor: the lowest of them where the standing soles were,
+            // plus the knee's flesh as it kneels.
+            let lift = standing_floor + 0.05 * k - floor_y(&pose);
+            pose.translations[0].y += lift;
+            pose
+        })
+        .collect();
+    let clip = kdcap_mocap::Clip::from_poses(skeleton, 1.0 / rate_hz, &poses).unwrap();
+    let path = dir.join("kneel.bvh");
+    kdcap_mocap::write_bvh_file(&clip, &path).unwrap();
+    path
+}
+
+#[test]
+fn a_kneeling_performance_is_followed_not_a_fall() {
+    let dir = tempfile::tempdir().unwrap();
+    let clip = kneeling_clip(dir.path());
+    let options = RunOptions {
+        clips: vec![clip],
+        seconds: Some(8.0),
+        ..RunOptions::default()
+    };
+    let mut world = World::from_scene(&default_scene(), &options).unwrap();
+    let pelvis_y = |world: &World| world.characters[0].state().segments[0].com_m.y;
+    world.step();
+    let standing = pelvis_y(&world);
+    // Under the old rule (the pelvis below half its standing height for 0.5 s) this is a fall.
+    let mut below_half_s = 0.0_f64;
+    let mut lowest = f32::MAX;
+    let steps = (8.0 / world.dt_s()).round() as usize;
+    for _ in 0..steps {
+        world.step();
+        let y = pelvis_y(&world);
+        lowest = lowest.min(y);
+        if y < 0.5 * standing {
+            below_half_s += world.dt_s();
+        }
+    }
+    let report = run_world(&mut world, 0.0);
+    let c = &report.characters[0];
+    println!("kneel: pelvis {standing:.3} -> {lowest:.3} m, {below_half_s:.2} s below half; {c:?}");
+    assert!(
+        below_half_s > 2.0,
+        "the kneel goes below half the standing pelvis height"
+    );
+    assert!(!c.fell, "{c:?}");
+    assert!(c.fell_at_s.is_none(), "{c:?}");
+    assert_eq!(c.watchdog_resets, 0, "{c:?}");
+    assert!(c.tracking_rms_m <= 0.04, "{c:?}");
+    assert!(pelvis_y(&world) > 0.85 * standing, "it stood up again");
+}
