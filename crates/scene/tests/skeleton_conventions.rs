@@ -1,7 +1,9 @@
-//! The character on every common skeleton naming (kdcap_mocap::naming): the stand-in's
+//! The character on every common skeleton naming (`kdcap_mocap::naming`): the stand-in's
 //! performances written as BVH on each convention's skeleton (renamed joints, Mixamo's
 //! namespace, end joints, eyes and fingers, `MocapBank`'s missing toes) at 30, 60 and 120 Hz,
 //! looped in scenes/default.ron.
+
+#![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
 use std::path::{Path, PathBuf};
 

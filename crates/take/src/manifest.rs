@@ -140,7 +140,7 @@ impl RecordedOptions {
             damping: self.damping,
             path_rule: self.path_rule(),
             // A replay's sources are its recorded samples: no receiver opens.
-            receivers: Default::default(),
+            receivers: kdcap_mocap::ReceiverAccess::default(),
         }
     }
 }
