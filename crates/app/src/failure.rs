@@ -96,8 +96,9 @@ fn one_line(err: &anyhow::Error) -> String {
     place_once(&line.replace('\n', " "))
 }
 
-/// `line` without a place that the next part repeats with its line and column
-/// (`F: F:4:11: …` → `F:4:11: …`: an error that prefixes its file to a cause that names it).
+/// `line` without a place that the next part repeats, alone or with its line and column
+/// (`F: F:4:11: …` → `F:4:11: …`, `F: F: too large` → `F: too large`: an error that prefixes its
+/// file to a cause that names it).
 fn place_once(line: &str) -> String {
     let parts: Vec<&str> = line.split(": ").collect();
     let kept: Vec<&str> = parts
@@ -106,7 +107,7 @@ fn place_once(line: &str) -> String {
         .filter(|&(i, part)| {
             parts
                 .get(i + 1)
-                .is_none_or(|next| !next.starts_with(&format!("{part}:")))
+                .is_none_or(|next| next != part && !next.starts_with(&format!("{part}:")))
         })
         .map(|(_, part)| *part)
         .collect();
@@ -146,6 +147,11 @@ mod tests {
         assert_eq!(
             outcome(&err).1.as_deref(),
             Some("/tmp/bad.bvh:4:11: expected a number")
+        );
+        let whole = anyhow::anyhow!("zero.bvh: zero.bvh: larger than the 134217728 bytes");
+        assert_eq!(
+            outcome(&whole).1.as_deref(),
+            Some("zero.bvh: larger than the 134217728 bytes")
         );
         let different = anyhow::anyhow!("scene.ron: clip.bvh:4:11: expected a number");
         assert_eq!(

@@ -47,7 +47,7 @@ fn an_open_bind_without_named_senders_is_refused() {
     ];
     for args in [&join[..], &run[..]] {
         let (code, stderr) = stderr_of(args);
-        assert!(code.is_some_and(|c| c != 0), "{args:?}: {stderr}");
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains("unauthenticated"), "{args:?}: {stderr}");
         assert!(stderr.contains("--allow-sender"), "{args:?}: {stderr}");
     }

@@ -7,6 +7,8 @@ use std::net::IpAddr;
 use clap::Args;
 use kdcap_mocap::ReceiverAccess;
 
+use crate::failure::InputResult as _;
+
 /// The receivers' options.
 #[derive(Args, Debug, Clone, Default)]
 pub struct ReceiverArgs {
@@ -29,6 +31,6 @@ fn parse_sender(text: &str) -> Result<String, String> {
 impl ReceiverArgs {
     /// The receivers' bind address and allow-list, or why the flags do not go together.
     pub fn access(&self) -> anyhow::Result<ReceiverAccess> {
-        Ok(ReceiverAccess::from_flags(self.bind, &self.allow_senders)?)
+        ReceiverAccess::from_flags(self.bind, &self.allow_senders).bad_input()
     }
 }

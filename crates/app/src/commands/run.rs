@@ -108,7 +108,7 @@ impl RunArgs {
                 .with_overrides(set)
                 .map_err(|e| bad_input(format!("--set: {e}")))?;
         }
-        Ok(RunOptions {
+        let options = RunOptions {
             clips: self.clips.clone(),
             seconds: self.seconds,
             preset: self.preset,
@@ -122,7 +122,10 @@ impl RunArgs {
             } else {
                 PathRule::InsideSceneFolder
             },
-        })
+        };
+        // Before the scene loads: a bad --seconds or --dt is the first thing said.
+        options.validate().bad_input()?;
+        Ok(options)
     }
 }
 
