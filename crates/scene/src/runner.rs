@@ -4,7 +4,6 @@
 use kdcap_mocap::monotonic_now_s;
 
 use crate::binned_median::BinnedMedian;
-use crate::report::median;
 use crate::{CommandList, Report, RunOptions, Scene, SceneError, TimedCommand, World};
 
 /// Builds `scene` with `options` and runs it headless; see [`run_world`].
@@ -74,8 +73,7 @@ pub fn run_world_observed(
     let mut pending = commands.commands.iter().peekable();
     let dt = world.dt_s();
     let steps = (seconds / dt).round().max(0.0) as u64;
-    let mut controller_us = StepTimeMedian::new();
-    let mut physics_us = StepTimeMedian::new();
+    let mut times = StepTimes::new();
     let mut nan_met = Vec::with_capacity(world.characters.len());
     let mut clock = monotonic_now_s;
     let start = monotonic_now_s();
@@ -86,18 +84,11 @@ pub fn run_world_observed(
             observer.command_applied(world, c);
         }
         let (controller_s, physics_s) = world.step_timed(&mut nan_met, &mut clock);
-        controller_us.push(controller_s * 1e6);
-        physics_us.push(physics_s * 1e6);
+        times.push(controller_s * 1e6, physics_s * 1e6);
         observer.stepped(world);
     }
     let wall_seconds = monotonic_now_s() - start;
-    report_with_medians(
-        world,
-        steps,
-        wall_seconds,
-        controller_us.median(),
-        physics_us.median(),
-    )
+    world_report(world, steps, wall_seconds, &times)
 }
 
 /// The median of a run's step times (microseconds) in fixed memory, so a run's memory does
@@ -132,33 +123,40 @@ impl StepTimeMedian {
     }
 }
 
-/// The report of `world` after `steps` steps that took `wall_seconds`, with the steps'
-/// controller and physics times (microseconds; sorted in place for their medians). The GUI's
-/// takes end with this report too.
-pub fn world_report(
-    world: &World,
-    steps: u64,
-    wall_seconds: f64,
-    controller_us: &mut [f64],
-    physics_us: &mut [f64],
-) -> Report {
-    report_with_medians(
-        world,
-        steps,
-        wall_seconds,
-        median(controller_us),
-        median(physics_us),
-    )
+/// The controller and physics times of a run's steps, kept for their medians in fixed memory
+/// (a run of hours holds as much as a run of a second). The GUI's takes keep them too.
+pub struct StepTimes {
+    controller_us: StepTimeMedian,
+    physics_us: StepTimeMedian,
 }
 
-/// [`world_report`] with the medians of the step times given.
-fn report_with_medians(
-    world: &World,
-    steps: u64,
-    wall_seconds: f64,
-    controller_us_median: f64,
-    physics_us_median: f64,
-) -> Report {
+impl StepTimes {
+    /// No steps yet.
+    pub fn new() -> Self {
+        Self {
+            controller_us: StepTimeMedian::new(),
+            physics_us: StepTimeMedian::new(),
+        }
+    }
+
+    /// One step's controller and physics times, microseconds.
+    pub fn push(&mut self, controller_us: f64, physics_us: f64) {
+        self.controller_us.push(controller_us);
+        self.physics_us.push(physics_us);
+    }
+}
+
+impl Default for StepTimes {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The report of `world` after `steps` steps that took `wall_seconds`, with the medians of the
+/// steps' `times`. The GUI's takes end with this report too.
+pub fn world_report(world: &World, steps: u64, wall_seconds: f64, times: &StepTimes) -> Report {
+    let controller_us_median = times.controller_us.median();
+    let physics_us_median = times.physics_us.median();
     let sim_seconds = steps as f64 * world.dt_s();
     Report {
         characters: world

@@ -7,7 +7,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use kdcap_scene::{RunOptions, Scene, TimedCommand, World, open_scene_sources, world_report};
+use kdcap_scene::{
+    RunOptions, Scene, StepTimes, TimedCommand, World, open_scene_sources, world_report,
+};
 use kdcap_take::{RecordedOptions, TakeManifest, TakeRecorder, TakeSetup};
 
 /// Where takes come from and go to.
@@ -29,8 +31,7 @@ pub(crate) struct ActiveTake {
     recorder: TakeRecorder,
     steps: u64,
     started: Instant,
-    controller_us: Vec<f64>,
-    physics_us: Vec<f64>,
+    times: StepTimes,
 }
 
 /// The first `<takes_dir>/<scene>-NNN` that does not exist yet.
@@ -81,8 +82,7 @@ impl TakeConfig {
                 recorder,
                 steps: 0,
                 started: Instant::now(),
-                controller_us: Vec::new(),
-                physics_us: Vec::new(),
+                times: StepTimes::new(),
             },
         ))
     }
@@ -102,8 +102,7 @@ impl ActiveTake {
     /// Records `world` after a step that took these times, microseconds.
     pub(crate) fn stepped(&mut self, world: &World, controller_us: f64, physics_us: f64) {
         self.steps += 1;
-        self.controller_us.push(controller_us);
-        self.physics_us.push(physics_us);
+        self.times.push(controller_us, physics_us);
         self.recorder.record_step(world);
     }
 
@@ -114,13 +113,12 @@ impl ActiveTake {
     }
 
     /// Writes the report and closes the take; says where it went or why it failed.
-    pub(crate) fn finish(mut self, world: &World) -> Result<String, String> {
+    pub(crate) fn finish(self, world: &World) -> Result<String, String> {
         let report = world_report(
             world,
             self.steps,
             self.started.elapsed().as_secs_f64(),
-            &mut self.controller_us,
-            &mut self.physics_us,
+            &self.times,
         );
         let summary = self.recorder.finish(&report).map_err(|e| e.to_string())?;
         set_recorded_length(&summary.dir, report.sim_seconds)?;
