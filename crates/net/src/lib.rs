@@ -37,7 +37,7 @@ mod skeleton_codec;
 pub mod tls;
 mod wire;
 
-pub use client::{ClientConfig, ViewFeed, run_client};
+pub use client::{ClientConfig, DEFAULT_RECEIVER_RATE_HZ, ViewFeed, run_client};
 pub use client_source::ClientSource;
 pub use error::NetError;
 pub use net_source::NetSource;
