@@ -374,6 +374,9 @@ fn a_joining_gui_shows_the_shared_scene() {
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1600x1000x24"])
         .arg(env!("CARGO_BIN_EXE_kdcap"))
+        .args(join_args)
+        .args(creds)
+        // The window's options belong to the command that opens it.
         .args([
             "--screenshot-after",
             "4",
@@ -382,8 +385,6 @@ fn a_joining_gui_shows_the_shared_scene() {
             "--exit-after",
             "5",
         ])
-        .args(join_args)
-        .args(creds)
         .current_dir(workspace())
         .output()
         .unwrap();
