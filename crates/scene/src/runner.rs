@@ -29,11 +29,22 @@ pub fn run_headless_keeping_world(
     options: &RunOptions,
     commands: &CommandList,
 ) -> Result<(World, Report), SceneError> {
-    let mut world = World::from_scene(scene, options)?;
-    commands.check(&world)?;
-    let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
+    let (mut world, seconds) = prepare_headless(scene, options, commands)?;
     let report = run_world_with_commands(&mut world, seconds, commands);
     Ok((world, report))
+}
+
+/// The world a headless run of `scene` with `commands` starts from (the commands checked
+/// against it) and the run's length: `options.seconds`, else the longest source.
+pub fn prepare_headless(
+    scene: &Scene,
+    options: &RunOptions,
+    commands: &CommandList,
+) -> Result<(World, f64), SceneError> {
+    let world = World::from_scene(scene, options)?;
+    commands.check(&world)?;
+    let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
+    Ok((world, seconds))
 }
 
 /// Steps `world` for `seconds` of simulated time (rounded to whole steps) and reports.

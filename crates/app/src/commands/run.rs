@@ -11,7 +11,7 @@ use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
 use kdcap_scene::{
     CommandList, PathRule, Report, RunObserver, RunOptions, Scene, SceneError, World,
-    run_world_observed,
+    prepare_headless, run_world_observed,
 };
 
 use super::default_scene::SceneSource;
@@ -209,16 +209,14 @@ impl RunObserver for StepProgress {
     }
 }
 
-/// Builds `scene` and runs it headless with `commands` (as `run_headless_keeping_world` does),
+/// Runs `scene` headless with `commands` (as `kdcap_scene::run_headless_keeping_world` does),
 /// a progress bar on a terminal's stderr following the steps.
 fn run_with_progress(
     scene: &Scene,
     options: &RunOptions,
     commands: &CommandList,
 ) -> Result<(World, Report), SceneError> {
-    let mut world = World::from_scene(scene, options)?;
-    commands.check(&world)?;
-    let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
+    let (mut world, seconds) = prepare_headless(scene, options, commands)?;
     let steps = (seconds / world.dt_s()).round().max(0.0) as u64;
     tracing::info!(
         scene = %scene.origin.display(),
