@@ -7,7 +7,8 @@ use rapier3d::prelude::ColliderHandle;
 
 use crate::{ColliderOwner, ColliderRegistry};
 
-/// Contact points farther apart than this are predicted, not touching, and are left out, m.
+/// Contact points farther apart than this are predicted, not touching, and are left out
+/// unless the solver pushed on them (a fast object met ahead of touching), m.
 pub const DEFAULT_TOUCH_DISTANCE_M: f32 = 0.002;
 
 /// One contact point of a segment.
@@ -46,7 +47,7 @@ pub struct ContactReadout {
     pub segments: Vec<Vec<ContactPoint>>,
     /// The step these contacts come from, seconds.
     pub dt_s: f32,
-    /// Points with a larger surface distance are not read, metres.
+    /// Points with a larger surface distance and no impulse are not read, metres.
     pub touch_distance_m: f32,
 }
 
@@ -99,7 +100,9 @@ impl ContactReadout {
                         manifold.data.normal
                     };
                     for contact in &manifold.points {
-                        if contact.dist > self.touch_distance_m {
+                        // rapier resolves a fast approach within its prediction distance
+                        // before the surfaces meet: the impulse says the contact acted.
+                        if contact.dist > self.touch_distance_m && contact.data.impulse <= 0.0 {
                             continue;
                         }
                         let p1 = c1.position().transform_point(contact.local_p1);

@@ -137,7 +137,7 @@ fn softened_arm_gives_way_more_to_a_ball_and_recovers_in_time() {
 }
 
 #[test]
-fn chains_soften_the_limb_not_the_trunk() {
+fn chains_soften_the_limb_or_the_trunk_and_hips() {
     let rig = Rig::standing();
     let softener = ImpactSoftener::new(rig.character.spec(), 0, ImpactSettings::default());
     let mut chain = softener
@@ -151,5 +151,23 @@ fn chains_soften_the_limb_not_the_trunk() {
     ];
     arm.sort_unstable();
     assert_eq!(chain, arm);
-    assert_eq!(softener.chain(0), [0]);
+    let mut trunk = softener.chain(0).to_vec();
+    trunk.sort_unstable();
+    let mut expected: Vec<usize> = rig
+        .character
+        .spec()
+        .segments
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| {
+            s.kind.side().is_none()
+                || matches!(s.kind, SegmentKind::LeftThigh | SegmentKind::RightThigh)
+        })
+        .map(|(i, _)| i)
+        .collect();
+    expected.sort_unstable();
+    assert_eq!(
+        trunk, expected,
+        "a trunk strike sways the trunk and the hips"
+    );
 }

@@ -15,6 +15,8 @@
 //!     (at_s: 2.8, character: "actor", command: Damping(absolute)),
 //!     (at_s: 2.8, character: "actor", command: Servo(explicit)),
 //!     (at_s: 2.9, character: "actor", command: TimeOffset(0.25)),
+//!     (at_s: 3.0, character: "actor", command: Reactions(impact_blend: false, honest_support: true)),
+//!     (at_s: 3.0, character: "actor", command: Push(segment: "chest", force_n: (0, 0, 200), seconds: 0.1)),
 //!     (at_s: 3.0, command: Object(Buoyancy(object: "balloon", size: 2.0))),
 //! ]
 //! ```
@@ -84,6 +86,28 @@ pub enum Command {
     Servo(ServoMode),
     /// Delays the character's source by this many seconds from now on (negative: ahead).
     TimeOffset(f64),
+    /// Pushes one segment (a segment kind's name, `chest`) with a force at its centre of
+    /// mass, world newtons, for `seconds` (see [`crate::push`]).
+    Push {
+        /// The segment kind's name.
+        segment: String,
+        /// The force, world newtons.
+        force_n: glam::Vec3,
+        /// How long it acts, seconds.
+        seconds: f64,
+    },
+    /// Switches the character's reactions (see [`crate::reactions`]); those left out stay.
+    Reactions {
+        /// Contact-driven blending.
+        #[serde(default)]
+        impact_blend: Option<bool>,
+        /// Support-aware multipliers.
+        #[serde(default)]
+        support_aware: Option<bool>,
+        /// The kinematic servos' lift bounded by the support.
+        #[serde(default)]
+        honest_support: Option<bool>,
+    },
 }
 
 /// One timestamped command.
@@ -189,7 +213,7 @@ impl CommandList {
                         .with_overrides(set)
                         .map_err(|e| invalid("command", e.to_string()))?;
                 }
-                Command::Multiplier { segment, .. } => {
+                Command::Multiplier { segment, .. } | Command::Push { segment, .. } => {
                     crate::controller_commands::segment_body(character, segment)
                         .map_err(|r| invalid("command.segment", r))?;
                     validate_one(&c.command).map_err(|(f, r)| invalid(&f, r))?;
@@ -269,6 +293,14 @@ impl World {
     pub fn try_command(&mut self, command: &TimedCommand) -> Result<(), String> {
         if let Command::Object(o) = &command.command {
             return self.object_command(o);
+        }
+        if let Command::Push {
+            segment,
+            force_n,
+            seconds,
+        } = &command.command
+        {
+            return self.start_push(&command.character, segment, *force_n, *seconds);
         }
         let now = self.time_s();
         let target = match &command.command {

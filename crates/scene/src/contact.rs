@@ -33,6 +33,10 @@ pub struct CharacterContacts {
     pub support_multipliers: SupportMultipliers,
     /// The two hands' grasps.
     pub grasps: Grasps,
+    /// The kinematic servos' lift bounded by the support (see [`crate::reactions`]).
+    pub honest_support: crate::reactions::HonestSupport,
+    /// The multipliers the controller had before support-aware multipliers took over.
+    fixed_multipliers: Vec<f32>,
     estimator: BalanceEstimator,
     areas_m2: BinnedMedian,
     margins_m: BinnedMedian,
@@ -55,6 +59,8 @@ impl CharacterContacts {
                 controller.multipliers.as_slice(),
             ),
             grasps: Grasps::new(GraspSettings::default()),
+            honest_support: crate::reactions::HonestSupport::default(),
+            fixed_multipliers: controller.multipliers.as_slice().to_vec(),
             estimator: BalanceEstimator::new(spec, index, SupportSettings::default()),
             areas_m2: support_area_series(),
             margins_m: balance_margin_series(),
@@ -79,6 +85,14 @@ impl CharacterContacts {
             }
         }
         self.grasps.apply(world);
+    }
+
+    /// Puts back the multipliers the controller had when support-aware multipliers took
+    /// over (they are switched off).
+    pub(crate) fn restore_multipliers(&self, controller: &mut KdController) {
+        for (s, m) in self.fixed_multipliers.iter().enumerate() {
+            let _ = controller.multipliers.set(s, *m);
+        }
     }
 
     /// After a step: reads the contacts, updates balance, softening and multipliers, and

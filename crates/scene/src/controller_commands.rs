@@ -75,6 +75,19 @@ pub(crate) fn validate(command: &Command) -> Result<(), (String, String)> {
                 ))
             }
         }
+        Command::Push {
+            segment,
+            force_n,
+            seconds,
+        } => {
+            if SegmentKind::from_name(segment).is_none() {
+                return Err((
+                    "segment".to_owned(),
+                    format!("no segment kind `{segment}` (e.g. `chest`, `head`)"),
+                ));
+            }
+            crate::push::validate(*force_n, *seconds)
+        }
         _ => Ok(()),
     }
 }
@@ -141,6 +154,16 @@ impl DrivenCharacter {
             Command::Damping(mode) => self.controller.damping = *mode,
             Command::Servo(mode) => self.controller.servo = *mode,
             Command::TimeOffset(offset) => self.time_offset_s = *offset,
+            Command::Reactions {
+                impact_blend,
+                support_aware,
+                honest_support,
+            } => {
+                let r = self
+                    .reactions()
+                    .changed(*impact_blend, *support_aware, *honest_support);
+                self.set_reactions(r);
+            }
             _ => {}
         }
         Ok(())

@@ -313,12 +313,19 @@ impl DrivenCharacter {
             self.character.teleport(world, &self.track.now.poses, None);
         }
         self.contacts.drive(&mut self.controller, world);
+        self.contacts.honest_support.before(world, &self.character);
         let outcome = self.controller.apply(
             world,
             &self.character,
             &self.track.now,
             &self.track.now_velocities,
         );
+        // Before the first step nothing was read: the first pose stands on the floor.
+        let supported = self.contacts.readout.dt_s == 0.0
+            || self.contacts.balance.supporting_segments.contains(&true);
+        self.contacts
+            .honest_support
+            .after(world, &self.character, supported);
         self.last_outcome = outcome;
         outcome.non_finite_outputs > 0
     }

@@ -13,6 +13,7 @@
 //!             mass_kg: 70.0,
 //!             scale: 1.0,
 //!             root: (yaw_deg: 180, offset_m: (0, 0, 2)), // optional: yaw, offset, time shift, mirror
+//!             reactions: (impact_blend: true, support_aware: false, honest_support: true), // optional
 //!         ),
 //!     ],
 //! )
@@ -170,6 +171,10 @@ pub struct CharacterSpec {
     /// `--clip` replaces the source).
     #[serde(default, skip_serializing_if = "RootModifiers::is_identity")]
     pub root: RootModifiers,
+    /// Contact-driven blending, support-aware multipliers and honest support on or off (see
+    /// [`crate::reactions`]).
+    #[serde(default, skip_serializing_if = "crate::Reactions::is_default")]
+    pub reactions: crate::Reactions,
 }
 
 fn default_preset() -> String {

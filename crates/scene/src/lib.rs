@@ -35,6 +35,8 @@ pub mod limits;
 mod live_source;
 pub mod objects;
 pub mod paths;
+pub mod push;
+pub mod reactions;
 mod report;
 mod root_modifiers;
 mod runner;
@@ -54,6 +56,7 @@ pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene
 pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
 pub use objects::{ObjectCommand, ObjectReport, ObjectSpec, SceneObject, SceneObjects};
 pub use paths::PathRule;
+pub use reactions::Reactions;
 pub use report::{CharacterReport, Report, median};
 pub use root_modifiers::{ModifiedSource, RootModifiers};
 pub use runner::{

@@ -138,6 +138,17 @@ pub const OBJECT_MASS_KG: Range = Range::closed(1e-3, 1e6, "kg");
 /// An object's density, kg/m³ (lighter than air to denser than osmium).
 pub const DENSITY_KG_PER_M3: Range = Range::closed(1e-2, 1e5, "kg/m³");
 
+/// Every component of a push's force, newtons (a heavy shove is a few hundred).
+pub const PUSH_FORCE_N: Range = Range::closed(-1e5, 1e5, "N");
+
+/// How long a push acts, seconds (at least one step; at most a minute).
+pub const PUSH_S: Range = Range {
+    min: 0.0,
+    max: 60.0,
+    open_below: true,
+    unit: "s",
+};
+
 /// The longest name of a character or an object, characters.
 pub const MAX_NAME_CHARS: usize = 64;
 

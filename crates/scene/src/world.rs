@@ -73,6 +73,7 @@ pub struct World {
     pub objects: crate::objects::SceneObjects,
     pub(crate) scripted: crate::scripted::ScriptedCommands,
     external_forces: Vec<(usize, usize, Vec3)>,
+    pushes: crate::push::Pushes,
     longest_source_s: f64,
 }
 
@@ -182,6 +183,9 @@ impl World {
                 (&first, initial_poll),
                 lift,
             ));
+            if let Some(c) = characters.last_mut() {
+                c.set_reactions(spec.reactions);
+            }
         }
         let mut registry = kdcap_contact::ColliderRegistry::new(&physics);
         for (i, c) in characters.iter().enumerate() {
@@ -196,6 +200,7 @@ impl World {
             objects,
             scripted: crate::scripted::ScriptedCommands::default(),
             external_forces: Vec::new(),
+            pushes: crate::push::Pushes::default(),
             longest_source_s,
         };
         world.scripted = crate::scripted::ScriptedCommands::checked(scene, &world)?;
@@ -233,6 +238,32 @@ impl World {
         self.external_forces.push((character, segment, force_n));
     }
 
+    /// The pushes acting in the coming step (`Push` commands), for the operator's arrows.
+    pub fn pushes(&self) -> &[crate::push::ActivePush] {
+        self.pushes.active()
+    }
+
+    /// Starts a `Push` command: `force_n` on `segment` of the character called `character`
+    /// for `seconds`; an error says why it was refused.
+    pub(crate) fn start_push(
+        &mut self,
+        character: &str,
+        segment: &str,
+        force_n: Vec3,
+        seconds: f64,
+    ) -> Result<(), String> {
+        crate::push::validate(force_n, seconds).map_err(|(_, reason)| reason)?;
+        let index = self
+            .characters
+            .iter()
+            .position(|c| c.name == character)
+            .ok_or_else(|| format!("no character `{character}` in the scene"))?;
+        let body = crate::controller_commands::segment_body(&self.characters[index], segment)?;
+        let dt = self.dt_s();
+        self.pushes.start(index, body, force_n, seconds, dt);
+        Ok(())
+    }
+
     /// One controller pass over all characters for the step ending at `now + dt`
     /// (targets from the sources polled at that time); returns per character whether a
     /// non-finite value was met.
@@ -243,6 +274,13 @@ impl World {
             let bad_sample = c.update_targets(t_next);
             let bad_output = c.control(&mut self.physics);
             nan_met.push(bad_sample || bad_output);
+        }
+        self.pushes.take_step(&mut self.external_forces);
+        for (ci, segment, _) in &self.external_forces {
+            // A push is an outside force the performance cannot know: it softens as a strike.
+            if let Some(c) = self.characters.get_mut(*ci) {
+                c.contacts.softener.disturb(*segment);
+            }
         }
         for (ci, segment, force) in self.external_forces.drain(..) {
             let handle = self

@@ -186,13 +186,19 @@ fn every_preset_stays_stable_at_both_steps_on_every_clip() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Chest and foot errors (metres) per step of a walk, with a push on the chest at `push_at_s`.
+/// Chest and foot errors (metres) per step of a walk, with a push on the chest at `push_at_s`;
+/// the paper's controller alone (no contact-driven blending: `tests/push.rs` has the push
+/// with it).
 fn walk_errors(push: Option<(f64, Vec3)>, until_s: f64) -> Vec<(f64, f32, f32)> {
     let mut world = World::from_scene(
         &scene_with_performance("stroll.ron"),
         &RunOptions::default(),
     )
     .unwrap();
+    world.characters[0].set_reactions(kdcap_scene::Reactions {
+        impact_blend: false,
+        ..kdcap_scene::Reactions::default()
+    });
     let spec = world.characters[0].character.spec().clone();
     let chest = spec.find(SegmentKind::Chest).unwrap();
     let feet = [
