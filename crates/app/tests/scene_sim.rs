@@ -203,3 +203,52 @@ fn multiplier_damping_servo_and_time_offset_edits_are_recorded_and_replay_bit_fo
     .unwrap();
     assert_ne!(plain.report.state_hash, recorded_hash);
 }
+
+#[test]
+fn a_gui_push_and_reaction_switch_show_in_the_snapshot_and_replay_bit_for_bit() {
+    let takes = tempfile::tempdir().unwrap();
+    let config = TakeConfig {
+        scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
+        scene_text: None,
+        options: RunOptions::default(),
+        takes_dir: takes.path().to_owned(),
+    };
+    let mut sim = default_sim().with_takes(config);
+    sim.apply(&SimCommand::RecordStart).unwrap();
+    run_for(&mut sim, 0.1);
+    let push = kdcap::ui::reactions_section::PushTool::default().command(0);
+    sim.apply(&push).unwrap();
+    let acting = run_for(&mut sim, 0.05);
+    let arrows = &acting.characters[0].pushes;
+    assert_eq!(arrows.len(), 1, "the push acts for 0.1 s");
+    assert_eq!(arrows[0].force_n, Vec3::new(0.0, 0.0, 200.0));
+    let done = run_for(&mut sim, 0.1);
+    assert!(done.characters[0].pushes.is_empty(), "the push ended");
+    let reactions = kdcap_scene::Reactions {
+        honest_support: true,
+        ..done.characters[0].reactions
+    };
+    sim.apply(&SimCommand::SetReactions {
+        character: 0,
+        reactions,
+    })
+    .unwrap();
+    let after = run_for(&mut sim, 0.05);
+    assert!(after.characters[0].reactions.honest_support);
+    let refused = sim.apply(&SimCommand::Push {
+        character: 0,
+        segment: "tail".to_owned(),
+        force_n: Vec3::Z,
+        seconds: 0.1,
+    });
+    assert!(refused.is_err());
+    let recorded_hash = sim.world().state_hash();
+    sim.apply(&SimCommand::RecordStop).unwrap();
+    let dir = takes.path().join("default-001");
+    let commands = std::fs::read_to_string(dir.join("commands.ron")).unwrap();
+    assert!(commands.contains("Push("), "{commands}");
+    assert!(commands.contains("Reactions("), "{commands}");
+    let replay =
+        kdcap_take::replay_take(&dir, &kdcap_take::ReplayChanges::default(), |_| {}).unwrap();
+    assert_eq!(replay.report.state_hash, recorded_hash);
+}

@@ -162,6 +162,24 @@ pub enum SimCommand {
     /// A scene object command (move, add, remove, buoyancy, drive, thrust, car), applied
     /// through the scene's own command path.
     Object(ObjectCommand),
+    /// Push a segment (the scene's `Push` command, so takes record it).
+    Push {
+        /// Character index.
+        character: usize,
+        /// The segment kind's name (`chest`).
+        segment: String,
+        /// The force, world newtons.
+        force_n: glam::Vec3,
+        /// How long it acts, seconds.
+        seconds: f64,
+    },
+    /// Switch a character's reactions (the scene's `Reactions` command).
+    SetReactions {
+        /// Character index.
+        character: usize,
+        /// The reactions it has from now on.
+        reactions: kdcap_scene::Reactions,
+    },
     /// Restart the scene and record a take from its start.
     RecordStart,
     /// End the take being recorded (its report is written).

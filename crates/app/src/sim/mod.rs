@@ -5,6 +5,7 @@ mod command;
 mod latency;
 mod pacer;
 pub mod priority;
+mod push_view;
 mod remote_view;
 mod scene_world;
 mod snapshot;
@@ -20,7 +21,7 @@ pub use remote_view::RemoteView;
 pub use scene_world::SceneSim;
 pub use snapshot::{
     BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
-    SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,
+    PushView, SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,
 };
 pub use take_session::TakeConfig;
 pub use thread::{SimHandle, SimOptions, SimWorld, StepTiming};

@@ -236,6 +236,40 @@ impl SimWorld for SceneSim {
             SimCommand::Object(ref object) => {
                 self.apply_scene_command(String::new(), Command::Object(object.clone()))?;
             }
+            SimCommand::Push {
+                character,
+                ref segment,
+                force_n,
+                seconds,
+            } => {
+                let command = Command::Push {
+                    segment: segment.clone(),
+                    force_n,
+                    seconds,
+                };
+                // Refused before the take sees it: a take holds only pushes that replay.
+                let name = self.character_mut(character)?.name.clone();
+                let check = kdcap_scene::TimedCommand {
+                    at_s: self.world.time_s(),
+                    character: name,
+                    command: command.clone(),
+                };
+                kdcap_scene::CommandList::new(vec![check], std::path::Path::new("operator"))
+                    .check(&self.world)
+                    .map_err(|e| e.to_string())?;
+                self.scene_command(character, command)?;
+            }
+            SimCommand::SetReactions {
+                character,
+                reactions,
+            } => {
+                let command = Command::Reactions {
+                    impact_blend: Some(reactions.impact_blend),
+                    support_aware: Some(reactions.support_aware),
+                    honest_support: Some(reactions.honest_support),
+                };
+                self.scene_command(character, command)?;
+            }
             SimCommand::RecordStart => self.start_take()?,
             SimCommand::RecordStop => self.stop_take()?,
         }

@@ -162,6 +162,19 @@ pub struct CharacterView {
     pub samples_rejected: SampleRejections,
     /// Whether the source has given no good sample for a while (the pose is held).
     pub source_stale: bool,
+    /// The pushes acting on the character now.
+    pub pushes: Vec<PushView>,
+    /// Its reactions (impact blending, support-aware multipliers, honest support).
+    pub reactions: kdcap_scene::Reactions,
+}
+
+/// A push acting on a segment: where and how hard.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PushView {
+    /// The pushed segment's centre of mass, world metres.
+    pub point: Vec3,
+    /// The force, world newtons.
+    pub force_n: Vec3,
 }
 
 /// The performance source's transport, as the simulation runs it.

@@ -30,6 +30,7 @@ pub fn fill_world_view(world: &World, out: &mut Snapshot) {
         fill_character(c, view);
         fill_balance(c, view);
         fill_grasps(world, i, view);
+        super::push_view::fill(world, i, view);
     }
 }
 

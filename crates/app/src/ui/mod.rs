@@ -11,6 +11,7 @@ pub mod gui_args;
 pub mod objects_panel;
 pub mod panel;
 pub mod plots;
+pub mod reactions_section;
 pub mod scene_view;
 pub mod screenshot;
 pub mod shortcuts;

@@ -19,6 +19,8 @@ pub struct OperatorPanel {
     pub gains: GainsSection,
     /// Grasp choices, left hand then right hand.
     pub grasp: [GraspChoice; 2],
+    /// The reactions section and its push tool.
+    pub reactions: super::reactions_section::PushTool,
     /// The objects section (selection, add).
     pub objects: ObjectsPanel,
     /// History for the live plots.
@@ -57,6 +59,9 @@ impl OperatorPanel {
             CollapsingHeader::new("Controller")
                 .default_open(true)
                 .show(ui, |ui| controls::modes(ui, index, character, &mut out));
+            CollapsingHeader::new("Reactions and push")
+                .default_open(true)
+                .show(ui, |ui| self.reactions.show(ui, index, character, &mut out));
             CollapsingHeader::new("Grasp")
                 .default_open(true)
                 .show(ui, |ui| {

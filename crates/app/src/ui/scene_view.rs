@@ -148,6 +148,7 @@ fn push_character(index: usize, c: &CharacterView, options: ViewOptions, out: &m
     if options.balance {
         push_balance(c, out);
     }
+    super::reactions_section::push_arrows(c, out);
 }
 
 /// The support polygon and the COM with its ground projection: green when the projection
