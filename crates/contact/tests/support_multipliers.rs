@@ -46,7 +46,7 @@ fn hang_on_the_wall(enabled: bool) -> Outcome {
         }
         rig.servo();
         rig.step();
-        m.update(&rig.readout, dt);
+        m.update(&rig.world, &rig.readout, dt);
     };
     for _ in 0..240 {
         step(&mut rig, &mut multipliers);
@@ -127,4 +127,53 @@ fn hand_on_a_wall_holds_the_body_with_support_aware_multipliers() {
     // Planted: still on the wall, within 5 cm of where it was planted.
     assert!(on.hand_on_wall_at_end, "the hand left the wall");
     assert!(on.hand_drift_m < 0.05, "hand drifted {} m", on.hand_drift_m);
+}
+
+#[test]
+fn a_hand_that_hits_a_ball_gets_no_support_multiplier() {
+    let mut rig = Rig::standing();
+    let settings = SupportMultiplierSettings {
+        enabled: true,
+        ..SupportMultiplierSettings::default()
+    };
+    let mut multipliers =
+        SupportMultipliers::new(rig.character.spec(), 0, settings, &rig.multipliers);
+    let hand = rig.segment(SegmentKind::RightHand);
+    let foot = rig.segment(SegmentKind::LeftFoot);
+    let dt = rig.world.dt_s();
+    // A 0.5 kg ball at 8 m/s into the hand.
+    let start = rig.com(hand) + Vec3::Z * 0.3;
+    let rapier = &mut rig.world.rapier;
+    let ball = rapier.bodies.insert(
+        rapier3d::prelude::RigidBodyBuilder::dynamic()
+            .translation(start)
+            .linvel(Vec3::NEG_Z * 8.0)
+            .ccd_enabled(true),
+    );
+    rapier.colliders.insert_with_parent(
+        rapier3d::prelude::ColliderBuilder::ball(0.05).density(950.0),
+        ball,
+        &mut rapier.bodies,
+    );
+    let mut touched = false;
+    let mut hand_max = 0.0_f32;
+    for _ in 0..240 {
+        rig.multipliers.copy_from_slice(multipliers.values());
+        rig.servo();
+        rig.step();
+        multipliers.update(&rig.world, &rig.readout, dt);
+        touched |= !rig.readout.segments[hand].is_empty();
+        hand_max = hand_max.max(multipliers.values()[hand]);
+    }
+    println!(
+        "hand struck by a ball: hand ×{hand_max} at most, standing foot ×{}",
+        multipliers.values()[foot]
+    );
+    assert!(touched, "the ball missed the hand");
+    assert_eq!(hand_max, 1.0);
+    assert_eq!(
+        multipliers.values()[foot],
+        125.0,
+        "the standing foot bears support"
+    );
 }

@@ -35,8 +35,6 @@ pub struct CharacterContacts {
     pub grasps: Grasps,
     /// The kinematic servos' lift bounded by the support (see [`crate::reactions`]).
     pub honest_support: crate::reactions::HonestSupport,
-    /// The multipliers the controller had before support-aware multipliers took over.
-    fixed_multipliers: Vec<f32>,
     estimator: BalanceEstimator,
     areas_m2: BinnedMedian,
     margins_m: BinnedMedian,
@@ -60,7 +58,6 @@ impl CharacterContacts {
             ),
             grasps: Grasps::new(GraspSettings::default()),
             honest_support: crate::reactions::HonestSupport::default(),
-            fixed_multipliers: controller.multipliers.as_slice().to_vec(),
             estimator: BalanceEstimator::new(spec, index, SupportSettings::default()),
             areas_m2: support_area_series(),
             margins_m: balance_margin_series(),
@@ -78,21 +75,13 @@ impl CharacterContacts {
                 controller.blend.set_body_weight(s, *w, 0.0);
             }
         }
-        if self.support_multipliers.settings.enabled {
+        if self.support_multipliers.active() {
             for (s, m) in self.support_multipliers.values().iter().enumerate() {
                 // Values are finite and ≥ 1 by construction; a refusal leaves the old one.
                 let _ = controller.multipliers.set(s, *m);
             }
         }
         self.grasps.apply(world);
-    }
-
-    /// Puts back the multipliers the controller had when support-aware multipliers took
-    /// over (they are switched off).
-    pub(crate) fn restore_multipliers(&self, controller: &mut KdController) {
-        for (s, m) in self.fixed_multipliers.iter().enumerate() {
-            let _ = controller.multipliers.set(s, *m);
-        }
     }
 
     /// After a step: reads the contacts, updates balance, softening and multipliers, and
@@ -109,7 +98,7 @@ impl CharacterContacts {
         self.estimator
             .update(state, &self.readout, &mut self.balance);
         self.softener.update(&self.readout, dt);
-        self.support_multipliers.update(&self.readout, dt);
+        self.support_multipliers.update(world, &self.readout, dt);
         self.steps += 1;
         self.areas_m2.push(f64::from(self.balance.support_area_m2));
         if let Some(m) = self.balance.margin_m {

@@ -152,11 +152,11 @@ impl crate::DrivenCharacter {
     /// back, support multipliers slew, see the modules they come from).
     pub fn set_reactions(&mut self, reactions: Reactions) {
         self.contacts.softener.settings.enabled = reactions.impact_blend;
-        let was = self.contacts.support_multipliers.settings.enabled;
-        self.contacts.support_multipliers.settings.enabled = reactions.support_aware;
-        if was && !reactions.support_aware {
-            self.contacts.restore_multipliers(&mut self.controller);
+        let support = &mut self.contacts.support_multipliers;
+        if reactions.support_aware && !support.active() {
+            support.engage(self.controller.multipliers.as_slice());
         }
+        support.settings.enabled = reactions.support_aware;
         self.contacts.honest_support.enabled = reactions.honest_support;
     }
 }

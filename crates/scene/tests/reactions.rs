@@ -86,3 +86,43 @@ fn held_up_by_nothing_it_falls_with_honest_support_only() {
     assert!(honest.fell, "with honest support it hung in the air");
     assert!(!paper.fell, "the paper's servos hold it up");
 }
+
+#[test]
+fn support_aware_multipliers_on_the_cmu_clips() {
+    let clips = kdcap_mocap::testdata::shared_data_files("mocap/cmu", ".bvh").unwrap_or_default();
+    let scene = Scene::load(&workspace().join("scenes/default.ron")).unwrap();
+    for clip in clips {
+        let name = clip.file_name().unwrap().to_string_lossy().into_owned();
+        let mut reports = Vec::new();
+        for support_aware in [false, true] {
+            let options = RunOptions {
+                clips: vec![clip.clone()],
+                ..RunOptions::default()
+            };
+            let mut world = World::from_scene(&scene, &options).unwrap();
+            let reactions = kdcap_scene::Reactions {
+                support_aware,
+                ..world.characters[0].reactions()
+            };
+            world.characters[0].set_reactions(reactions);
+            let seconds = world.longest_source_s();
+            let report = run_world_with_commands(&mut world, seconds, &CommandList::default());
+            let c = report.characters[0].clone();
+            println!(
+                "{name} support_aware {support_aware}: tracking rms {:.4} m, root rms {:.4} m, \
+                 balance margin median {:.4} m, COM outside {:.3}, support area {:.4} m², fell {}",
+                c.tracking_rms_m,
+                c.root_rms_m,
+                c.balance_margin_m_median,
+                c.com_outside_fraction,
+                c.support_area_m2_median,
+                c.fell
+            );
+            reports.push(c);
+        }
+        assert!(
+            !reports[1].fell,
+            "{name} fell with support-aware multipliers"
+        );
+    }
+}
