@@ -35,6 +35,8 @@ pub struct CharacterContacts {
     pub grasps: Grasps,
     /// The kinematic servos' lift bounded by the support (see [`crate::reactions`]).
     pub honest_support: crate::reactions::HonestSupport,
+    /// When each hand's performance left its grasp (see [`crate::let_go`]).
+    pub(crate) let_go: crate::let_go::LetGo,
     estimator: BalanceEstimator,
     areas_m2: BinnedMedian,
     margins_m: BinnedMedian,
@@ -58,6 +60,7 @@ impl CharacterContacts {
             ),
             grasps: Grasps::new(GraspSettings::default()),
             honest_support: crate::reactions::HonestSupport::default(),
+            let_go: crate::let_go::LetGo::default(),
             estimator: BalanceEstimator::new(spec, index, SupportSettings::default()),
             areas_m2: support_area_series(),
             margins_m: balance_margin_series(),

@@ -298,6 +298,7 @@ impl World {
         for (c, nan) in self.characters.iter_mut().zip(nan_met) {
             c.observe(&mut self.physics, now, *nan);
             c.observe_contacts(&self.physics, &self.registry);
+            c.let_go_as_performed(&mut self.physics, now);
         }
         self.objects.observe(&self.physics, now);
     }
