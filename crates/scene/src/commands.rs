@@ -263,6 +263,15 @@ pub(crate) fn resolve_target(world: &World, name: &str) -> Result<GraspTarget, S
             .ok_or_else(|| format!("`{character}` has no `{segment}`"))?;
         c.character.colliders()[s]
     } else {
+        if world
+            .objects
+            .get(name)
+            .is_some_and(|o| o.spec().gate.is_some())
+        {
+            return Err(format!(
+                "`{name}` is a slalom gate, a marker, not a thing to hold"
+            ));
+        }
         world
             .registry
             .object_collider(name)

@@ -132,6 +132,8 @@ pub struct DrivenCharacter {
     /// The source's delay, seconds (a `TimeOffset` command): it is polled at `now − offset`
     /// and its samples are read `offset` later.
     pub(crate) time_offset_s: f64,
+    /// Where the targets live (see [`crate::target_frame`]).
+    pub(crate) frame: crate::target_frame::FrameState,
 }
 
 impl std::fmt::Debug for DrivenCharacter {
@@ -200,7 +202,19 @@ impl DrivenCharacter {
             watchdog: Watchdog::new(WatchdogSettings::default()),
             health: SourceHealth::new(first.capture_time_s),
             time_offset_s: 0.0,
+            frame: crate::target_frame::FrameState::default(),
         }
+    }
+
+    /// The horizontal offset of the target frame added to every sample from now on, metres.
+    pub(crate) fn set_frame_offset(&mut self, offset_m: Vec3) {
+        self.track.lift_m.x = offset_m.x;
+        self.track.lift_m.z = offset_m.z;
+    }
+
+    /// The target frame's horizontal offset now, metres.
+    pub(crate) fn frame_offset_m(&self) -> Vec3 {
+        self.track.lift_m.with_y(0.0)
     }
 
     /// The targets used for the step being taken (p̂ per body, q̂ per joint).

@@ -175,6 +175,10 @@ pub struct CharacterSpec {
     /// [`crate::reactions`]).
     #[serde(default, skip_serializing_if = "crate::Reactions::is_default")]
     pub reactions: crate::Reactions,
+    /// Where the targets live: `World` (default), `Root`, `Object("name")` (see
+    /// [`crate::target_frame`]).
+    #[serde(default, skip_serializing_if = "crate::TargetFrame::is_world")]
+    pub frame: crate::TargetFrame,
 }
 
 fn default_preset() -> String {

@@ -44,6 +44,7 @@ mod runner;
 mod scripted;
 mod source_health;
 mod sources;
+pub mod target_frame;
 mod watchdog;
 mod world;
 
@@ -67,5 +68,6 @@ pub use runner::{
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source, open_source_with};
+pub use target_frame::TargetFrame;
 pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
 pub use world::{RunOptions, World, open_scene_sources};

@@ -185,6 +185,7 @@ impl World {
             ));
             if let Some(c) = characters.last_mut() {
                 c.set_reactions(spec.reactions);
+                c.frame = crate::target_frame::FrameState::new(spec.frame.clone());
             }
         }
         let mut registry = kdcap_contact::ColliderRegistry::new(&physics);
@@ -204,6 +205,7 @@ impl World {
             longest_source_s,
         };
         world.scripted = crate::scripted::ScriptedCommands::checked(scene, &world)?;
+        crate::target_frame::check(scene, &world)?;
         Ok(world)
     }
 
@@ -270,6 +272,7 @@ impl World {
     fn control(&mut self, nan_met: &mut Vec<bool>) {
         let t_next = self.time_s() + self.dt_s();
         nan_met.clear();
+        self.update_target_frames();
         for c in &mut self.characters {
             let bad_sample = c.update_targets(t_next);
             let bad_output = c.control(&mut self.physics);

@@ -85,6 +85,8 @@ pub struct ObjectView {
     pub controls: Controls,
     /// A rope's two ends, world metres.
     pub rope: Option<[Vec3; 2]>,
+    /// Whether it is a slalom gate (a marker: drawn see-through, never a grasp target).
+    pub is_gate: bool,
 }
 
 /// One contact point of a character and the force on it there.

@@ -95,6 +95,7 @@ fn fill_objects(world: &World, out: &mut Vec<ObjectView>) {
                 is_static: view.is_static,
                 controls: object.controls.clone(),
                 rope: None,
+                is_gate: false,
             });
         }
         let o = &mut out[i];
@@ -111,6 +112,7 @@ fn fill_objects(world: &World, out: &mut Vec<ObjectView>) {
         o.is_static = view.is_static;
         o.controls.clone_from(&object.controls);
         o.rope = view.rope_m.map(|(a, b)| [a, b]);
+        o.is_gate = object.spec().gate.is_some();
     }
 }
 
@@ -252,7 +254,12 @@ fn fill_grasps(world: &World, index: usize, view: &mut CharacterView) {
         let Some((name, collider)) = object(&world.registry, id) else {
             break;
         };
-        if let Some(collider) = collider {
+        // A gate is a marker in the air, not a thing to hold.
+        let gate = world
+            .objects
+            .get(name)
+            .is_some_and(|o| o.spec().gate.is_some());
+        if let (Some(collider), false) = (collider, gate) {
             add(view, format_args!("{name}"), collider);
         }
     }

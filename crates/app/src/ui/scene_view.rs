@@ -93,6 +93,10 @@ fn push_object(object: &ObjectView, out: &mut DrawList) {
             pose * Mat4::from_translation(centre),
         ),
     };
+    if object.is_gate {
+        push_gate(object, shape, pose, out);
+        return;
+    }
     let color = if object.is_static {
         Color::from_srgb8(120, 125, 140)
     } else {
@@ -101,6 +105,27 @@ fn push_object(object: &ObjectView, out: &mut DrawList) {
     out.push_primitive(shape, pose, Material::from_color(color));
     if let Some([a, b]) = object.rope {
         out.push_line(a, b, Color::linear(0.9, 0.9, 0.9), 2.0, DepthMode::Tested);
+    }
+}
+
+/// A slalom gate: a faint see-through volume with its box's edges drawn, so it marks the
+/// course without hiding the rider.
+fn push_gate(object: &ObjectView, shape: Shape, pose: Mat4, out: &mut DrawList) {
+    let color = Color::from_srgb8(250, 200, 40);
+    out.push_primitive(shape, pose, Material::from_color(color).with_opacity(0.12));
+    let ObjectShape::Box { half_extents: h } = object.shape else {
+        return;
+    };
+    let corner = |i: usize| {
+        let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+        pose.transform_point3(Vec3::new(sign(1) * h.x, sign(2) * h.y, sign(4) * h.z))
+    };
+    for a in 0..8 {
+        for bit in [1, 2, 4] {
+            if a & bit == 0 {
+                out.push_line(corner(a), corner(a | bit), color, 2.0, DepthMode::Tested);
+            }
+        }
     }
 }
 

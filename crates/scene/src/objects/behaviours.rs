@@ -130,13 +130,27 @@ pub struct RiderInput {
     pub foot_slope_rad: f32,
 }
 
-/// Thrust along the body's local +Y; with a rider, PD torques turn the board towards the
-/// attitude the rider asks for: heading = the rider's facing, roll about the board's forward
-/// (+Z) axis = the foot line's slope × `pitch_per_foot_pitch`, so the board tilts the way the
-/// feet do and the thrust carries it towards the lower foot.
-pub fn apply_thrust(thrust: &ThrustSpec, rider: Option<RiderInput>, body: &mut RigidBody) {
+/// Thrust along the body's local +Y, less air drag; with a rider, PD torques turn the board
+/// towards the attitude the rider asks for: heading = the rider's facing, roll about the
+/// board's forward (+Z) axis = the foot line's slope × `pitch_per_foot_pitch`, so the board
+/// tilts the way the feet do and the thrust carries it towards the lower foot. A board no
+/// rider stands on (`ridden` false) thrusts no more than its own weight: it hovers, it does
+/// not fly off.
+pub fn apply_thrust(
+    thrust: &ThrustSpec,
+    rider: Option<RiderInput>,
+    ridden: bool,
+    gravity_m_per_s2: f32,
+    body: &mut RigidBody,
+) {
     let rotation = *body.rotation();
-    body.add_force(rotation * Vec3::Y * thrust.force_n, true);
+    let force = if ridden {
+        thrust.force_n
+    } else {
+        thrust.force_n.min(body.mass() * gravity_m_per_s2)
+    };
+    let drag = -body.linvel() * thrust.drag_n_s_per_m;
+    body.add_force(rotation * Vec3::Y * force + drag, true);
     let Some(rider) = rider else {
         return;
     };

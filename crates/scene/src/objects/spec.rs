@@ -269,6 +269,10 @@ pub struct ThrustSpec {
     /// Board pitch per radian of the rider's foot-line pitch (default 1).
     #[serde(default = "one")]
     pub pitch_per_foot_pitch: f32,
+    /// Air drag on the board's velocity, N·s/m (default 0): with it a tilt gives a speed,
+    /// not an ever-growing one.
+    #[serde(default)]
+    pub drag_n_s_per_m: f32,
 }
 
 fn default_attitude_stiffness() -> f32 {
@@ -399,6 +403,7 @@ impl ObjectSpec {
             if !t.pitch_per_foot_pitch.is_finite() {
                 return bad("thrust.pitch_per_foot_pitch", "must be finite".into());
             }
+            check_nonnegative("thrust.drag_n_s_per_m", t.drag_n_s_per_m)?;
         }
         if let Some(c) = &self.car {
             check_nonnegative("car.max_force_n", c.max_force_n)?;

@@ -17,6 +17,7 @@ impl SceneObjects {
         characters: &[DrivenCharacter],
         dt_s: f32,
     ) {
+        let gravity = physics.rapier.gravity.length();
         let bodies = &mut physics.rapier.bodies;
         for object in &mut self.objects {
             let c = &mut object.controls;
@@ -26,9 +27,19 @@ impl SceneObjects {
                     .map(|(axis, _)| (joint.parent, axis, drive.torque_nm(dt_s))),
                 _ => None,
             };
-            let rider = c.thrust.as_ref().and_then(|t| {
+            let rider_character = c.thrust.as_ref().and_then(|t| {
                 let name = t.rider.as_deref()?;
-                rider_input(characters.iter().find(|ch| ch.name == name)?)
+                characters.iter().find(|ch| ch.name == name)
+            });
+            let rider = rider_character.and_then(rider_input);
+            let collider = bodies
+                .get(object.body)
+                .and_then(|b| b.colliders().first().copied());
+            let ridden = rider_character.is_some_and(|r| {
+                r.contacts
+                    .readout
+                    .points()
+                    .any(|(_, p)| Some(p.other_collider) == collider)
             });
             let Some(body) = bodies.get_mut(object.body) else {
                 continue;
@@ -37,7 +48,7 @@ impl SceneObjects {
                 body.add_force(b.force_n(body.linvel()), true);
             }
             if let Some(t) = &c.thrust {
-                apply_thrust(t, rider, body);
+                apply_thrust(t, rider, ridden, gravity, body);
             }
             if let Some(car) = &c.car {
                 car.apply(body);
