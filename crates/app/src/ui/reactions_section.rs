@@ -110,21 +110,26 @@ impl PushTool {
         }
         ui.separator();
         ui.horizontal(|ui| {
-            ui.label("Push");
+            let label = ui.label("Push");
             egui::ComboBox::from_id_salt("push_segment")
                 .selected_text(&self.segment)
                 .show_ui(ui, |ui| {
                     for body in &character.bodies {
                         ui.selectable_value(&mut self.segment, body.name.clone(), &body.name);
                     }
-                });
+                })
+                .response
+                .labelled_by(label.id);
+            let towards = ui.label("towards");
             egui::ComboBox::from_id_salt("push_direction")
                 .selected_text(self.direction.label())
                 .show_ui(ui, |ui| {
                     for d in PushDirection::ALL {
                         ui.selectable_value(&mut self.direction, d, d.label());
                     }
-                });
+                })
+                .response
+                .labelled_by(towards.id);
         });
         ui.horizontal(|ui| {
             ui.add(
