@@ -1,7 +1,7 @@
 //! Bad files, values and takes at the `kdcap` binary: each is refused with exit status 2 and
-//! one message that says where and why, before anything reaches the physics (issue 23: a box
-//! of 1e20 m panicked in parry with exit 101, `--seconds 1e7` aborted on a 38 GB allocation
-//! with 134, a clip that is `/dev/zero` grew without bound, tampered takes replayed silently).
+//! one message that says where and why, before anything reaches the physics (each used to fail
+//! worse: a box of 1e20 m panicked in parry with exit 101, `--seconds 1e7` aborted on a 38 GB
+//! allocation with 134, a clip that is `/dev/zero` grew without bound, tampered takes replayed silently).
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 

@@ -1,4 +1,4 @@
-//! No NaN reaches an output (issue 12): after divergence injected through rapier (a NaN body
+//! No NaN reaches an output: after divergence injected through rapier (a NaN body
 //! position, a body flung at 1e6 m/s), the watchdog's reset leaves every number of the GUI's
 //! snapshot (through `fill_world_view`, the path the renderer and headless screenshots read)
 //! and of the report finite.

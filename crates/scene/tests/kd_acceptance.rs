@@ -1,4 +1,4 @@
-//! Acceptance of the KD controller and the headless runner (issue 5): tracking of the CMU clips
+//! Acceptance of the KD controller and the headless runner: tracking of the CMU clips
 //! and the default scene, balance only with the kinematic servo, stability of every preset,
 //! the push response, the kinematic on/off ramp, and determinism.
 

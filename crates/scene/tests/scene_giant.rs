@@ -1,4 +1,4 @@
-//! Acceptance (issue 7): `scenes/giant.ron` — a character scaled 1.8× (mass ∝ scale³, the giant
+//! Acceptance: `scenes/giant.ron` — a character scaled 1.8× (mass ∝ scale³, the giant
 //! gains) stands, reaches the regular-sized one, takes it under the arms with a hard grasp of
 //! each upper arm (a cross-character `character/segment` target) and lifts its pelvis ≥ 0.3 m
 //! while it holds it; a soft grasp of the same segments lifts it too. Headless, 20 s, no NaN.

@@ -1,4 +1,4 @@
-//! The scene path rule on real files (issue 7): asset paths are relative to the scene's folder;
+//! The scene path rule on real files: asset paths are relative to the scene's folder;
 //! absolute paths and `..` above it are refused with the file, the line and the field path
 //! unless the run allows them; built-in stand-in scripts need no path; `--clip` replaces a
 //! source but keeps the character's root modifiers.

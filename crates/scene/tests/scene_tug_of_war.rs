@@ -1,4 +1,4 @@
-//! Acceptance (issue 7): `scenes/tug_of_war.ron` — two characters facing each other, one
+//! Acceptance: `scenes/tug_of_war.ron` — two characters facing each other, one
 //! stand-in script played twice through root modifiers (the second turned 180°, 1.6 m away, a
 //! second later), both holding one bar. Each one's hands end displaced toward the other
 //! relative to its own performance, and removing one character changes the other's motion.

@@ -1,4 +1,4 @@
-//! Live-source faults (issue 12): the default scene's character driven over a real loopback UDP
+//! Live-source faults: the default scene's character driven over a real loopback UDP
 //! socket (`kdcap_mocap::UdpReceiver` behind `Conditioned`, a `UdpSender` in the test) through
 //! a 2 s stall, bursts of garbage, sender clock jumps of ±10 s, oversized datagrams, a flood at
 //! 10× the rate and a skeleton change mid-stream. The character must stay finite and upright,

@@ -1,4 +1,4 @@
-//! The simulation watchdog (issue 12): divergence injected through rapier — a body flung at
+//! The simulation watchdog: divergence injected through rapier — a body flung at
 //! 1e6 m/s, a NaN velocity, a spin, an energy blow-up below the speed limit — is reset once,
 //! the character is finite at once and tracks the performance again within a second; the
 //! default scene and the CMU clips run without a single false reset.
