@@ -21,6 +21,7 @@
 //! ```
 
 mod access;
+mod bridge;
 pub mod bvh;
 mod clip;
 mod clock;
@@ -42,6 +43,7 @@ pub mod units;
 pub mod vmc;
 
 pub use access::{AccessError, AllowedSenders, ReceiverAccess};
+pub use bridge::Bridge;
 pub use bvh::{BvhError, BvhFileError, parse_bvh, read_bvh_file, to_bvh_string, write_bvh_file};
 pub use clip::{Clip, ClipError};
 pub use clock::monotonic_now_s;

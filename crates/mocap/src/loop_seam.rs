@@ -19,11 +19,11 @@ pub const SEAM_BLEND_S: f64 = 0.2;
 
 /// The horizontal rigid motion that places one pass of the loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Anchor {
+pub(crate) struct Anchor {
     /// Turn about the vertical, radians.
-    yaw_rad: f32,
+    pub(crate) yaw_rad: f32,
     /// Where the first frame's root goes, horizontal (y ignored).
-    origin: Vec3,
+    pub(crate) origin: Vec3,
 }
 
 impl Anchor {
@@ -48,12 +48,12 @@ pub(crate) struct LoopSeam {
 }
 
 /// The heading of a root rotation: the yaw of its forward (+Z) axis, radians.
-fn heading_rad(rotation: Quat) -> f32 {
+pub(crate) fn heading_rad(rotation: Quat) -> f32 {
     let forward = rotation * Vec3::Z;
     forward.x.atan2(forward.z)
 }
 
-fn horizontal(v: Vec3) -> Vec3 {
+pub(crate) fn horizontal(v: Vec3) -> Vec3 {
     Vec3::new(v.x, 0.0, v.z)
 }
 
@@ -130,18 +130,26 @@ impl LoopSeam {
         place(self.first_root, previous, last);
         // The previous pass's last frame stands where this pass's first frame is anchored.
         let t = (frame_in_pass + 1) as f32 / (self.blend_frames + 1) as f32;
-        let w = t * t * (3.0 - 2.0 * t);
-        for (q, from) in pose.rotations.iter_mut().zip(&last.rotations) {
-            *q = from.slerp(*q, w);
-        }
-        if let (Some(p), Some(from)) = (pose.translations.first_mut(), last.translations.first()) {
-            *p = from.lerp(*p, w);
-        }
+        ease_from(last, t, pose);
     }
 }
 
-/// Moves `pose`'s root by `anchor`; `first_root` is the clip's first root position.
-fn place(first_root: Vec3, anchor: Anchor, pose: &mut Pose) {
+/// Eases `pose` in from `from` at `t` ∈ [0, 1] of the blend (smoothstep): the joints'
+/// rotations by slerp, the root's position by lerp.
+pub(crate) fn ease_from(from: &Pose, t: f32, pose: &mut Pose) {
+    let t = t.clamp(0.0, 1.0);
+    let w = t * t * (3.0 - 2.0 * t);
+    for (q, from) in pose.rotations.iter_mut().zip(&from.rotations) {
+        *q = from.slerp(*q, w);
+    }
+    if let (Some(p), Some(from)) = (pose.translations.first_mut(), from.translations.first()) {
+        *p = from.lerp(*p, w);
+    }
+}
+
+/// Moves `pose`'s root by `anchor`; `first_root` is the root position that `anchor.origin`
+/// stands for (the clip's first).
+pub(crate) fn place(first_root: Vec3, anchor: Anchor, pose: &mut Pose) {
     let turn = anchor.rotation();
     if let Some(p) = pose.translations.first_mut() {
         let from_first = horizontal(*p - first_root);

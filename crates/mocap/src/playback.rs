@@ -141,6 +141,14 @@ impl LiveSource for ClipPlayback {
             }
         });
     }
+
+    fn loop_seams(&self) -> u64 {
+        let frames = self.clip.frame_count() as u64;
+        match self.last_frame {
+            Some(k) if frames > 0 => k / frames,
+            _ => 0,
+        }
+    }
 }
 
 /// A [`ClipPlayback`] on the wall clock: it starts when made and reads
@@ -182,6 +190,10 @@ impl LiveSource for WallClockPlayback {
 
     fn poll(&mut self, _now_s: f64, out: &mut SampleBuffer) {
         self.inner.poll(monotonic_now_s(), out);
+    }
+
+    fn loop_seams(&self) -> u64 {
+        self.inner.loop_seams()
     }
 }
 

@@ -11,7 +11,7 @@ use crate::Skeleton;
 /// or its position channels where it has them — the root's is the root translation in the
 /// world); `rotations[j]` is joint j's local rotation relative to its parent. Both are indexed
 /// like [`Skeleton::joints`] and in the same units as the skeleton.
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
     /// Local translation per joint; index 0 is the root translation in the world.
     pub translations: Vec<Vec3>,

@@ -189,4 +189,10 @@ pub trait LiveSource: Send {
     fn condition_counters(&self) -> Option<crate::ConditionCounters> {
         None
     }
+
+    /// Loop seams the source bridged itself so far (a looping clip's passes after the
+    /// first, see [`crate::loop_seam`]); wrappers pass it on.
+    fn loop_seams(&self) -> u64 {
+        0
+    }
 }

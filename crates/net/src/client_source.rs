@@ -6,7 +6,7 @@ use std::str::FromStr;
 use kdcap_mocap::udp::{UdpReceiver, packet::skeleton_id};
 use kdcap_mocap::vmc::{VmcConfig, VmcReceiver};
 use kdcap_mocap::{ClockSync, LiveSource, ReceiverAccess, Skeleton};
-use kdcap_scene::{SourceSpec, open_source};
+use kdcap_scene::{SourceOverride, SourceSpec, open_source};
 
 use crate::NetError;
 
@@ -65,6 +65,29 @@ impl ClientSource {
         matches!(self, Self::Udp(_) | Self::Vmc(_))
     }
 
+    /// The source in place of a scene character's in a local run (`kdcap run --source`): a
+    /// clip or script as the scene would name it, `vmc:PORT` on the humanoid skeleton,
+    /// `udp:PORT` on the skeleton of the character's scene source.
+    pub fn scene_override(&self) -> SourceOverride {
+        match self {
+            Self::Clip(path) => SourceOverride::Spec(SourceSpec::Clip(path.clone())),
+            Self::Standin(path) => SourceOverride::Spec(Self::standin_spec(path)),
+            Self::Udp(port) => SourceOverride::UdpOnSceneSkeleton(*port),
+            Self::Vmc(port) => SourceOverride::Spec(SourceSpec::Vmc { port: *port }),
+        }
+    }
+
+    /// `standin:NAME|FILE`: a built-in script by name unless a file of that name exists.
+    fn standin_spec(path: &std::path::Path) -> SourceSpec {
+        let name = path.to_string_lossy();
+        let builtin = kdcap_performer::builtin_script(&name).is_some();
+        if builtin && !path.exists() {
+            SourceSpec::StandIn(name.into_owned())
+        } else {
+            SourceSpec::Performance(path.to_owned())
+        }
+    }
+
     /// Opens the source for a character on `skeleton` (with id `id`): a clip or script must
     /// be on the same skeleton; receivers take it as theirs, bound and filtered by `access`.
     pub(crate) fn open(
@@ -93,15 +116,7 @@ impl ClientSource {
         };
         match self {
             Self::Clip(path) => playback(SourceSpec::Clip(path.clone())),
-            Self::Standin(path) => {
-                let name = path.to_string_lossy();
-                let builtin = kdcap_performer::builtin_script(&name).is_some();
-                playback(if builtin && !path.exists() {
-                    SourceSpec::StandIn(name.into_owned())
-                } else {
-                    SourceSpec::Performance(path.clone())
-                })
-            }
+            Self::Standin(path) => playback(Self::standin_spec(path)),
             Self::Udp(port) => {
                 let receiver = UdpReceiver::bind(
                     access.socket_addr(*port),

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
-use kdcap_mocap::{LiveSource, Sample, SampleBuffer, WorldPose};
+use kdcap_mocap::{Bridge, LiveSource, Pose, Sample, SampleBuffer, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
 use crate::fall::{FallDetector, Posture};
@@ -10,8 +10,13 @@ use crate::source_health::SourceHealth;
 use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
 
 /// A target pelvis faster than this between two samples means the performance jumped (a loop
-/// restarting, a source reconnecting): the character is re-placed at the new pose, m/s.
+/// restarting, a source reconnecting): the root is re-anchored where it stood, m/s.
 const MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S: f32 = 15.0;
+
+/// Any body's target faster than this between two samples is a jump no performer makes (a
+/// reference pose, a limb flipping), m/s: twice a fast hand strike, above a giant's walking
+/// toe (a CMU walk at scale 1.8 reaches 14 m/s).
+const MAX_PLAUSIBLE_BODY_SPEED_M_PER_S: f32 = 30.0;
 
 /// How far to raise a performance so that the character's lowest capsule point, posed at
 /// `layout`, rests on the floor y = 0 instead of sinking below it (mocap puts the foot and toe
@@ -42,9 +47,17 @@ struct TargetTrack {
     /// The time `now` is for, s.
     now_time_s: f64,
     fk_scratch: WorldPose,
+    /// Storage for the pose being bridged (kept to reuse its vectors).
+    fk_pose_scratch: Pose,
     /// Added to every target position: lifts the performance so that the capsules' soles, not
     /// the mocap joints, stand on the floor.
     lift_m: Vec3,
+    /// Re-anchors and eases in the source's discontinuities.
+    bridge: Bridge,
+    /// The latest sample's pose as bridged (what `latest` was computed from).
+    bridged_pose: Pose,
+    /// The latest accepted sample's sequence number.
+    last_sequence: u64,
 }
 
 impl TargetTrack {
@@ -81,6 +94,73 @@ impl TargetTrack {
         {
             *v = (*latest + *sampled_v * frame - *start) / t;
         }
+    }
+
+    /// Takes `sample` (captured at `capture_s` on the simulation clock) as the latest: bridged,
+    /// then its targets and their velocities since the previous one. A discontinuity — the
+    /// sequence going back (a restart, a switched source), a target moving faster than any
+    /// performer — is bridged: the root re-anchored where it stood if the root itself jumped
+    /// or the sequence went back, the pose eased in from the last one; returns whether it was
+    /// one. Speeds are judged over one usual frame however long the samples are apart: after
+    /// a live stream's gap, the pose it resumes with is as much a jump as a skipped frame.
+    fn take_sample(
+        &mut self,
+        spec: &kdcap_physics::CharacterSpec,
+        sample: &Sample,
+        capture_s: f64,
+    ) -> bool {
+        let interval = capture_s - self.latest_time_s;
+        let usual_interval = if self.frame_interval_s > 0.0 {
+            self.frame_interval_s
+        } else {
+            interval.max(0.0)
+        };
+        std::mem::swap(&mut self.previous, &mut self.latest);
+        let mut pose = std::mem::take(&mut self.fk_pose_scratch);
+        pose.clone_from(&sample.pose);
+        self.bridge.apply(capture_s, &mut pose);
+        self.set_from_pose(spec, &pose);
+        let restarted = sample.sequence < self.last_sequence;
+        self.last_sequence = sample.sequence;
+        let mut bridged = false;
+        if interval > 0.0 {
+            self.velocities
+                .set_from_difference(&self.previous, &self.latest, interval as f32);
+            let frames = if usual_interval > 0.0 {
+                (interval / usual_interval).max(1.0) as f32
+            } else {
+                1.0
+            };
+            let too_fast = |v: &Vec3, limit: f32| !v.is_finite() || v.length() * frames > limit;
+            let root_jumped = self
+                .velocities
+                .com_m_per_s
+                .first()
+                .is_some_and(|v| too_fast(v, MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S));
+            let limb_jumped = self
+                .velocities
+                .com_m_per_s
+                .iter()
+                .any(|v| too_fast(v, MAX_PLAUSIBLE_BODY_SPEED_M_PER_S));
+            if restarted || root_jumped || limb_jumped {
+                // Ease in from the last pose as if the jump had come one usual frame after it.
+                let start_s = capture_s - usual_interval;
+                let reanchor = restarted || root_jumped;
+                self.bridge
+                    .begin(&self.bridged_pose, &sample.pose, start_s, reanchor);
+                pose.clone_from(&sample.pose);
+                self.bridge.apply(capture_s, &mut pose);
+                self.set_from_pose(spec, &pose);
+                self.velocities
+                    .set_from_difference(&self.previous, &self.latest, interval as f32);
+                bridged = true;
+            }
+            self.frame_interval_s = interval;
+        }
+        self.latest_time_s = capture_s;
+        self.fk_pose_scratch = std::mem::replace(&mut self.bridged_pose, pose);
+        self.bridge();
+        bridged
     }
 
     fn set_from_pose(&mut self, spec: &kdcap_physics::CharacterSpec, pose: &kdcap_mocap::Pose) {
@@ -122,10 +202,11 @@ pub struct DrivenCharacter {
     /// The head segment's index (the top of the trunk, for the fall test).
     head_segment: usize,
     nan_events: u64,
+    /// Samples that passed every check and drove the targets.
+    samples_accepted: u64,
     max_body_speed_m_per_s: f32,
     pelvis_max_height_m: f32,
     last_outcome: StepOutcome,
-    jumped: bool,
     /// Notices divergence and resets the character (see [`Watchdog`]).
     pub watchdog: Watchdog,
     health: SourceHealth,
@@ -163,6 +244,8 @@ impl DrivenCharacter {
             ..TargetTrack::default()
         };
         track.set_from_pose(character.spec(), &first.pose);
+        track.bridged_pose.clone_from(&first.pose);
+        track.last_sequence = first.sequence;
         track.previous.clone_from(&track.latest);
         track.now.clone_from(&track.latest);
         track.latest_time_s = first.capture_time_s;
@@ -193,10 +276,10 @@ impl DrivenCharacter {
             fall: FallDetector::new(standing.max(0.05)),
             head_segment,
             nan_events: 0,
+            samples_accepted: 0,
             max_body_speed_m_per_s: 0.0,
             pelvis_max_height_m: f32::NEG_INFINITY,
             last_outcome: StepOutcome::default(),
-            jumped: false,
             watchdog: Watchdog::new(WatchdogSettings::default()),
             health: SourceHealth::new(first.capture_time_s),
             time_offset_s: 0.0,
@@ -256,38 +339,16 @@ impl DrivenCharacter {
         let spec = self.character.spec();
         let track = &mut self.track;
         for sample in &self.samples {
-            let pose = &sample.pose;
             if let Err(why) = self.health.accept(sample, joints) {
                 // A non-unit rotation is refused but is no non-finite value.
                 bad_sample |= why != crate::source_health::Refusal::NonUnitQuaternion;
                 continue;
             }
             good += 1;
-            std::mem::swap(&mut track.previous, &mut track.latest);
-            track.set_from_pose(spec, pose);
-            let capture_s = sample.capture_time_s + offset;
-            let interval = capture_s - track.latest_time_s;
-            track.latest_time_s = capture_s;
-            if interval > 0.0 {
-                track.frame_interval_s = interval;
-                track.velocities.set_from_difference(
-                    &track.previous,
-                    &track.latest,
-                    interval as f32,
-                );
-                let jumped = track.velocities.com_m_per_s.first().is_some_and(|v| {
-                    !v.is_finite() || v.length() > MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S
-                });
-                if jumped {
-                    track.velocities = TargetVelocities::zero(track.latest.com_m.len());
-                    track.now.com_m.clone_from(&track.latest.com_m);
-                    track.now_time_s = track.latest_time_s;
-                    self.jumped = true;
-                }
-            }
-            track.bridge();
+            track.take_sample(spec, sample, sample.capture_time_s + offset);
         }
         self.health.note_poll(now_s, good);
+        self.samples_accepted += good as u64;
         // Carry the COM targets along the bridge from where they stood when the latest sample
         // arrived (at most one frame), so they move smoothly instead of in 120 Hz steps.
         let bridge_end_s = track.latest_time_s + track.frame_interval_s;
@@ -308,10 +369,6 @@ impl DrivenCharacter {
 
     /// Applies the controller for the next step; returns whether anything non-finite was met.
     pub(crate) fn control(&mut self, world: &mut PhysicsWorld) -> bool {
-        if std::mem::take(&mut self.jumped) {
-            // A jump in the performance is no physical event: follow it at once, at rest.
-            self.character.teleport(world, &self.track.now.poses, None);
-        }
         self.contacts.drive(&mut self.controller, world);
         let outcome = self.controller.apply(
             world,
@@ -428,11 +485,18 @@ impl DrivenCharacter {
         self.fall.fell_at_s()
     }
 
+    /// Source discontinuities bridged so far: the character's own (restarts, gaps, jumps)
+    /// and the loop seams its source bridged itself.
+    pub fn discontinuities_bridged(&self) -> u64 {
+        self.track.bridge.bridged() + self.source.loop_seams()
+    }
+
     /// This character's part of the report.
     pub fn report(&self) -> CharacterReport {
         let all = self.metrics.all_bodies();
         CharacterReport {
             name: self.name.clone(),
+            joints: self.source.skeleton().joint_count() as u64,
             tracking_rms_m: all.rms(),
             tracking_max_m: all.max(),
             root_rms_m: self.metrics.body(0).map_or(0.0, kdcap_kd::ErrorStats::rms),
@@ -454,6 +518,8 @@ impl DrivenCharacter {
             watchdog_resets: self.watchdog.resets(),
             stale_seconds: self.stale_seconds(),
             samples_rejected: self.samples_rejected(),
+            samples_accepted: self.samples_accepted,
+            discontinuities_bridged: self.discontinuities_bridged(),
         }
     }
 

@@ -160,6 +160,10 @@ impl LiveSource for FaultInjector {
     fn condition_counters(&self) -> Option<ConditionCounters> {
         self.inner.condition_counters()
     }
+
+    fn loop_seams(&self) -> u64 {
+        self.inner.loop_seams()
+    }
 }
 
 /// `opened` with its source behind a [`FaultInjector`].

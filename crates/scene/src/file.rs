@@ -96,6 +96,22 @@ pub enum SourceSpec {
         /// The BVH file whose skeleton the stream is on, relative to the scene folder.
         skeleton: PathBuf,
     },
+    /// A live VMC (OSC) stream received on `port`: Unity humanoid bone names mapped onto the
+    /// humanoid skeleton (the stand-in's, on Unity's names), positions in metres. For
+    /// real-time runs; the character holds the stand-in's first pose until the first good
+    /// sample arrives.
+    Vmc {
+        /// The UDP port.
+        port: u16,
+    },
+}
+
+impl SourceSpec {
+    /// Whether the source is a live stream from another program (`Udp`, `Vmc`): a run with
+    /// one follows the wall clock.
+    pub fn is_live(&self) -> bool {
+        matches!(self, Self::Udp { .. } | Self::Vmc { .. })
+    }
 }
 
 impl SourceSpec {
@@ -106,6 +122,7 @@ impl SourceSpec {
             Self::Performance(p) => Self::Performance(base.join(p)),
             Self::Clip(p) => Self::Clip(base.join(p)),
             Self::StandIn(name) => Self::StandIn(name.clone()),
+            Self::Vmc { port } => Self::Vmc { port: *port },
             Self::Udp { port, skeleton } => Self::Udp {
                 port: *port,
                 skeleton: base.join(skeleton),
@@ -264,7 +281,7 @@ impl Scene {
             limits::CHARACTER_SCALE
                 .check(c.scale)
                 .map_err(|reason| (at("scale"), reason))?;
-            if let SourceSpec::Udp { port, .. } = c.source {
+            if let SourceSpec::Udp { port, .. } | SourceSpec::Vmc { port } = c.source {
                 limits::check_port(port).map_err(|reason| (at("source.port"), reason))?;
             }
             if let Some(u) = c.unit_scale

@@ -52,6 +52,7 @@ pub use error::SceneError;
 pub use faults::{FaultInjector, FaultPlan, InjectedFaults, inject_faults};
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
+pub use live_source::vmc_humanoid_clip;
 pub use objects::{ObjectCommand, ObjectReport, ObjectSpec, SceneObject, SceneObjects};
 pub use paths::PathRule;
 pub use report::{CharacterReport, Report, median};
@@ -64,4 +65,4 @@ pub use runner::{
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source, open_source_with};
 pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
-pub use world::{RunOptions, World, open_scene_sources};
+pub use world::{RunOptions, SourceOverride, World, open_scene_sources};

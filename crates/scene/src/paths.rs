@@ -144,6 +144,7 @@ impl Scene {
                 SourceSpec::Udp { skeleton, .. } => {
                     check_asset_path(rule, &mut lines, origin, (&field, "skeleton"), skeleton)?;
                 }
+                SourceSpec::Vmc { .. } => {}
                 SourceSpec::StandIn(name) => {
                     let line = lines.next_line("StandIn", name);
                     if kdcap_performer::builtin_script(name).is_none() {

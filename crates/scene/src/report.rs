@@ -41,6 +41,9 @@ pub struct Report {
 pub struct CharacterReport {
     /// The character's name in the scene.
     pub name: String,
+    /// Joints of the skeleton the character was built on (its source's).
+    #[serde(default)]
+    pub joints: u64,
     /// RMS over all bodies and steps of |p̂ − p|, metres.
     pub tracking_rms_m: f64,
     /// Largest |p̂ − p| of any body at any step, metres.
@@ -82,6 +85,14 @@ pub struct CharacterReport {
     /// Samples or datagrams rejected before they could drive the character, per reason.
     #[serde(default)]
     pub samples_rejected: crate::SampleRejections,
+    /// Samples that passed every check and drove the character (the start pose a live
+    /// source holds until its stream begins not counted).
+    #[serde(default)]
+    pub samples_accepted: u64,
+    /// Source discontinuities bridged (re-anchored and eased in, never teleported): loop
+    /// seams, restarts, switched sources, gaps, jumps no performer makes in one frame.
+    #[serde(default)]
+    pub discontinuities_bridged: u64,
 }
 
 impl Report {
@@ -144,6 +155,9 @@ mod tests {
                 watchdog_resets: 0,
                 stale_seconds: 0.0,
                 samples_rejected: crate::SampleRejections::default(),
+                samples_accepted: 0,
+                discontinuities_bridged: 0,
+                joints: 0,
             }],
             sim_seconds: 1.0,
             physics_dt: 1.0 / 480.0,
@@ -197,16 +211,19 @@ mod tests {
             [
                 "balance_margin_m_median",
                 "com_outside_fraction",
+                "discontinuities_bridged",
                 "fell",
                 "fell_at_s",
                 "grasps",
                 "impacts",
                 "joint_rms_rad",
+                "joints",
                 "max_body_speed_mps",
                 "name",
                 "nan_events",
                 "pelvis_max_height_m",
                 "root_rms_m",
+                "samples_accepted",
                 "samples_rejected",
                 "stale_seconds",
                 "support_area_m2_median",

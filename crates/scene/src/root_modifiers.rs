@@ -221,6 +221,10 @@ impl LiveSource for ModifiedSource {
         self.inner.condition_counters()
     }
 
+    fn loop_seams(&self) -> u64 {
+        self.inner.loop_seams()
+    }
+
     fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         let shift = self.modifiers.time_shift_s;
         let inner_now = shifted_time(now_s, shift);

@@ -21,7 +21,7 @@ pub struct OpenedSource {
 
 /// How a scene's file sources are conditioned: every check that counts rejected samples, but
 /// no filter (the targets stay the performance as recorded) and no angular-speed limit (a
-/// loop's wrap is a real jump, which the world answers by re-placing the character).
+/// loop's wrap is a real jump, which the character bridges).
 pub(crate) fn file_source_conditioning() -> ConditioningConfig {
     ConditioningConfig {
         max_angular_speed_rad_per_s: f32::INFINITY,
@@ -31,13 +31,13 @@ pub(crate) fn file_source_conditioning() -> ConditioningConfig {
 }
 
 /// Opens `spec` (paths already resolved): file sources conditioned with every counting check
-/// but no filter and no angular-speed limit, a `Udp` stream with the live defaults on
-/// loopback; `unit_scale` overrides a clip's detected scale.
+/// but no filter and no angular-speed limit, a `Udp` or `Vmc` stream with the live defaults
+/// on loopback; `unit_scale` overrides a clip's detected scale.
 pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedSource, SceneError> {
     open_source_with(spec, unit_scale, &ReceiverAccess::default())
 }
 
-/// [`open_source`] with a `Udp` stream bound and filtered by `receivers`.
+/// [`open_source`] with a `Udp` or `Vmc` stream bound and filtered by `receivers`.
 pub fn open_source_with(
     spec: &SourceSpec,
     unit_scale: Option<f32>,
@@ -59,6 +59,7 @@ pub fn open_source_with(
         SourceSpec::Udp { port, skeleton } => {
             crate::live_source::open_udp(*port, skeleton, unit_scale, receivers)
         }
+        SourceSpec::Vmc { port } => crate::live_source::open_vmc(*port, receivers),
         SourceSpec::Clip(path) => {
             let clip = read_bvh_file(path).map_err(|e| SceneError::Source {
                 path: path.clone(),
@@ -88,6 +89,7 @@ fn spec_path(spec: &SourceSpec) -> std::path::PathBuf {
         | SourceSpec::Clip(path)
         | SourceSpec::Udp { skeleton: path, .. } => path.clone(),
         SourceSpec::StandIn(name) => format!("StandIn(\"{name}\")").into(),
+        SourceSpec::Vmc { port } => format!("Vmc(port: {port})").into(),
     }
 }
 

@@ -18,8 +18,12 @@ use crate::{DrivenCharacter, Scene, SceneError, SourceSpec};
 /// Changes to a scene for one run (the `kdcap run` options).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RunOptions {
-    /// Clips that replace the sources of the scene's characters, in order.
+    /// Clips that replace the sources of the scene's characters, in order (`kdcap run
+    /// --clip`; with `sources`, they replace the sources of the characters after those).
     pub clips: Vec<PathBuf>,
+    /// Sources that replace the sources of the scene's characters, in order (`kdcap run
+    /// --source`); paths as given (not resolved against the scene folder).
+    pub sources: Vec<SourceOverride>,
     /// Simulated seconds; `None`: one pass through the longest source.
     pub seconds: Option<f64>,
     /// A preset for every character in place of the scene's.
@@ -40,7 +44,58 @@ pub struct RunOptions {
     pub receivers: kdcap_mocap::ReceiverAccess,
 }
 
+/// A source given for one run in place of a character's scene source.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SourceOverride {
+    /// This source.
+    Spec(SourceSpec),
+    /// A kdcap UDP stream on this port, on the skeleton of the character's scene source (its
+    /// `Clip` or `Udp` file): what the character is built on is what the stream must carry.
+    UdpOnSceneSkeleton(u16),
+}
+
+impl SourceOverride {
+    /// Whether it is a live stream (see [`SourceSpec::is_live`]).
+    pub fn is_live(&self) -> bool {
+        match self {
+            Self::Spec(spec) => spec.is_live(),
+            Self::UdpOnSceneSkeleton(_) => true,
+        }
+    }
+
+    /// The source for character `index` of `scene`.
+    fn spec_for(&self, scene: &Scene, index: usize) -> Result<SourceSpec, SceneError> {
+        match self {
+            Self::Spec(spec) => Ok(spec.clone()),
+            Self::UdpOnSceneSkeleton(port) => match scene.resolved_source(index) {
+                Some(SourceSpec::Clip(skeleton) | SourceSpec::Udp { skeleton, .. }) => {
+                    Ok(SourceSpec::Udp {
+                        port: *port,
+                        skeleton,
+                    })
+                }
+                _ => Err(SceneError::BadOption {
+                    field: "--source".into(),
+                    reason: format!(
+                        "udp:{port} streams on the skeleton of character {index}'s scene source, which names no BVH file (a stand-in or VMC source): give the scene a Udp(port: …, skeleton: \"FILE.bvh\") source, or use vmc:{port}"
+                    ),
+                }),
+            },
+        }
+    }
+}
+
 impl RunOptions {
+    /// Whether a character of `scene` is driven by a live stream in this run (the run then
+    /// follows the wall clock).
+    pub fn has_live_source(&self, scene: &Scene) -> bool {
+        (0..scene.characters.len()).any(|i| match self.sources.get(i) {
+            Some(o) => o.is_live(),
+            None if i < self.sources.len() + self.clips.len() => false,
+            None => scene.characters[i].source.is_live(),
+        })
+    }
+
     /// Checks the run length and the physics step against [`crate::limits`]; the error names
     /// the flag (`--seconds: 1e7 is outside (0, 86400] s`).
     pub fn validate(&self) -> Result<(), SceneError> {
@@ -305,21 +360,25 @@ pub fn open_scene_sources(
     scene: &Scene,
     options: &RunOptions,
 ) -> Result<Vec<OpenedSource>, SceneError> {
-    if options.clips.len() > scene.characters.len() {
+    let given = options.sources.len() + options.clips.len();
+    if given > scene.characters.len() {
         return Err(SceneError::BadOption {
-            field: "--clip".into(),
+            field: "--source".into(),
             reason: format!(
-                "{} clips given, the scene has {} characters",
-                options.clips.len(),
+                "{given} sources given (--source and --clip), the scene has {} characters",
                 scene.characters.len()
             ),
         });
     }
     let mut sources = Vec::with_capacity(scene.characters.len());
     for (i, spec) in scene.characters.iter().enumerate() {
-        let source_spec = match options.clips.get(i) {
-            Some(clip) => SourceSpec::Clip(clip.clone()),
-            None => scene
+        let clip = i
+            .checked_sub(options.sources.len())
+            .and_then(|k| options.clips.get(k));
+        let source_spec = match (options.sources.get(i), clip) {
+            (Some(given), _) => given.spec_for(scene, i)?,
+            (None, Some(clip)) => SourceSpec::Clip(clip.clone()),
+            (None, None) => scene
                 .resolved_source(i)
                 .unwrap_or_else(|| spec.source.clone()),
         };

@@ -132,6 +132,7 @@ impl RecordedOptions {
     pub fn to_run(&self, seconds: f64) -> RunOptions {
         RunOptions {
             clips: Vec::new(),
+            sources: Vec::new(),
             seconds: Some(seconds),
             preset: self.preset,
             set: self.set.clone(),

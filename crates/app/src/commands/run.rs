@@ -9,6 +9,7 @@ use kdcap::sim::{Snapshot, fill_world_view};
 use kdcap::ui::gui_args::GuiArgs;
 use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
+use kdcap_net::ClientSource;
 use kdcap_scene::{
     CommandList, PathRule, Report, RunObserver, RunOptions, Scene, SceneError, World,
     prepare_headless, run_world_observed,
@@ -25,9 +26,17 @@ pub struct RunArgs {
     /// The scene file (RON), e.g. scenes/giant.ron [default: the default scene, found next to
     /// the binary, in its install prefix or here, else the built-in copy].
     pub scene: Option<PathBuf>,
-    /// A BVH clip that replaces the source of the next character in scene order (repeatable).
+    /// A BVH clip that replaces the source of the next character in scene order (repeatable;
+    /// shorthand for `--source clip:PATH`, after the `--source`s).
     #[arg(long = "clip", value_name = "PATH")]
     pub clips: Vec<PathBuf>,
+    /// A source that replaces the source of the next character in scene order (repeatable),
+    /// as `kdcap join` takes it: clip:FILE (BVH), standin:NAME|FILE (stand-in performer),
+    /// udp:PORT (kdcap pose packets, on the skeleton of the character's scene source),
+    /// vmc:PORT (VMC/OSC, on the humanoid skeleton). A run with udp: or vmc: follows the wall
+    /// clock, headless too.
+    #[arg(long = "source", value_name = "SOURCE", value_parser = parse_source)]
+    pub sources: Vec<ClientSource>,
     /// Simulated seconds (default: one pass through the longest source).
     #[arg(long, value_name = "S", value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub seconds: Option<f64>,
@@ -80,6 +89,10 @@ pub struct RunArgs {
 /// The headless `--screenshot`'s size without `--size`.
 const DEFAULT_SHOT_SIZE: (u32, u32) = (1280, 720);
 
+fn parse_source(text: &str) -> Result<ClientSource, String> {
+    text.parse()
+}
+
 fn parse_preset(s: &str) -> Result<GainPreset, String> {
     s.parse().map_err(|e: kdcap_kd::KdError| e.to_string())
 }
@@ -110,6 +123,11 @@ impl RunArgs {
         }
         let options = RunOptions {
             clips: self.clips.clone(),
+            sources: self
+                .sources
+                .iter()
+                .map(ClientSource::scene_override)
+                .collect(),
             seconds: self.seconds,
             preset: self.preset,
             set: self.set.clone(),
@@ -200,17 +218,29 @@ pub fn run(
     take_error.map_or(Ok(()), Err)
 }
 
-/// Advances a progress bar with the simulation's steps.
-struct StepProgress(ProgressBar);
+/// Advances a progress bar with the simulation's steps; with `wall_clock` (when the run
+/// started), holds each step until the wall clock reaches its simulation time.
+struct StepProgress {
+    bar: ProgressBar,
+    wall_clock: Option<std::time::Instant>,
+}
 
 impl RunObserver for StepProgress {
-    fn stepped(&mut self, _world: &World) {
-        self.0.inc(1);
+    fn stepped(&mut self, world: &World) {
+        self.bar.inc(1);
+        if let Some(start) = self.wall_clock {
+            let due = std::time::Duration::from_secs_f64(world.time_s().max(0.0));
+            if let Some(wait) = due.checked_sub(start.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
     }
 }
 
 /// Runs `scene` headless with `commands` (as `kdcap_scene::run_headless_keeping_world` does),
-/// a progress bar on a terminal's stderr following the steps.
+/// a progress bar on a terminal's stderr following the steps. A run with a live source (a
+/// `Udp`/`Vmc` scene source, `--source udp:`/`vmc:`) follows the wall clock: its receivers
+/// stamp samples on arrival, so the simulation may not run ahead of real time.
 fn run_with_progress(
     scene: &Scene,
     options: &RunOptions,
@@ -227,9 +257,16 @@ fn run_with_progress(
         commands = commands.commands.len(),
         "headless run"
     );
-    let mut progress = StepProgress(progress::bar("simulating", steps, "steps"));
+    let live = options.has_live_source(scene);
+    let mut progress = StepProgress {
+        bar: progress::bar("simulating", steps, "steps"),
+        wall_clock: live.then(std::time::Instant::now),
+    };
+    if live {
+        tracing::info!("a live source: the run follows the wall clock");
+    }
     let report = run_world_observed(&mut world, seconds, commands, &mut progress);
-    progress.0.finish_and_clear();
+    progress.bar.finish_and_clear();
     tracing::debug!(
         wall_s = report.wall_seconds,
         state_hash = %report.state_hash,

@@ -182,6 +182,10 @@ impl LiveSource for TransportSource {
         self.inner.condition_counters()
     }
 
+    fn loop_seams(&self) -> u64 {
+        self.inner.loop_seams()
+    }
+
     fn poll(&mut self, now_s: f64, out: &mut SampleBuffer) {
         if !now_s.is_finite() {
             return;

@@ -92,4 +92,8 @@ impl<S: LiveSource> LiveSource for Conditioned<S> {
     fn condition_counters(&self) -> Option<ConditionCounters> {
         Some(self.counters())
     }
+
+    fn loop_seams(&self) -> u64 {
+        self.source.loop_seams()
+    }
 }
