@@ -58,9 +58,9 @@ pub use paths::PathRule;
 pub use report::{CharacterReport, Report, median};
 pub use root_modifiers::{ModifiedSource, RootModifiers};
 pub use runner::{
-    RunObserver, StepTimes, prepare_headless, run_headless, run_headless_keeping_world,
-    run_headless_with_commands, run_world, run_world_observed, run_world_with_commands,
-    world_report,
+    RunObserver, StepTimes, WallClockPaced, prepare_headless, run_headless,
+    run_headless_keeping_world, run_headless_with_commands, run_world, run_world_observed,
+    run_world_paced, run_world_with_commands, world_report,
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source, open_source_with};

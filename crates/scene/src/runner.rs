@@ -74,6 +74,53 @@ pub trait RunObserver {
 /// The observer that observes nothing.
 impl RunObserver for () {}
 
+/// `inner`, with each step held until the wall clock has reached its simulation time (since
+/// the pacer was made): how a run with a live source ([`crate::RunOptions::has_live_source`])
+/// follows the wall clock headless, as its receivers stamp samples on arrival.
+pub struct WallClockPaced<'a> {
+    inner: &'a mut dyn RunObserver,
+    start: std::time::Instant,
+}
+
+impl<'a> WallClockPaced<'a> {
+    /// Paces `inner`'s run from now on.
+    pub fn new(inner: &'a mut dyn RunObserver) -> Self {
+        Self {
+            inner,
+            start: std::time::Instant::now(),
+        }
+    }
+}
+
+impl RunObserver for WallClockPaced<'_> {
+    fn command_applied(&mut self, world: &World, command: &TimedCommand) {
+        self.inner.command_applied(world, command);
+    }
+
+    fn stepped(&mut self, world: &World) {
+        self.inner.stepped(world);
+        let due = std::time::Duration::from_secs_f64(world.time_s().max(0.0));
+        if let Some(wait) = due.checked_sub(self.start.elapsed()) {
+            std::thread::sleep(wait);
+        }
+    }
+}
+
+/// [`run_world_observed`], paced to the wall clock when `live` (see [`WallClockPaced`]).
+pub fn run_world_paced(
+    world: &mut World,
+    seconds: f64,
+    commands: &CommandList,
+    observer: &mut dyn RunObserver,
+    live: bool,
+) -> Report {
+    if live {
+        run_world_observed(world, seconds, commands, &mut WallClockPaced::new(observer))
+    } else {
+        run_world_observed(world, seconds, commands, observer)
+    }
+}
+
 /// [`run_world_with_commands`], telling `observer` of every applied command and every step.
 pub fn run_world_observed(
     world: &mut World,

@@ -8,9 +8,10 @@ mod vmc;
 
 use std::net::UdpSocket;
 use std::path::Path;
-use std::time::{Duration, Instant};
 
-use kdcap_scene::{RunOptions, Scene, SourceOverride, SourceSpec, World};
+use kdcap_scene::{
+    CommandList, RunOptions, Scene, SourceOverride, SourceSpec, World, run_world_paced,
+};
 
 fn free_port() -> u16 {
     UdpSocket::bind("127.0.0.1:0")
@@ -33,7 +34,6 @@ fn a_vmc_source_drives_the_character_on_the_humanoid_skeleton() {
         sources: vec![SourceOverride::Spec(SourceSpec::Vmc { port })],
         ..RunOptions::default()
     };
-    assert!(options.has_live_source(&scene));
     let mut world = World::from_scene(&scene, &options).unwrap();
     let joints = world.characters[0].source_skeleton().joint_count();
     assert_eq!(
@@ -45,15 +45,10 @@ fn a_vmc_source_drives_the_character_on_the_humanoid_skeleton() {
     );
     let start_z = world.characters[0].targets().com_m[0].z;
     let mut performer = vmc::perform(port, 3.0, 0.3);
-    // Stepped on the wall clock, as a run with a live source is.
-    let started = Instant::now();
-    while world.time_s() < 3.5 {
-        world.step();
-        let due = Duration::from_secs_f64(world.time_s());
-        if let Some(wait) = due.checked_sub(started.elapsed()) {
-            std::thread::sleep(wait);
-        }
-    }
+    // On the wall clock, as a run with a live source is.
+    let live = options.has_live_source(&scene);
+    assert!(live);
+    run_world_paced(&mut world, 3.5, &CommandList::default(), &mut (), live);
     assert!(performer.wait().unwrap().success());
     let c = &world.characters[0];
     let report = c.report();

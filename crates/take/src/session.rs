@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use kdcap_scene::{
     CommandList, OpenedSource, Report, RunOptions, Scene, World, open_scene_sources,
-    run_world_observed,
+    run_world_paced,
 };
 
 use crate::TakeError;
@@ -114,10 +114,11 @@ pub fn run_scene(
         options.path_rule,
     )?;
     let sources = open_scene_sources(&scene, options)?;
+    let live = options.has_live_source(&scene);
     run_with_sources(
         &scene,
         setup,
-        options.seconds,
+        (options.seconds, live),
         sources,
         commands,
         record,
@@ -177,7 +178,8 @@ pub fn replay_take(
     run_with_sources(
         &scene,
         setup,
-        run_options.seconds,
+        // A replay's sources are its recorded samples: nothing live, as fast as it goes.
+        (run_options.seconds, false),
         sources,
         &commands,
         changes.record.as_deref(),
@@ -195,10 +197,12 @@ fn utf8(bytes: Vec<u8>, path: &Path) -> Result<String, TakeError> {
     })
 }
 
+/// Runs `scene` on `sources` for `seconds` (default: the longest source), paced to the wall
+/// clock when `live`; recorded into `record`.
 fn run_with_sources(
     scene: &Scene,
     mut setup: TakeSetup,
-    seconds: Option<f64>,
+    (seconds, live): (Option<f64>, bool),
     sources: Vec<OpenedSource>,
     commands: &CommandList,
     record: Option<&Path>,
@@ -215,7 +219,7 @@ fn run_with_sources(
     let seconds = seconds.unwrap_or_else(|| world.longest_source_s());
     setup.seconds = seconds;
     let Some(dir) = record else {
-        let report = run_world_observed(&mut world, seconds, commands, &mut ());
+        let report = run_world_paced(&mut world, seconds, commands, &mut (), live);
         return Ok(RunOutcome {
             world,
             report,
@@ -224,7 +228,7 @@ fn run_with_sources(
     };
     let mut recorder = TakeRecorder::create(dir, &setup, &world)?;
     recorder.set_error_handler(on_error);
-    let report = run_world_observed(&mut world, seconds, commands, &mut recorder);
+    let report = run_world_paced(&mut world, seconds, commands, &mut recorder, live);
     let take = recorder.finish(&report);
     Ok(RunOutcome {
         world,

@@ -12,7 +12,7 @@ use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
 use kdcap_net::ClientSource;
 use kdcap_scene::{
     CommandList, PathRule, Report, RunObserver, RunOptions, Scene, SceneError, World,
-    prepare_headless, run_world_observed,
+    prepare_headless, run_world_paced,
 };
 
 use super::default_scene::SceneSource;
@@ -218,22 +218,12 @@ pub fn run(
     take_error.map_or(Ok(()), Err)
 }
 
-/// Advances a progress bar with the simulation's steps; with `wall_clock` (when the run
-/// started), holds each step until the wall clock reaches its simulation time.
-struct StepProgress {
-    bar: ProgressBar,
-    wall_clock: Option<std::time::Instant>,
-}
+/// Advances a progress bar with the simulation's steps.
+struct StepProgress(ProgressBar);
 
 impl RunObserver for StepProgress {
-    fn stepped(&mut self, world: &World) {
-        self.bar.inc(1);
-        if let Some(start) = self.wall_clock {
-            let due = std::time::Duration::from_secs_f64(world.time_s().max(0.0));
-            if let Some(wait) = due.checked_sub(start.elapsed()) {
-                std::thread::sleep(wait);
-            }
-        }
+    fn stepped(&mut self, _world: &World) {
+        self.0.inc(1);
     }
 }
 
@@ -258,15 +248,12 @@ fn run_with_progress(
         "headless run"
     );
     let live = options.has_live_source(scene);
-    let mut progress = StepProgress {
-        bar: progress::bar("simulating", steps, "steps"),
-        wall_clock: live.then(std::time::Instant::now),
-    };
     if live {
         tracing::info!("a live source: the run follows the wall clock");
     }
-    let report = run_world_observed(&mut world, seconds, commands, &mut progress);
-    progress.bar.finish_and_clear();
+    let mut progress = StepProgress(progress::bar("simulating", steps, "steps"));
+    let report = run_world_paced(&mut world, seconds, commands, &mut progress, live);
+    progress.0.finish_and_clear();
     tracing::debug!(
         wall_s = report.wall_seconds,
         state_hash = %report.state_hash,
