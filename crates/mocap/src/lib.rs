@@ -33,6 +33,7 @@ mod net;
 pub mod osc;
 mod playback;
 mod pose;
+pub mod reference_frames;
 mod sampling;
 mod skeleton;
 mod source;

@@ -24,7 +24,7 @@ impl CachedInertia {
         let moments = segment.principal_inertia_kg_m2;
         let axial = (moments.x == moments.z && moments.x > 0.0 && moments.y > 0.0).then(|| {
             (
-                (segment.capsule_in_body * Vec3::Y).normalize(),
+                (segment.shape_in_body() * Vec3::Y).normalize(),
                 f64::from(moments.x),
                 f64::from(moments.y),
             )

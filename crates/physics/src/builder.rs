@@ -6,6 +6,7 @@ use glam::{Quat, Vec3};
 use kdcap_mocap::{Pose, Skeleton, WorldPose};
 
 use crate::mapping::detect_start_joints;
+use crate::shapes::{SegmentShape, WorldBox, box_inertia, chest_box, foot_box, toe_box};
 use crate::spec::{BuildError, BuildOptions, CharacterSpec, SegmentSpec};
 use crate::{SegmentKind, SegmentPoses};
 
@@ -73,23 +74,39 @@ pub(crate) fn build(
     let owner = owners(skeleton, &kinds, &starts);
     let parents = segment_parents(skeleton, &kinds, &starts, &owner, &index_of)?;
 
-    let forward = facing(&world, &starts);
+    let standing = standing_world(skeleton, options, metres_per_unit, &starts)?;
+    // The pose each segment's geometry is laid out in: the feet and toes stand in `standing`
+    // where that foot is on the floor there, everything else in the reference pose.
+    let layout_world = |kind: SegmentKind| -> &WorldPose {
+        match (&standing, kind.side()) {
+            (Some((pose, flat)), Some(side))
+                if kind.is_foot() && flat[usize::from(side == crate::Side::Right)] =>
+            {
+                pose
+            }
+            _ => &world,
+        }
+    };
     let mut frame_joints = Vec::with_capacity(kinds.len());
     let mut bones = Vec::with_capacity(kinds.len());
     let mut soles = Vec::with_capacity(kinds.len());
     for (s, &kind) in kinds.iter().enumerate() {
+        let posed = layout_world(kind);
         let (frame, bone) =
-            frame_and_bone(skeleton, &world, kind, s, &starts, &owner, metres_per_unit)?;
+            frame_and_bone(skeleton, posed, kind, s, &starts, &owner, metres_per_unit)?;
         frame_joints.push(frame);
         let sole = matches!(kind, SegmentKind::LeftFoot | SegmentKind::RightFoot)
             .then(|| {
-                heel_to_toe_axis(kind, bone, height_m, with_toes)
-                    .or_else(|| proportional_sole(kind, bone[0], bone[1], forward?, height_m))
+                heel_to_toe_axis(kind, bone, height_m, with_toes).or_else(|| {
+                    proportional_sole(kind, bone[0], bone[1], facing(posed, &starts)?, height_m)
+                })
             })
             .flatten();
         soles.push(sole.is_some());
         bones.push(sole.unwrap_or(bone));
     }
+
+    let boxes = segment_boxes(&kinds, &bones, &soles, &world, &starts, height_m);
 
     let total_mass_kg = options.total_mass_kg * f64::from(options.scale).powi(3);
     let mut layout = SegmentPoses::default();
@@ -101,7 +118,9 @@ pub(crate) fn build(
         let rotation = world.rotations[frame];
         layout.origins_m.push(origin);
         layout.rotations.push(rotation);
-        let to_body = |p: Vec3| rotation.inverse() * (p - origin);
+        let posed = layout_world(kind);
+        let (posed_origin, posed_rotation) = (posed.positions[start], posed.rotations[frame]);
+        let to_body = |p: Vec3| posed_rotation.inverse() * (p - posed_origin);
         let bone = [to_body(bones[s][0]), to_body(bones[s][1])];
         let length_m = bone[0].distance(bone[1]);
         let driving_joints = driving_joints(skeleton, parents[s].map(|p| frame_joints[p]), frame);
@@ -111,6 +130,21 @@ pub(crate) fn build(
         };
         let mass_kg = kind.de_leva_mass_fraction(with_toes) * total_mass_kg;
         let geometry = capsule(kind, bone, length_m, height_m, soles[s]);
+        let (com_in_body_m, shape, principal_inertia_kg_m2) = match boxes[s] {
+            Some(b) => (
+                to_body(b.centre),
+                SegmentShape::Box {
+                    half_extents_m: b.half_extents,
+                    rotation: (posed_rotation.inverse() * b.rotation).normalize(),
+                },
+                box_inertia(mass_kg, b.half_extents),
+            ),
+            None => (
+                (bone[0] + bone[1]) * 0.5,
+                SegmentShape::Capsule,
+                capsule_inertia(mass_kg, geometry.half_height_m, geometry.radius_m),
+            ),
+        };
         segments.push(SegmentSpec {
             kind,
             parent: parents[s],
@@ -121,18 +155,15 @@ pub(crate) fn build(
                 .filter(|&j| owner[j] == Some(s))
                 .collect(),
             anchor_in_parent_m,
-            com_in_body_m: (bone[0] + bone[1]) * 0.5,
+            com_in_body_m,
             bone_in_body_m: bone,
             length_m,
             radius_m: geometry.radius_m,
             capsule_half_height_m: geometry.half_height_m,
             capsule_in_body: geometry.rotation,
+            shape,
             mass_kg,
-            principal_inertia_kg_m2: capsule_inertia(
-                mass_kg,
-                geometry.half_height_m,
-                geometry.radius_m,
-            ),
+            principal_inertia_kg_m2,
         });
     }
     Ok(CharacterSpec {
@@ -144,6 +175,96 @@ pub(crate) fn build(
         skeleton: skeleton.clone(),
         reference_layout: layout,
     })
+}
+
+/// Where the feet stand flat on the floor: `options.standing_pose` in world metres, with
+/// whether each foot (left, right) is down in it (its far point within 3 % of the height of
+/// the lower one's); `None` without a standing pose.
+fn standing_world(
+    skeleton: &Skeleton,
+    options: &BuildOptions,
+    metres_per_unit: f32,
+    starts: &BTreeMap<SegmentKind, usize>,
+) -> Result<Option<(WorldPose, [bool; 2])>, BuildError> {
+    let Some(pose) = &options.standing_pose else {
+        return Ok(None);
+    };
+    let n = skeleton.joint_count();
+    if pose.translations.len() != n || pose.rotations.len() != n || !pose.is_finite() {
+        return Err(BuildError::BadReferencePose {
+            expected: n,
+            got: pose.rotations.len(),
+        });
+    }
+    let mut world = pose.forward_kinematics(skeleton);
+    for p in &mut world.positions {
+        *p *= metres_per_unit;
+    }
+    let height = standing_height(skeleton, &Pose::rest(skeleton)) * metres_per_unit;
+    // The lowest joint riding on each side's foot or toe.
+    let lowest = [
+        [SegmentKind::LeftFoot, SegmentKind::LeftToe],
+        [SegmentKind::RightFoot, SegmentKind::RightToe],
+    ]
+    .map(|kinds| {
+        kinds
+            .iter()
+            .filter_map(|k| starts.get(k))
+            .flat_map(|&j| (j..n).filter(move |&d| d == j || is_below(skeleton, d, j)))
+            .map(|j| world.positions[j].y)
+            .fold(f32::INFINITY, f32::min)
+    });
+    let floor = lowest[0].min(lowest[1]);
+    let flat = lowest.map(|y| y.is_finite() && y - floor <= 0.03 * height);
+    Ok(Some((world, flat)))
+}
+
+/// Whether joint `j` lies below `ancestor` in the hierarchy.
+fn is_below(skeleton: &Skeleton, j: usize, ancestor: usize) -> bool {
+    let mut p = skeleton.joints[j].parent;
+    while let Some(q) = p {
+        if q == ancestor {
+            return true;
+        }
+        p = skeleton.joints[q].parent;
+    }
+    false
+}
+
+/// The boxes of the feet (those with a heel-to-toe sole), of their toes (level with the
+/// sole) and of the chest (as wide as the shoulders), in the reference pose's world; `None`
+/// for every segment that keeps its capsule.
+fn segment_boxes(
+    kinds: &[SegmentKind],
+    bones: &[[Vec3; 2]],
+    soles: &[bool],
+    world: &WorldPose,
+    starts: &BTreeMap<SegmentKind, usize>,
+    height_m: f32,
+) -> Vec<Option<WorldBox>> {
+    let mut boxes: Vec<Option<WorldBox>> = vec![None; kinds.len()];
+    let index = |kind: SegmentKind| kinds.iter().position(|k| *k == kind);
+    for (foot, toe) in [
+        (SegmentKind::LeftFoot, SegmentKind::LeftToe),
+        (SegmentKind::RightFoot, SegmentKind::RightToe),
+    ] {
+        let Some(f) = index(foot).filter(|&f| soles[f]) else {
+            continue;
+        };
+        let radius = foot.radius_fraction_of_height() * height_m;
+        boxes[f] = foot_box(bones[f], radius, height_m);
+        if let (Some(t), Some(sole)) = (index(toe), boxes[f]) {
+            let sole_y = sole.centre.y - sole.half_extents.y;
+            boxes[t] = toe_box(bones[t], sole_y, height_m);
+        }
+    }
+    let shoulders = [SegmentKind::LeftUpperArm, SegmentKind::RightUpperArm]
+        .map(|k| starts.get(&k).map(|&j| world.positions[j]));
+    if let (Some(c), [Some(left), Some(right)]) = (index(SegmentKind::Chest), shoulders) {
+        let radius = SegmentKind::Chest.radius_fraction_of_height() * height_m;
+        boxes[c] = chest_box(bones[c], radius, [left, right]);
+    }
+    boxes
 }
 
 /// The joints from the deepest common ancestor of `parent_frame` and `frame` (exclusive; the

@@ -9,7 +9,7 @@ use rapier3d::prelude::{
 };
 
 use crate::body_inertia::CachedInertia;
-use crate::{CharacterSpec, PhysicsWorld, SegmentPoses, TargetVelocities};
+use crate::{CharacterSpec, PhysicsWorld, SegmentPoses, SegmentShape, TargetVelocities};
 
 /// How a character takes part in the simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -137,9 +137,17 @@ impl Character {
                 CharacterRole::Simulated => InteractionGroups::all(),
                 CharacterRole::Ghost => InteractionGroups::none(),
             };
+            let shape = match seg.shape {
+                SegmentShape::Capsule => {
+                    ColliderBuilder::capsule_y(seg.capsule_half_height_m, seg.radius_m)
+                }
+                SegmentShape::Box { half_extents_m, .. } => {
+                    ColliderBuilder::cuboid(half_extents_m.x, half_extents_m.y, half_extents_m.z)
+                }
+            };
             let collider = rapier.colliders.insert_with_parent(
-                ColliderBuilder::capsule_y(seg.capsule_half_height_m, seg.radius_m)
-                    .position(Pose::from_parts(seg.com_in_body_m, seg.capsule_in_body))
+                shape
+                    .position(Pose::from_parts(seg.com_in_body_m, seg.shape_in_body()))
                     .mass_properties(mass)
                     .friction(options.friction)
                     .collision_groups(groups)

@@ -20,6 +20,11 @@ pub struct BuildOptions {
     pub reference_pose: Option<Pose>,
     /// Build toe segments where the skeleton has toe joints on both sides (default true).
     pub with_toes: bool,
+    /// A pose in which the performer stands on flat feet (for instance a clip's first
+    /// frame): each foot that is down in it gets its sole laid level under it as it stands
+    /// there (mocap rest poses often pitch the feet unlike a standing foot: CMU's by about 10°
+    /// less). Default: the reference pose.
+    pub standing_pose: Option<Pose>,
 }
 
 impl Default for BuildOptions {
@@ -30,6 +35,7 @@ impl Default for BuildOptions {
             mapping: None,
             reference_pose: None,
             with_toes: true,
+            standing_pose: None,
         }
     }
 }
@@ -150,9 +156,14 @@ pub struct SegmentSpec {
     pub capsule_half_height_m: f32,
     /// Rotation from the capsule's frame (its axis along +Y) to the body frame.
     pub capsule_in_body: Quat,
+    /// The collision shape, centred on the COM: a capsule, or for the feet, toes and chest a
+    /// box ([`crate::SegmentShape`]). The capsule fields above describe a box segment's
+    /// capsule only as it would have been (its bone and thickness, for drawing a stick figure).
+    pub shape: crate::SegmentShape,
     /// Mass, kilograms (de Leva fraction × total mass × scale³).
     pub mass_kg: f64,
-    /// Principal moments of inertia about the COM, in the capsule frame (Y = axis), kg·m².
+    /// Principal moments of inertia about the COM, in the shape's frame (a capsule's: Y = its
+    /// axis; a box's own axes), kg·m².
     pub principal_inertia_kg_m2: Vec3,
 }
 
@@ -160,8 +171,34 @@ impl SegmentSpec {
     /// The inertia tensor about the COM in the body frame, kg·m² (f64, exactly symmetric up
     /// to rounding).
     pub fn inertia_in_body_kg_m2(&self) -> DMat3 {
-        let r = DMat3::from_quat(self.capsule_in_body.as_dquat());
+        let r = DMat3::from_quat(self.shape_in_body().as_dquat());
         r * DMat3::from_diagonal(self.principal_inertia_kg_m2.as_dvec3()) * r.transpose()
+    }
+
+    /// Rotation from the collision shape's frame to the body frame.
+    pub fn shape_in_body(&self) -> Quat {
+        match self.shape {
+            crate::SegmentShape::Capsule => self.capsule_in_body,
+            crate::SegmentShape::Box { rotation, .. } => rotation,
+        }
+    }
+
+    /// The lowest point of the collision shape with the body at `origin` and `rotation`
+    /// (world), y, metres.
+    pub fn lowest_point_y_m(&self, origin: Vec3, rotation: Quat) -> f32 {
+        let centre = origin + rotation * self.com_in_body_m;
+        let to_world = rotation * self.shape_in_body();
+        match self.shape {
+            crate::SegmentShape::Capsule => {
+                let axis = to_world * Vec3::Y * self.capsule_half_height_m;
+                (centre.y - axis.y.abs()) - self.radius_m
+            }
+            crate::SegmentShape::Box { half_extents_m, .. } => {
+                crate::shapes::box_corners(half_extents_m)
+                    .map(|c| (centre + to_world * c).y)
+                    .fold(f32::INFINITY, f32::min)
+            }
+        }
     }
 }
 

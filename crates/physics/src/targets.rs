@@ -91,21 +91,14 @@ impl Targets {
 }
 
 impl CharacterSpec {
-    /// The lowest point of any capsule with the segments at `poses`, world y, metres.
+    /// The lowest point of any segment's shape with the segments at `poses`, world y, metres.
     pub fn lowest_point_y_m(&self, poses: &SegmentPoses) -> f32 {
-        let mut lowest = f32::INFINITY;
-        for ((seg, origin), rotation) in self
-            .segments
+        self.segments
             .iter()
             .zip(&poses.origins_m)
             .zip(&poses.rotations)
-        {
-            let axis = seg.capsule_in_body * Vec3::Y * seg.capsule_half_height_m;
-            for end in [seg.com_in_body_m + axis, seg.com_in_body_m - axis] {
-                lowest = lowest.min((*origin + *rotation * end).y - seg.radius_m);
-            }
-        }
-        lowest
+            .map(|((seg, origin), rotation)| seg.lowest_point_y_m(*origin, *rotation))
+            .fold(f32::INFINITY, f32::min)
     }
 
     /// Forward kinematics of `pose` (skeleton units) on the character: each segment's world

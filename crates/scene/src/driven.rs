@@ -5,7 +5,9 @@ use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{LiveSource, Sample, SampleBuffer, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
+use crate::binned_median::BinnedMedian;
 use crate::fall::{FallDetector, Posture};
+use crate::grounding::Grounding;
 use crate::source_health::SourceHealth;
 use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
 
@@ -13,10 +15,9 @@ use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSe
 /// restarting, a source reconnecting): the character is re-placed at the new pose, m/s.
 const MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S: f32 = 15.0;
 
-/// How far to raise a performance so that the character's lowest capsule point, posed at
-/// `layout`, rests on the floor y = 0 instead of sinking below it (mocap puts the foot and toe
-/// joints on the floor; the capsules around them reach a radius lower). Only lifts, by at most
-/// 10 cm, so a performance that starts in the air stays there.
+/// How far to raise a character whose lowest point is at `lowest_point_y_m` so that it is not
+/// in the floor y = 0 (placing a body, never the performance: that is [`Grounding`]'s). Only
+/// lifts, by at most 10 cm.
 pub(crate) fn lift_onto_floor(lowest_point_y_m: f32) -> Vec3 {
     Vec3::Y * (-lowest_point_y_m).clamp(0.0, 0.1)
 }
@@ -42,9 +43,8 @@ struct TargetTrack {
     /// The time `now` is for, s.
     now_time_s: f64,
     fk_scratch: WorldPose,
-    /// Added to every target position: lifts the performance so that the capsules' soles, not
-    /// the mocap joints, stand on the floor.
-    lift_m: Vec3,
+    /// Added to every target's height: puts the performance's floor on the world's.
+    grounding: Option<Grounding>,
 }
 
 impl TargetTrack {
@@ -85,15 +85,29 @@ impl TargetTrack {
 
     fn set_from_pose(&mut self, spec: &kdcap_physics::CharacterSpec, pose: &kdcap_mocap::Pose) {
         spec.targets_into(pose, &mut self.fk_scratch, &mut self.latest);
-        if self.lift_m != Vec3::ZERO {
+        let lift = Vec3::Y * self.grounding.as_ref().map_or(0.0, Grounding::offset_m);
+        if lift != Vec3::ZERO {
             for p in self
                 .latest
                 .com_m
                 .iter_mut()
                 .chain(self.latest.poses.origins_m.iter_mut())
             {
-                *p += self.lift_m;
+                *p += lift;
             }
+        }
+    }
+
+    /// Takes the latest sample (lifted by `lift_m`) into the floor estimate.
+    fn observe_floor(&mut self, spec: &kdcap_physics::CharacterSpec, lift_m: f32) {
+        if let Some(g) = &mut self.grounding {
+            g.observe(
+                spec,
+                &self.latest,
+                &self.velocities.com_m_per_s,
+                lift_m,
+                self.latest_time_s,
+            );
         }
     }
 }
@@ -132,6 +146,10 @@ pub struct DrivenCharacter {
     /// The source's delay, seconds (a `TimeOffset` command): it is polled at `now − offset`
     /// and its samples are read `offset` later.
     pub(crate) time_offset_s: f64,
+    /// The simulated soles' lowest point above the ground after every step, m.
+    sole_heights_m: BinnedMedian,
+    /// Leading reference frames (T- or A-pose) its clip skipped.
+    pub(crate) reference_frames_skipped: u64,
 }
 
 impl std::fmt::Debug for DrivenCharacter {
@@ -146,7 +164,8 @@ impl std::fmt::Debug for DrivenCharacter {
 impl DrivenCharacter {
     /// Wraps an inserted `character` driven by `source`; `first` is the sample the character
     /// was posed from (its targets become the first targets), `initial_poll` everything the
-    /// source's poll at time 0 delivered. `lift_m` raises every target (see [`lift_onto_floor`]).
+    /// source's poll at time 0 delivered. `grounding` puts the performance's floor on the
+    /// world's.
     pub(crate) fn new(
         name: String,
         index: usize,
@@ -154,12 +173,12 @@ impl DrivenCharacter {
         controller: KdController,
         source: Box<dyn LiveSource>,
         (first, initial_poll): (&Sample, SampleBuffer),
-        lift_m: Vec3,
+        grounding: Grounding,
     ) -> Self {
         let ground_y_m = 0.0;
         let n = character.bodies().len();
         let mut track = TargetTrack {
-            lift_m,
+            grounding: Some(grounding),
             ..TargetTrack::default()
         };
         track.set_from_pose(character.spec(), &first.pose);
@@ -200,6 +219,9 @@ impl DrivenCharacter {
             watchdog: Watchdog::new(WatchdogSettings::default()),
             health: SourceHealth::new(first.capture_time_s),
             time_offset_s: 0.0,
+            // 0.1 mm bins over ±0.5 m.
+            sole_heights_m: BinnedMedian::new(-0.5, 0.5, 10_000),
+            reference_frames_skipped: 0,
         }
     }
 
@@ -264,6 +286,7 @@ impl DrivenCharacter {
             }
             good += 1;
             std::mem::swap(&mut track.previous, &mut track.latest);
+            let lift_m = track.grounding.as_ref().map_or(0.0, Grounding::offset_m);
             track.set_from_pose(spec, pose);
             let capture_s = sample.capture_time_s + offset;
             let interval = capture_s - track.latest_time_s;
@@ -284,6 +307,7 @@ impl DrivenCharacter {
                     track.now_time_s = track.latest_time_s;
                     self.jumped = true;
                 }
+                track.observe_floor(spec, lift_m);
             }
             track.bridge();
         }
@@ -345,6 +369,15 @@ impl DrivenCharacter {
             rotations,
             self.track.now.joint_rotations.iter().skip(1).copied(),
         );
+        if let Some(g) = &self.track.grounding {
+            let segments = &self.state.segments;
+            let sole = g.lowest_sole_y(self.character.spec(), |s| {
+                segments.get(s).map(|s| (s.origin_m, s.rotation))
+            });
+            if let Some(y) = sole {
+                self.sole_heights_m.push(f64::from(y - self.ground_y_m));
+            }
+        }
         for s in &self.state.segments {
             self.max_body_speed_m_per_s = self
                 .max_body_speed_m_per_s
@@ -454,6 +487,13 @@ impl DrivenCharacter {
             watchdog_resets: self.watchdog.resets(),
             stale_seconds: self.stale_seconds(),
             samples_rejected: self.samples_rejected(),
+            ground_offset_m: self
+                .track
+                .grounding
+                .as_ref()
+                .map_or(0.0, |g| f64::from(g.ground_offset_m())),
+            sole_height_median_m: self.sole_heights_m.median(),
+            reference_frames_skipped: self.reference_frames_skipped,
         }
     }
 

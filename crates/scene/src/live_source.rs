@@ -88,5 +88,6 @@ pub(crate) fn open_udp(
         metres_per_unit,
         // A live stream has no end; one pass is the skeleton file's length (the default run).
         duration_s: clip.frame_time_s() * clip.frame_count().saturating_sub(1) as f64,
+        reference_frames_skipped: 0,
     })
 }

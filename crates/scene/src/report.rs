@@ -82,6 +82,17 @@ pub struct CharacterReport {
     /// Samples or datagrams rejected before they could drive the character, per reason.
     #[serde(default)]
     pub samples_rejected: crate::SampleRejections,
+    /// The height added to the performance so that its floor (the lowest sole of a still foot
+    /// over the last 2 s) lies on the ground, at the end of the run, metres (up positive;
+    /// `root.offset_m` comes on top).
+    #[serde(default)]
+    pub ground_offset_m: f64,
+    /// Median over the steps of the simulated soles' lowest point above the ground, metres.
+    #[serde(default)]
+    pub sole_height_median_m: f64,
+    /// T- or A-pose reference frames at the start of the clip that were skipped.
+    #[serde(default)]
+    pub reference_frames_skipped: u64,
 }
 
 impl Report {
@@ -144,6 +155,9 @@ mod tests {
                 watchdog_resets: 0,
                 stale_seconds: 0.0,
                 samples_rejected: crate::SampleRejections::default(),
+                ground_offset_m: -0.05,
+                sole_height_median_m: 0.001,
+                reference_frames_skipped: 1,
             }],
             sim_seconds: 1.0,
             physics_dt: 1.0 / 480.0,

@@ -2,7 +2,7 @@
 
 use kdcap_mocap::{
     ClipPlayback, Conditioned, ConditioningConfig, LiveSource, ReceiverAccess, UnitScale,
-    read_bvh_file,
+    read_bvh_file, reference_frames::without_leading_reference_frames,
 };
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance, Performer};
 
@@ -17,6 +17,9 @@ pub struct OpenedSource {
     pub metres_per_unit: f32,
     /// Length of the clip or script, seconds.
     pub duration_s: f64,
+    /// T- or A-pose reference frames dropped from the start of a clip (they never reach the
+    /// character, at any loop).
+    pub reference_frames_skipped: usize,
 }
 
 /// How a scene's file sources are conditioned: every check that counts rejected samples, but
@@ -64,6 +67,11 @@ pub fn open_source_with(
                 path: path.clone(),
                 reason: e.to_string(),
             })?;
+            let (clip, reference_frames_skipped) =
+                without_leading_reference_frames(clip).map_err(|e| SceneError::Source {
+                    path: path.clone(),
+                    reason: e.to_string(),
+                })?;
             let metres_per_unit = unit_scale
                 .unwrap_or_else(|| UnitScale::detect(clip.skeleton()).metres_per_unit as f32);
             let name = file_name(path);
@@ -76,6 +84,7 @@ pub fn open_source_with(
                 )),
                 metres_per_unit,
                 duration_s,
+                reference_frames_skipped,
             })
         }
     }
@@ -117,5 +126,6 @@ fn performer_source(
         )),
         metres_per_unit: unit_scale.unwrap_or(1.0),
         duration_s,
+        reference_frames_skipped: 0,
     })
 }

@@ -12,6 +12,7 @@ use kdcap_physics::{
 };
 
 use crate::driven::lift_onto_floor;
+use crate::grounding::Grounding;
 use crate::sources::{OpenedSource, open_source_with};
 use crate::{DrivenCharacter, Scene, SceneError, SourceSpec};
 
@@ -121,20 +122,11 @@ impl World {
         let mut longest_source_s: f64 = 0.0;
         for (i, (spec, opened)) in scene.characters.iter().zip(sources).enumerate() {
             longest_source_s = longest_source_s.max(opened.duration_s);
+            let reference_frames_skipped = opened.reference_frames_skipped as u64;
             let fail = |reason: String| SceneError::Character {
                 character: spec.name.clone(),
                 reason,
             };
-            let body = BodySpec::from_skeleton(
-                opened.source.skeleton(),
-                opened.metres_per_unit,
-                &BuildOptions {
-                    total_mass_kg: f64::from(spec.mass_kg),
-                    scale: spec.scale,
-                    ..BuildOptions::default()
-                },
-            )
-            .map_err(|e| fail(e.to_string()))?;
             let mut source = opened.source;
             let mut initial_poll = SampleBuffer::new();
             source.poll(0.0, &mut initial_poll);
@@ -144,7 +136,29 @@ impl World {
                 .find(|s| s.pose.is_finite())
                 .cloned()
                 .ok_or_else(|| fail("its source gave no pose at time 0".into()))?;
-            let mut layout = body.targets(&first.pose).poses;
+            // The first pose lays the soles out level under the feet as they stand in it.
+            let body = BodySpec::from_skeleton(
+                source.skeleton(),
+                opened.metres_per_unit,
+                &BuildOptions {
+                    total_mass_kg: f64::from(spec.mass_kg),
+                    scale: spec.scale,
+                    standing_pose: Some(first.pose.clone()),
+                    ..BuildOptions::default()
+                },
+            )
+            .map_err(|e| fail(e.to_string()))?;
+            let first_targets = body.targets(&first.pose);
+            let grounding = Grounding::new(
+                &body,
+                &first_targets,
+                first.capture_time_s,
+                spec.root.offset_m.y,
+            );
+            let mut layout = first_targets.poses;
+            for o in &mut layout.origins_m {
+                o.y += grounding.offset_m();
+            }
             let mut gains = options
                 .preset
                 .map_or_else(|| spec.gains(), GainPreset::gains);
@@ -180,8 +194,11 @@ impl World {
                 controller,
                 source,
                 (&first, initial_poll),
-                lift,
+                grounding,
             ));
+            if let Some(c) = characters.last_mut() {
+                c.reference_frames_skipped = reference_frames_skipped;
+            }
         }
         let mut registry = kdcap_contact::ColliderRegistry::new(&physics);
         for (i, c) in characters.iter().enumerate() {

@@ -115,6 +115,7 @@ impl Rig {
             source: Box::new(source),
             metres_per_unit: 1.0,
             duration_s: 60.0,
+            reference_frames_skipped: 0,
         };
         rig.world = World::from_scene_with_sources(&scene, &options, vec![opened]).unwrap();
         rig.standing_m = rig.world.characters[0].standing_pelvis_height_m();

@@ -158,6 +158,8 @@ pub fn replay_take(
         .map(|file| OpenedSource {
             metres_per_unit: file.header.metres_per_unit,
             duration_s: file.header.duration_s,
+            // The recorded samples start after any reference frames the recording skipped.
+            reference_frames_skipped: 0,
             source: Box::new(RecordedSource::new(file)),
         })
         .collect();
