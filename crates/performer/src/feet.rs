@@ -68,6 +68,9 @@ pub struct FootState {
 const AIR_LOAD: f32 = 0.02;
 /// How long a landed foot takes to take its share of the weight back, seconds.
 const LOAD_S: f32 = 0.15;
+/// The share of a move after which the foot stands over its new place (it only comes down
+/// after that): with the step's clearance of 7 cm the foot is still 1.9 cm up then.
+const ARRIVE_FRACTION: f32 = 0.85;
 
 impl FootTrack {
     /// A track that starts at `start` and has no moves yet.
@@ -151,7 +154,10 @@ impl FootTrack {
             };
         }
         let s = (t - next.start_s) / (next.end_s - next.start_s);
-        let mut place = before.lerp(next.to, smoothstep(s));
+        // The foot arrives over its place before it comes down: the last part of the arc only
+        // lowers it, so a landing foot does not slide in along the floor.
+        let mut place = before.lerp(next.to, smoothstep(s / ARRIVE_FRACTION));
+        place.lift_m = before.lift_m + (next.to.lift_m - before.lift_m) * smoothstep(s);
         place.lift_m += next.clearance_m * (std::f32::consts::PI * s).sin().powi(2);
         let moves_on_floor = next.to.xz == before.xz && before.lift_m <= 1.0e-4;
         FootState {

@@ -20,6 +20,9 @@ pub mod bounds {
     pub const PENETRATION_M: f32 = 0.005;
     /// The lowest foot point is never further above the floor than this (no floating), metres.
     pub const FLOAT_M: f32 = 0.01;
+    /// A landing foot within [`FLOAT_M`] of the floor moves less than this horizontally before
+    /// it plants (no sliding in), metres.
+    pub const LANDING_SLIDE_M: f32 = 0.03;
     /// Largest knee or elbow flexion, radians (150°).
     pub const HINGE_MAX_RAD: f32 = 2.62;
 }
@@ -39,6 +42,9 @@ pub struct Report {
     pub max_angular_speed_at: (usize, usize),
     /// Largest drift of a planted foot (ankle and ball) over a stance, metres.
     pub max_stance_drift_m: f32,
+    /// Largest horizontal distance a foot point (heel, ball, toe tip) travels while its foot
+    /// is within [`bounds::FLOAT_M`] of the floor just before a stance begins, metres.
+    pub max_landing_slide_m: f32,
     /// Lowest point of any foot (heel, ball, toe tip) below the floor, metres (positive: below).
     pub max_penetration_m: f32,
     /// Largest height of the lowest foot point (how far the body floats), metres.
@@ -83,6 +89,13 @@ impl Report {
         check(
             self.max_stance_drift_m < bounds::STANCE_DRIFT_M,
             format!("a planted foot drifts {} m", self.max_stance_drift_m),
+        );
+        check(
+            self.max_landing_slide_m < bounds::LANDING_SLIDE_M,
+            format!(
+                "a landing foot slides {} m within 1 cm of the floor",
+                self.max_landing_slide_m
+            ),
         );
         check(
             self.max_penetration_m < bounds::PENETRATION_M,
@@ -193,6 +206,14 @@ pub fn measure(
             }
         }
     }
+    let feet: Vec<[[Vec3; 3]; 2]> = worlds.iter().map(|w| foot_points(w, body)).collect();
+    for (side, ranges) in stances.iter().enumerate() {
+        for &(first, _) in ranges {
+            report.max_landing_slide_m = report
+                .max_landing_slide_m
+                .max(landing_slide_m(&feet, side, first));
+        }
+    }
     for (side, ranges) in stances.iter().enumerate() {
         for &(first, last) in ranges {
             let anchor = [
@@ -212,6 +233,25 @@ pub fn measure(
         }
     }
     report
+}
+
+/// How far (horizontally) side `side`'s foot points travel from the first of the frames just
+/// before `plant` in which the foot is within [`bounds::FLOAT_M`] of the floor, to `plant`.
+fn landing_slide_m(feet: &[[[Vec3; 3]; 2]], side: usize, plant: usize) -> f32 {
+    let Some(planted) = feet.get(plant) else {
+        return 0.0;
+    };
+    let near_floor =
+        |f: usize| feet[f][side].iter().fold(f32::INFINITY, |m, p| m.min(p.y)) <= bounds::FLOAT_M;
+    let mut start = plant;
+    while start > 0 && near_floor(start - 1) {
+        start -= 1;
+    }
+    feet[start][side]
+        .iter()
+        .zip(&planted[side])
+        .map(|(a, b)| Vec3::new(a.x - b.x, 0.0, a.z - b.z).length())
+        .fold(0.0, f32::max)
 }
 
 fn is_hinge(j: usize) -> bool {
