@@ -35,9 +35,13 @@ fn multiplier(kind: SegmentKind) -> f32 {
 }
 
 impl Standing {
-    fn new(solver_iterations: usize, joint_damping: f32) -> Self {
+    fn new(solver_iterations: usize, joint_damping: f32, boxes: bool) -> Self {
         let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-        let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
+        let options = BuildOptions {
+            boxes,
+            ..BuildOptions::default()
+        };
+        let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &options)
             .expect("stand-in skeleton builds");
         let mut targets = spec.targets(&Pose::rest(&skeleton));
         targets.translate(Vec3::Y * -spec.lowest_point_y_m(&targets.poses));
@@ -111,20 +115,23 @@ impl Standing {
 fn standing(c: &mut Criterion) {
     let mut group = c.benchmark_group("character_step");
     let friction = CharacterOptions::default().joint_damping_n_m_s_per_rad;
-    for (iterations, damping, suffix) in [
-        (4, friction, ""),
-        (4, 0.0, "_no_joint_friction"),
-        (2, friction, ""),
-        (1, friction, ""),
+    // `_capsules`: feet, toes and chest as capsules, as before their boxes (same run, for the
+    // ratio).
+    for (iterations, damping, boxes, suffix) in [
+        (4, friction, true, ""),
+        (4, 0.0, true, "_no_joint_friction"),
+        (2, friction, true, ""),
+        (2, friction, false, "_capsules"),
+        (1, friction, true, ""),
     ] {
-        let (tracking, separation) = Standing::new(iterations, damping).accuracy(960);
+        let (tracking, separation) = Standing::new(iterations, damping, boxes).accuracy(960);
         println!(
             "solver iterations {iterations}{suffix}: over 2 s standing, worst COM tracking \
              error {:.2} mm, worst joint separation {:.4} mm",
             tracking * 1e3,
             separation * 1e3
         );
-        let mut standing = Standing::new(iterations, damping);
+        let mut standing = Standing::new(iterations, damping, boxes);
         group.bench_function(
             format!("standing_both_servos_iter{iterations}{suffix}"),
             |b| {

@@ -106,7 +106,11 @@ pub(crate) fn build(
         bones.push(sole.unwrap_or(bone));
     }
 
-    let boxes = segment_boxes(&kinds, &bones, &soles, &world, &starts, height_m);
+    let boxes = if options.boxes {
+        segment_boxes(&kinds, &bones, &soles, &world, &starts, height_m)
+    } else {
+        vec![None; kinds.len()]
+    };
 
     let total_mass_kg = options.total_mass_kg * f64::from(options.scale).powi(3);
     let mut layout = SegmentPoses::default();
@@ -262,7 +266,8 @@ fn segment_boxes(
         .map(|k| starts.get(&k).map(|&j| world.positions[j]));
     if let (Some(c), [Some(left), Some(right)]) = (index(SegmentKind::Chest), shoulders) {
         let radius = SegmentKind::Chest.radius_fraction_of_height() * height_m;
-        boxes[c] = chest_box(bones[c], radius, [left, right]);
+        let arm = SegmentKind::LeftUpperArm.radius_fraction_of_height() * height_m;
+        boxes[c] = chest_box(bones[c], radius, [left, right], arm);
     }
     boxes
 }

@@ -142,7 +142,8 @@ impl Character {
                     ColliderBuilder::capsule_y(seg.capsule_half_height_m, seg.radius_m)
                 }
                 SegmentShape::Box { half_extents_m, .. } => {
-                    ColliderBuilder::cuboid(half_extents_m.x, half_extents_m.y, half_extents_m.z)
+                    let (inner, border) = crate::shapes::rounded(half_extents_m);
+                    ColliderBuilder::round_cuboid(inner.x, inner.y, inner.z, border)
                 }
             };
             let collider = rapier.colliders.insert_with_parent(

@@ -14,6 +14,9 @@ use crate::SegmentKind;
 const FOOT_BREADTH_FRACTION: f32 = 0.055;
 
 /// A segment's collision shape, centred on its centre of mass.
+///
+/// Boxes have rounded edges (30 % of the smallest half extent); their half extents are the
+/// outer ones.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SegmentShape {
     /// The capsule of [`crate::SegmentSpec::radius_m`],
@@ -87,19 +90,36 @@ pub(crate) fn toe_box(bone: [Vec3; 2], sole_y: f32, height_m: f32) -> Option<Wor
 }
 
 /// The chest box: along the chest's bone (`bone`, from its joint to the neck) and as deep as
-/// its capsule (`radius`), as wide as the two shoulder joints are apart, so the arms hang at
-/// its sides.
-pub(crate) fn chest_box(bone: [Vec3; 2], radius: f32, shoulders: [Vec3; 2]) -> Option<WorldBox> {
+/// its capsule (`radius`), reaching the upper arms' capsules where they hang from the two
+/// shoulder joints (`arm_radius` inside each), so the arms hang at its sides and a hand still
+/// fits under an arm.
+pub(crate) fn chest_box(
+    bone: [Vec3; 2],
+    radius: f32,
+    shoulders: [Vec3; 2],
+    arm_radius: f32,
+) -> Option<WorldBox> {
     let up = bone[1] - bone[0];
     let across = shoulders[0] - shoulders[1];
     let axis = up.try_normalize()?;
-    let half_width = 0.5 * (across - axis * across.dot(axis)).length();
+    let half_width = 0.5 * (across - axis * across.dot(axis)).length() - arm_radius;
     WorldBox::spanning(
         (bone[0] + bone[1]) * 0.5,
         across,
         up,
         Vec3::new(half_width.max(radius), 0.5 * up.length(), radius),
     )
+}
+
+/// How much of a box's smallest half extent its edges are rounded by: sharp corners of a light
+/// toe caught the floor and flicked it (a falling CMU character's toe reached 20 m/s).
+const BORDER_FRACTION: f32 = 0.3;
+
+/// A box of `half_extents` as rapier's rounded box: the inner box's half extents and the
+/// rounding radius (the outer extents stay `half_extents`).
+pub(crate) fn rounded(half_extents: Vec3) -> (Vec3, f32) {
+    let border = BORDER_FRACTION * half_extents.min_element();
+    (half_extents - Vec3::splat(border), border)
 }
 
 /// Principal moments of a solid box of `mass_kg` with `half_extents_m`, about its centre in

@@ -25,6 +25,9 @@ pub struct BuildOptions {
     /// there (mocap rest poses often pitch the feet unlike a standing foot: CMU's by about 10°
     /// less). Default: the reference pose.
     pub standing_pose: Option<Pose>,
+    /// Feet, toes and chest as boxes (default true); false keeps a capsule for every segment
+    /// (the shapes before the boxes, for comparisons).
+    pub boxes: bool,
 }
 
 impl Default for BuildOptions {
@@ -36,6 +39,7 @@ impl Default for BuildOptions {
             reference_pose: None,
             with_toes: true,
             standing_pose: None,
+            boxes: true,
         }
     }
 }
@@ -194,9 +198,11 @@ impl SegmentSpec {
                 (centre.y - axis.y.abs()) - self.radius_m
             }
             crate::SegmentShape::Box { half_extents_m, .. } => {
-                crate::shapes::box_corners(half_extents_m)
+                let (inner, border) = crate::shapes::rounded(half_extents_m);
+                crate::shapes::box_corners(inner)
                     .map(|c| (centre + to_world * c).y)
                     .fold(f32::INFINITY, f32::min)
+                    - border
             }
         }
     }

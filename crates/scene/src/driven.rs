@@ -491,7 +491,7 @@ impl DrivenCharacter {
                 .track
                 .grounding
                 .as_ref()
-                .map_or(0.0, |g| f64::from(g.ground_offset_m())),
+                .map_or(0.0, |g| f64::from(g.offset_m())),
             sole_height_median_m: self.sole_heights_m.median(),
             reference_frames_skipped: self.reference_frames_skipped,
         }

@@ -15,6 +15,9 @@ use kdcap_physics::{CharacterSpec, SegmentKind, Targets};
 pub const WINDOW_S: f64 = 2.0;
 /// A foot target slower than this stands still, m/s.
 const STILL_SPEED_M_PER_S: f32 = 0.15;
+/// A foot whose sole faces down within this of straight down stands flat, radians (30°): a
+/// kneeling performer's foot lies on its instep and says nothing about the floor.
+const FLAT_RAD: f32 = 0.52;
 /// How fast the applied offset follows the estimate, m/s (a foot planted later on a floor 1 cm
 /// away moves the body by 1 cm in 0.1 s).
 const FOLLOW_SPEED_M_PER_S: f32 = 0.1;
@@ -62,7 +65,7 @@ impl Grounding {
             .map(|side| grounding.sole_y(spec, first, side))
             .into_iter()
             .flatten()
-            .fold(f32::INFINITY, f32::min);
+            .fold(f32::INFINITY, |m, (y, _)| m.min(y));
         let lowest = if lowest.is_finite() {
             lowest
         } else {
@@ -73,15 +76,11 @@ impl Grounding {
         grounding
     }
 
-    /// The offset applied to the targets now (up positive), world metres.
+    /// The offset applied to the targets now (up positive), world metres: the report's
+    /// `ground_offset_m`. The samples carry the explicit offset already, so this is the
+    /// performance's own floor, negated.
     pub(crate) fn offset_m(&self) -> f32 {
         self.applied_m
-    }
-
-    /// The grounding part of the offset (without the explicit `root.offset_m.y`), metres: what
-    /// the report calls `ground_offset_m`.
-    pub(crate) fn ground_offset_m(&self) -> f32 {
-        self.applied_m - self.explicit_m
     }
 
     /// The offset the estimate asks for.
@@ -92,19 +91,19 @@ impl Grounding {
         )
     }
 
-    /// The lowest point of side `side`'s foot shape at `targets`, world y. The toes are left
-    /// out: a clip's toe rotations are its least reliable (CMU's point into the floor in a
-    /// crouch on the balls of the feet).
-    fn sole_y(&self, spec: &CharacterSpec, targets: &Targets, side: usize) -> Option<f32> {
+    /// The lowest point of side `side`'s foot shape at `targets`, world y, and whether the
+    /// foot stands flat. The toes are left out: a clip's toe rotations are its least reliable
+    /// (CMU's point into the floor in a crouch on the balls of the feet).
+    fn sole_y(&self, spec: &CharacterSpec, targets: &Targets, side: usize) -> Option<(f32, bool)> {
         let foot = self.feet[side].0?;
-        let pose = |s: usize| {
-            Some((
-                *targets.poses.origins_m.get(s)?,
-                *targets.poses.rotations.get(s)?,
-            ))
-        };
-        let (origin, rotation) = pose(foot)?;
-        Some(spec.segments.get(foot)?.lowest_point_y_m(origin, rotation))
+        let origin = *targets.poses.origins_m.get(foot)?;
+        let rotation = *targets.poses.rotations.get(foot)?;
+        let seg = spec.segments.get(foot)?;
+        let up = rotation * seg.shape_in_body() * Vec3::Y;
+        Some((
+            seg.lowest_point_y_m(origin, rotation),
+            up.angle_between(Vec3::Y) < FLAT_RAD,
+        ))
     }
 
     fn side_sole_y(
@@ -156,14 +155,11 @@ impl Grounding {
                     .get(s)
                     .is_some_and(|v| v.is_finite() && v.length() < STILL_SPEED_M_PER_S)
             });
-            let Some(y) = self
-                .sole_y(spec, targets, side)
-                .map(|y| y - lifted_m)
-                .filter(|y| y.is_finite())
-            else {
+            let Some((y, flat)) = self.sole_y(spec, targets, side) else {
                 continue;
             };
-            if !still || foot.is_none() {
+            let y = y - lifted_m;
+            if !(still && flat && y.is_finite()) {
                 continue;
             }
             let slot = &mut self.buckets[now_bucket.rem_euclid(BUCKETS as i64) as usize];

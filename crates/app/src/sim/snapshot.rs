@@ -31,6 +31,10 @@ pub struct BodyView {
     pub bone: [Vec3; 2],
     /// Capsule radius, metres.
     pub radius: f32,
+    /// The collision box of a foot, toe or chest, centred on `position`: half extents
+    /// (metres) and its rotation in the body frame (`rotation` turns that into the world);
+    /// `None` for a capsule.
+    pub box_shape: Option<(Vec3, Quat)>,
     /// The kinematic servo multiplier the simulation uses for this body now.
     pub multiplier: f32,
     /// Force the controller applied to this body in the last step, newtons.

@@ -159,6 +159,13 @@ fn fill_character(c: &DrivenCharacter, view: &mut CharacterView) {
             rotation: s.rotation,
             bone: segment.bone_in_body_m.map(|p| s.origin_m + s.rotation * p),
             radius: segment.radius_m,
+            box_shape: match segment.shape {
+                kdcap_physics::SegmentShape::Box {
+                    half_extents_m,
+                    rotation,
+                } => Some((half_extents_m, rotation)),
+                kdcap_physics::SegmentShape::Capsule => None,
+            },
             multiplier: controller.multipliers.get(i),
             force: pull,
         });

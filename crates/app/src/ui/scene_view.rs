@@ -107,7 +107,14 @@ fn push_object(object: &ObjectView, out: &mut DrawList) {
 fn push_character(index: usize, c: &CharacterView, options: ViewOptions, out: &mut DrawList) {
     let material = Material::from_color(character_color(index));
     for body in &c.bodies {
-        out.push_capsule_between(body.bone[0], body.bone[1], body.radius, material);
+        match body.box_shape {
+            Some((half_extents_m, in_body)) => out.push_primitive(
+                Shape::Box { half_extents_m },
+                Mat4::from_rotation_translation(body.rotation * in_body, body.position),
+                material,
+            ),
+            None => out.push_capsule_between(body.bone[0], body.bone[1], body.radius, material),
+        }
         if options.servo_forces && body.force.length_squared() > 1e-6 {
             out.push_arrow(
                 body.position,
@@ -197,6 +204,7 @@ mod tests {
             rotation: Quat::IDENTITY,
             bone: [Vec3::new(0.0, 0.9, 0.0), Vec3::new(0.0, 1.1, 0.0)],
             radius: 0.1,
+            box_shape: None,
             multiplier: 1.0,
             force: Vec3::new(0.0, 100.0, 0.0),
         };
