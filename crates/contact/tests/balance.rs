@@ -9,9 +9,9 @@ use kdcap_contact::{ColliderOwner, convex_hull_into, polygon_area};
 use kdcap_physics::SegmentKind;
 use support::Rig;
 
-/// The footprint of the feet as geometry gives it: the ends of the foot and toe capsules'
-/// axes that rest on the floor (the capsule's bottom within 2 mm of it), projected onto it,
-/// and their hull.
+/// The footprint of the feet as geometry gives it: the corners of the foot and toe boxes'
+/// inner (unrounded) boxes that rest on the floor (within 2 mm of it, less the rounding),
+/// projected onto it, and their hull.
 fn feet_footprint(rig: &Rig) -> (Vec<Vec2>, f32) {
     let mut points = Vec::new();
     let poses = rig.character.poses(&rig.world);
@@ -25,10 +25,14 @@ fn feet_footprint(rig: &Rig) -> (Vec<Vec2>, f32) {
             continue;
         };
         let seg = &rig.character.spec().segments[s];
-        let axis = seg.capsule_in_body * Vec3::Y * seg.capsule_half_height_m;
-        for end in [seg.com_in_body_m + axis, seg.com_in_body_m - axis] {
-            let world = poses.origins_m[s] + poses.rotations[s] * end;
-            if world.y - seg.radius_m < 0.002 {
+        let (inner, border) = seg.shape.rounded_box().expect("feet and toes are boxes");
+        let to_body = seg.shape_in_body();
+        for i in 0..8 {
+            let sign = |bit: u32| if i & (1 << bit) == 0 { -1.0 } else { 1.0 };
+            let corner = inner * Vec3::new(sign(0), sign(1), sign(2));
+            let world =
+                poses.origins_m[s] + poses.rotations[s] * (seg.com_in_body_m + to_body * corner);
+            if world.y - border < 0.002 {
                 points.push(Vec2::new(world.x, world.z));
             }
         }

@@ -9,7 +9,7 @@ use rapier3d::prelude::{
 };
 
 use crate::body_inertia::CachedInertia;
-use crate::{CharacterSpec, PhysicsWorld, SegmentPoses, SegmentShape, TargetVelocities};
+use crate::{CharacterSpec, PhysicsWorld, SegmentPoses, TargetVelocities};
 
 /// How a character takes part in the simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -137,12 +137,9 @@ impl Character {
                 CharacterRole::Simulated => InteractionGroups::all(),
                 CharacterRole::Ghost => InteractionGroups::none(),
             };
-            let shape = match seg.shape {
-                SegmentShape::Capsule => {
-                    ColliderBuilder::capsule_y(seg.capsule_half_height_m, seg.radius_m)
-                }
-                SegmentShape::Box { half_extents_m, .. } => {
-                    let (inner, border) = crate::shapes::rounded(half_extents_m);
+            let shape = match seg.shape.rounded_box() {
+                None => ColliderBuilder::capsule_y(seg.capsule_half_height_m, seg.radius_m),
+                Some((inner, border)) => {
                     ColliderBuilder::round_cuboid(inner.x, inner.y, inner.z, border)
                 }
             };

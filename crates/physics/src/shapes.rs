@@ -32,6 +32,17 @@ pub enum SegmentShape {
     },
 }
 
+impl SegmentShape {
+    /// A box as rapier's rounded box: the inner box's half extents and the rounding radius
+    /// (the outer extents are `half_extents_m`); `None` for a capsule.
+    pub fn rounded_box(&self) -> Option<(Vec3, f32)> {
+        match self {
+            Self::Box { half_extents_m, .. } => Some(rounded(*half_extents_m)),
+            Self::Capsule => None,
+        }
+    }
+}
+
 /// A box in the world of the reference pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct WorldBox {
@@ -117,7 +128,7 @@ const BORDER_FRACTION: f32 = 0.3;
 
 /// A box of `half_extents` as rapier's rounded box: the inner box's half extents and the
 /// rounding radius (the outer extents stay `half_extents`).
-pub(crate) fn rounded(half_extents: Vec3) -> (Vec3, f32) {
+fn rounded(half_extents: Vec3) -> (Vec3, f32) {
     let border = BORDER_FRACTION * half_extents.min_element();
     (half_extents - Vec3::splat(border), border)
 }

@@ -192,13 +192,12 @@ impl SegmentSpec {
     pub fn lowest_point_y_m(&self, origin: Vec3, rotation: Quat) -> f32 {
         let centre = origin + rotation * self.com_in_body_m;
         let to_world = rotation * self.shape_in_body();
-        match self.shape {
-            crate::SegmentShape::Capsule => {
+        match self.shape.rounded_box() {
+            None => {
                 let axis = to_world * Vec3::Y * self.capsule_half_height_m;
                 (centre.y - axis.y.abs()) - self.radius_m
             }
-            crate::SegmentShape::Box { half_extents_m, .. } => {
-                let (inner, border) = crate::shapes::rounded(half_extents_m);
+            Some((inner, border)) => {
                 crate::shapes::box_corners(inner)
                     .map(|c| (centre + to_world * c).y)
                     .fold(f32::INFINITY, f32::min)
