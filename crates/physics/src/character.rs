@@ -137,9 +137,15 @@ impl Character {
                 CharacterRole::Simulated => InteractionGroups::all(),
                 CharacterRole::Ghost => InteractionGroups::none(),
             };
+            let shape = match seg.shape.rounded_box() {
+                None => ColliderBuilder::capsule_y(seg.capsule_half_height_m, seg.radius_m),
+                Some((inner, border)) => {
+                    ColliderBuilder::round_cuboid(inner.x, inner.y, inner.z, border)
+                }
+            };
             let collider = rapier.colliders.insert_with_parent(
-                ColliderBuilder::capsule_y(seg.capsule_half_height_m, seg.radius_m)
-                    .position(Pose::from_parts(seg.com_in_body_m, seg.capsule_in_body))
+                shape
+                    .position(Pose::from_parts(seg.com_in_body_m, seg.shape_in_body()))
                     .mass_properties(mass)
                     .friction(options.friction)
                     .collision_groups(groups)

@@ -5,7 +5,9 @@ use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{Bridge, LiveSource, Pose, Sample, SampleBuffer, WorldPose};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
+use crate::binned_median::BinnedMedian;
 use crate::fall::{FallDetector, Posture};
+use crate::grounding::Grounding;
 use crate::source_health::SourceHealth;
 use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
 
@@ -18,10 +20,9 @@ const MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S: f32 = 15.0;
 /// toe (a CMU walk at scale 1.8 reaches 14 m/s).
 const MAX_PLAUSIBLE_BODY_SPEED_M_PER_S: f32 = 30.0;
 
-/// How far to raise a performance so that the character's lowest capsule point, posed at
-/// `layout`, rests on the floor y = 0 instead of sinking below it (mocap puts the foot and toe
-/// joints on the floor; the capsules around them reach a radius lower). Only lifts, by at most
-/// 10 cm, so a performance that starts in the air stays there.
+/// How far to raise a character whose lowest point is at `lowest_point_y_m` so that it is not
+/// in the floor y = 0 (placing a body, never the performance: that is [`Grounding`]'s). Only
+/// lifts, by at most 10 cm.
 pub(crate) fn lift_onto_floor(lowest_point_y_m: f32) -> Vec3 {
     Vec3::Y * (-lowest_point_y_m).clamp(0.0, 0.1)
 }
@@ -49,15 +50,14 @@ struct TargetTrack {
     fk_scratch: WorldPose,
     /// Storage for the pose being bridged (kept to reuse its vectors).
     fk_pose_scratch: Pose,
-    /// Added to every target position: lifts the performance so that the capsules' soles, not
-    /// the mocap joints, stand on the floor.
-    lift_m: Vec3,
     /// Re-anchors and eases in the source's discontinuities.
     bridge: Bridge,
     /// The latest sample's pose as bridged (what `latest` was computed from).
     bridged_pose: Pose,
     /// The latest accepted sample's sequence number.
     last_sequence: u64,
+    /// Added to every target's height: puts the performance's floor on the world's.
+    grounding: Option<Grounding>,
 }
 
 impl TargetTrack {
@@ -116,6 +116,7 @@ impl TargetTrack {
             interval.max(0.0)
         };
         std::mem::swap(&mut self.previous, &mut self.latest);
+        let lift_m = self.grounding.as_ref().map_or(0.0, Grounding::offset_m);
         let mut pose = std::mem::take(&mut self.fk_pose_scratch);
         pose.clone_from(&sample.pose);
         self.bridge.apply(capture_s, &mut pose);
@@ -158,6 +159,9 @@ impl TargetTrack {
             self.frame_interval_s = interval;
         }
         self.latest_time_s = capture_s;
+        if interval > 0.0 {
+            self.observe_floor(spec, lift_m);
+        }
         self.fk_pose_scratch = std::mem::replace(&mut self.bridged_pose, pose);
         self.bridge();
         bridged
@@ -165,15 +169,29 @@ impl TargetTrack {
 
     fn set_from_pose(&mut self, spec: &kdcap_physics::CharacterSpec, pose: &kdcap_mocap::Pose) {
         spec.targets_into(pose, &mut self.fk_scratch, &mut self.latest);
-        if self.lift_m != Vec3::ZERO {
+        let lift = Vec3::Y * self.grounding.as_ref().map_or(0.0, Grounding::offset_m);
+        if lift != Vec3::ZERO {
             for p in self
                 .latest
                 .com_m
                 .iter_mut()
                 .chain(self.latest.poses.origins_m.iter_mut())
             {
-                *p += self.lift_m;
+                *p += lift;
             }
+        }
+    }
+
+    /// Takes the latest sample (lifted by `lift_m`) into the floor estimate.
+    fn observe_floor(&mut self, spec: &kdcap_physics::CharacterSpec, lift_m: f32) {
+        if let Some(g) = &mut self.grounding {
+            g.observe(
+                spec,
+                &self.latest,
+                &self.velocities.com_m_per_s,
+                lift_m,
+                self.latest_time_s,
+            );
         }
     }
 }
@@ -213,6 +231,10 @@ pub struct DrivenCharacter {
     /// The source's delay, seconds (a `TimeOffset` command): it is polled at `now − offset`
     /// and its samples are read `offset` later.
     pub(crate) time_offset_s: f64,
+    /// The simulated soles' lowest point above the ground after every step, m.
+    sole_heights_m: BinnedMedian,
+    /// Leading reference frames (T- or A-pose) its clip skipped.
+    pub(crate) reference_frames_skipped: u64,
 }
 
 impl std::fmt::Debug for DrivenCharacter {
@@ -227,7 +249,8 @@ impl std::fmt::Debug for DrivenCharacter {
 impl DrivenCharacter {
     /// Wraps an inserted `character` driven by `source`; `first` is the sample the character
     /// was posed from (its targets become the first targets), `initial_poll` everything the
-    /// source's poll at time 0 delivered. `lift_m` raises every target (see [`lift_onto_floor`]).
+    /// source's poll at time 0 delivered. `grounding` puts the performance's floor on the
+    /// world's.
     pub(crate) fn new(
         name: String,
         index: usize,
@@ -235,12 +258,12 @@ impl DrivenCharacter {
         controller: KdController,
         source: Box<dyn LiveSource>,
         (first, initial_poll): (&Sample, SampleBuffer),
-        lift_m: Vec3,
+        grounding: Grounding,
     ) -> Self {
         let ground_y_m = 0.0;
         let n = character.bodies().len();
         let mut track = TargetTrack {
-            lift_m,
+            grounding: Some(grounding),
             ..TargetTrack::default()
         };
         track.set_from_pose(character.spec(), &first.pose);
@@ -283,6 +306,9 @@ impl DrivenCharacter {
             watchdog: Watchdog::new(WatchdogSettings::default()),
             health: SourceHealth::new(first.capture_time_s),
             time_offset_s: 0.0,
+            // 0.1 mm bins over ±0.5 m.
+            sole_heights_m: BinnedMedian::new(-0.5, 0.5, 10_000),
+            reference_frames_skipped: 0,
         }
     }
 
@@ -402,6 +428,15 @@ impl DrivenCharacter {
             rotations,
             self.track.now.joint_rotations.iter().skip(1).copied(),
         );
+        if let Some(g) = &self.track.grounding {
+            let segments = &self.state.segments;
+            let sole = g.lowest_sole_y(self.character.spec(), |s| {
+                segments.get(s).map(|s| (s.origin_m, s.rotation))
+            });
+            if let Some(y) = sole {
+                self.sole_heights_m.push(f64::from(y - self.ground_y_m));
+            }
+        }
         for s in &self.state.segments {
             self.max_body_speed_m_per_s = self
                 .max_body_speed_m_per_s
@@ -520,6 +555,13 @@ impl DrivenCharacter {
             samples_rejected: self.samples_rejected(),
             samples_accepted: self.samples_accepted,
             discontinuities_bridged: self.discontinuities_bridged(),
+            ground_offset_m: self
+                .track
+                .grounding
+                .as_ref()
+                .map_or(0.0, |g| f64::from(g.offset_m())),
+            sole_height_median_m: self.sole_heights_m.median(),
+            reference_frames_skipped: self.reference_frames_skipped,
         }
     }
 

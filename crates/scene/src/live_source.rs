@@ -97,6 +97,7 @@ pub(crate) fn open_udp(
         metres_per_unit,
         // A live stream has no end; one pass is the skeleton file's length (the default run).
         duration_s: clip.frame_time_s() * clip.frame_count().saturating_sub(1) as f64,
+        reference_frames_skipped: 0,
     })
 }
 
@@ -131,5 +132,6 @@ pub(crate) fn open_vmc(port: u16, access: &ReceiverAccess) -> Result<OpenedSourc
         metres_per_unit: 1.0,
         // A live stream has no end; one pass is the stand-in performance's length.
         duration_s: clip.frame_time_s() * clip.frame_count().saturating_sub(1) as f64,
+        reference_frames_skipped: 0,
     })
 }

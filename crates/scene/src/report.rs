@@ -93,6 +93,17 @@ pub struct CharacterReport {
     /// seams, restarts, switched sources, gaps, jumps no performer makes in one frame.
     #[serde(default)]
     pub discontinuities_bridged: u64,
+    /// The height added to the performance so that its floor (the lowest sole of a still foot
+    /// over the last 2 s) lies on the ground, at the end of the run, metres (up positive;
+    /// `root.offset_m` comes on top).
+    #[serde(default)]
+    pub ground_offset_m: f64,
+    /// Median over the steps of the simulated soles' lowest point above the ground, metres.
+    #[serde(default)]
+    pub sole_height_median_m: f64,
+    /// T- or A-pose reference frames at the start of the clip that were skipped.
+    #[serde(default)]
+    pub reference_frames_skipped: u64,
 }
 
 impl Report {
@@ -158,6 +169,9 @@ mod tests {
                 samples_accepted: 0,
                 discontinuities_bridged: 0,
                 joints: 0,
+                ground_offset_m: -0.05,
+                sole_height_median_m: 0.001,
+                reference_frames_skipped: 1,
             }],
             sim_seconds: 1.0,
             physics_dt: 1.0 / 480.0,
@@ -215,6 +229,7 @@ mod tests {
                 "fell",
                 "fell_at_s",
                 "grasps",
+                "ground_offset_m",
                 "impacts",
                 "joint_rms_rad",
                 "joints",
@@ -222,9 +237,11 @@ mod tests {
                 "name",
                 "nan_events",
                 "pelvis_max_height_m",
+                "reference_frames_skipped",
                 "root_rms_m",
                 "samples_accepted",
                 "samples_rejected",
+                "sole_height_median_m",
                 "stale_seconds",
                 "support_area_m2_median",
                 "tracking_max_m",

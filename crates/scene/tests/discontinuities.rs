@@ -149,6 +149,7 @@ fn a_jumping_or_restarting_stream_is_bridged_not_teleported() {
         }),
         metres_per_unit: 1.0,
         duration_s: 3.0,
+        reference_frames_skipped: 0,
     };
     let scene = scene("default");
     let mut world =
