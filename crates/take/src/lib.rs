@@ -17,6 +17,9 @@
 //!   ([`ObjectsGltf`], [`ShapeMesh`]);
 //! - `report.json` — the run's [`kdcap_scene::Report`], written at the end.
 //!
+//! A take starts at a SMPTE [`Timecode`] (`HH:MM:SS:FF`, the UTC time of day at the take's
+//! frame rate).
+//!
 //! Everything is written incrementally by [`TakeRecorder`] and flushed at least every
 //! [`FLUSH_SIM_S`] of simulated time or [`FLUSH_WALL_S`] of wall time, whichever comes first,
 //! so a killed run loses at most the last half second. Write errors are values handed to an
@@ -54,6 +57,7 @@ mod recorder;
 mod samples;
 mod session;
 mod shapes;
+mod timecode;
 
 pub use bvh_stream::{BvhStream, FRAMES_FIELD_DIGITS};
 pub use error::TakeError;
@@ -69,3 +73,4 @@ pub use samples::{
 };
 pub use session::{ReplayChanges, RunOutcome, TakeContents, replay_take, run_scene};
 pub use shapes::ShapeMesh;
+pub use timecode::{MAX_TIMECODE_FPS, Timecode, TimecodeError};
