@@ -12,7 +12,7 @@
 //! whose joints are the character's segments.
 //!
 //! [`Mannequin::build`] gives a [`Mannequin`]: one closed surface of revolution per segment
-//! around its capsule (outward normals), in model space at the rest pose, every vertex bound
+//! around its capsule (a limb's lengthened to a ball over its joint: [`Segment::surface`]; outward normals), in model space at the rest pose, every vertex bound
 //! to at most four joints whose weights sum to 1. Near a joint the weights blend smoothly
 //! from the parent segment to the child (a smoothstep across a slab about the joint, as wide
 //! as the thinner of the two capsules, fading out away from the joint), so a bent elbow or

@@ -21,7 +21,7 @@ pub struct Mannequin {
     pub positions: Vec<Vec3>,
     /// Unit outward normals, one per vertex.
     pub normals: Vec<Vec3>,
-    /// Up to four joint (segment) indices per vertex; unused slots have weight 0.
+    /// Up to four joint (segment) indices per vertex; unused slots hold joint 0 with weight 0.
     pub joints: Vec<[u16; 4]>,
     /// The weights of `joints`, summing to 1, largest first.
     pub weights: Vec<[f32; 4]>,
@@ -58,9 +58,10 @@ impl Mannequin {
         Ok(mesh)
     }
 
-    /// A surface of revolution about the capsule's axis, from its lower pole to its upper one.
+    /// A surface of revolution about the [`Segment::surface`] capsule's axis, from its lower
+    /// pole to its upper one.
     fn add_capsule(&mut self, segment: &Segment) {
-        let c = segment.capsule;
+        let c = segment.surface();
         let to_model = segment.rest_rotation * c.rotation;
         let origin = segment.rest_translation + segment.rest_rotation * c.centre;
         let base = self.positions.len() as u32;

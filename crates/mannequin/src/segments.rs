@@ -38,11 +38,42 @@ impl Segment {
         Mat4::from_rotation_translation(self.rest_rotation, self.rest_translation)
     }
 
-    /// The capsule's centre in model space at the rest pose.
+    /// The capsule the mannequin's surface is made around: the segment's, except that an end
+    /// which reaches its joint with the parent (a limb's, the head's) is lengthened by the
+    /// radius, so the half sphere is centred on the joint and covers it as a ball joint
+    /// covers a mannequin's, instead of pinching the surface to a point there.
+    pub fn surface(&self) -> Capsule {
+        let c = self.capsule;
+        if self.parent.is_none() {
+            return c;
+        }
+        let axis = c.rotation * Vec3::Y;
+        let reach = c.half_height + c.radius;
+        // The segment frame's origin is the joint with the parent.
+        let ends = [c.centre - axis * reach, c.centre + axis * reach];
+        let Some(sign) = [-1.0_f32, 1.0]
+            .into_iter()
+            .zip(ends)
+            .find(|(_, end)| end.length() < JOINT_END_RADII * c.radius)
+            .map(|(sign, _)| sign)
+        else {
+            return c;
+        };
+        Capsule {
+            centre: c.centre + axis * (sign * 0.5 * c.radius),
+            half_height: c.half_height + 0.5 * c.radius,
+            ..c
+        }
+    }
+
+    /// The surface capsule's centre in model space at the rest pose.
     pub(crate) fn rest_centre(&self) -> Vec3 {
-        self.rest_translation + self.rest_rotation * self.capsule.centre
+        self.rest_translation + self.rest_rotation * self.surface().centre
     }
 }
+
+/// How close to the joint, in radii, a capsule's end counts as reaching it.
+const JOINT_END_RADII: f32 = 0.5;
 
 /// Why segments make no mannequin.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

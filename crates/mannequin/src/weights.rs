@@ -106,16 +106,19 @@ pub(crate) fn bind(
 }
 
 /// The four largest influences, normalised to sum to 1 (the largest takes the rounding
-/// rest); unused slots repeat the strongest joint with weight 0.
+/// rest); unused slots, and influences of weight 0, hold joint 0 with weight 0 (as glTF
+/// wants them).
 fn strongest(influences: &mut [(usize, f32)]) -> ([u16; 4], [f32; 4]) {
     influences.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
     let kept = &influences[..influences.len().min(MAX_INFLUENCES)];
     let total: f32 = kept.iter().map(|(_, w)| w).sum();
-    let mut joints = [kept[0].0 as u16; 4];
+    let mut joints = [0_u16; 4];
     let mut weights = [0.0_f32; 4];
-    for (slot, &(joint, weight)) in kept.iter().enumerate().skip(1) {
-        joints[slot] = joint as u16;
-        weights[slot] = weight / total;
+    for (slot, &(joint, weight)) in kept.iter().enumerate() {
+        if slot == 0 || weight > 0.0 {
+            joints[slot] = joint as u16;
+            weights[slot] = weight / total;
+        }
     }
     weights[0] = 1.0 - weights[1..].iter().sum::<f32>();
     (joints, weights)

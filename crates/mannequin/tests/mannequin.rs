@@ -43,6 +43,10 @@ fn check(spec: &CharacterSpec) -> Mannequin {
         assert!(w.windows(2).all(|p| p[0] >= p[1]), "vertex {v}: {w:?}");
         assert!(w[0] > 0.0);
         assert!(j.iter().all(|&i| usize::from(i) < segments.len()));
+        assert!(
+            (0..4).all(|k| w[k] > 0.0 || j[k] == 0),
+            "vertex {v}: {j:?} {w:?}"
+        );
         let used: Vec<u16> = (0..4).filter(|&k| w[k] > 0.0).map(|k| j[k]).collect();
         let mut distinct = used.clone();
         distinct.dedup();
@@ -72,7 +76,7 @@ fn check(spec: &CharacterSpec) -> Mannequin {
     // normal points away from its capsule's axis.
     for (s, part) in mesh.parts.iter().enumerate() {
         let seg = &segments[s];
-        let c = seg.capsule;
+        let c = seg.surface();
         let centre = seg.rest_translation + seg.rest_rotation * c.centre;
         let axis = seg.rest_rotation * c.rotation * Vec3::Y;
         let mut volume = 0.0_f64;
@@ -136,6 +140,34 @@ fn the_standin_mannequin_is_bound_closed_and_outward() {
         (top - bottom - spec.height_m).abs() < 0.1 * spec.height_m,
         "{top} {bottom}"
     );
+}
+
+#[test]
+fn limb_surfaces_end_in_a_ball_on_their_joint() {
+    let segments = segments_of(&standin());
+    for name in [
+        "left_forearm",
+        "right_shin",
+        "left_upper_arm",
+        "right_thigh",
+        "head",
+    ] {
+        let s = segments.iter().find(|s| s.name == name).unwrap();
+        let (c, surface) = (s.capsule, s.surface());
+        assert!(
+            (surface.half_height - c.half_height - 0.5 * c.radius).abs() < 1e-6,
+            "{name}"
+        );
+        let axis = surface.rotation * Vec3::Y;
+        let ball = [-1.0, 1.0].map(|sign| surface.centre + axis * sign * surface.half_height);
+        let nearest = ball.iter().map(|b| b.length()).fold(f32::MAX, f32::min);
+        assert!(nearest < 1e-4, "{name}: ball {nearest} m from the joint");
+    }
+    // The pelvis (no parent) and the feet (heel behind the ankle) keep their capsules.
+    for name in ["pelvis", "left_foot"] {
+        let s = segments.iter().find(|s| s.name == name).unwrap();
+        assert_eq!(s.surface(), s.capsule, "{name}");
+    }
 }
 
 #[test]
