@@ -355,3 +355,18 @@ fn accepted_variations() {
     // The non-root joint's position channels replace its OFFSET.
     assert_eq!(clip.pose(1).translations[1], glam::Vec3::new(5.0, 6.0, 7.0));
 }
+
+#[test]
+fn comment_lines_are_skipped_and_their_line_numbers_kept() {
+    let commented = VALID.replacen(
+        "HIERARCHY\n",
+        "HIERARCHY\n# start timecode 10:00:00:00 at 120 fps\n",
+        1,
+    );
+    let clip = parse_bvh(&commented).unwrap();
+    assert_eq!(clip, parse_bvh(VALID).unwrap());
+    // An error after the comment still names its line.
+    let broken = commented.replacen("OFFSET 0 12 0", "OFFSET 0 x 0", 1);
+    let message = parse_bvh(&broken).unwrap_err().to_string();
+    assert!(message.starts_with("9:"), "{message}");
+}

@@ -57,7 +57,8 @@ impl<'a> Lexer<'a> {
         self.bytes.len() - self.pos
     }
 
-    /// Skips all whitespace, newlines included.
+    /// Skips all whitespace, newlines included, and comments: a `#` where a token would
+    /// start comments out the rest of its line (a take's BVH names its start timecode so).
     #[inline]
     pub fn skip_space(&mut self) {
         while let Some(&byte) = self.bytes.get(self.pos) {
@@ -67,6 +68,10 @@ impl<'a> Lexer<'a> {
                 self.line_start = self.pos;
             } else if is_space(byte) {
                 self.pos += 1;
+            } else if byte == b'#' {
+                while self.bytes.get(self.pos).is_some_and(|&b| b != b'\n') {
+                    self.pos += 1;
+                }
             } else {
                 break;
             }
