@@ -239,7 +239,7 @@ fn tampered_takes_are_refused_naming_the_file_and_force_replays() {
             "format",
             "format: ",
             "format: 9",
-            "take format 9; this kdcap reads format 2",
+            "take format 9; this kdcap reads formats 2 to 3",
         ),
         (
             "outside",

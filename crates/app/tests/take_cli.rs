@@ -43,14 +43,27 @@ fn record_then_replay_gives_the_same_bytes_and_set_changes_them() {
         "--report",
         text(&r1),
     ]));
-    ok(&kdcap(&[
+    let replayed = kdcap(&[
         "replay",
         text(&take),
         "--record",
         text(&again),
         "--report",
         text(&r2),
-    ]));
+    ]);
+    ok(&replayed);
+    // The replay names the take's start timecode.
+    let start = TakeContents::read(&take)
+        .unwrap()
+        .manifest
+        .start_timecode
+        .unwrap();
+    let said = String::from_utf8_lossy(&replayed.stderr);
+    assert!(
+        said.contains(&format!("start timecode {start} at 120 fps")),
+        "{said}"
+    );
+    // The changed replay writes its BVH in centimetres (the stand-in's skeleton is in metres).
     ok(&kdcap(&[
         "replay",
         text(&take),
@@ -58,6 +71,8 @@ fn record_then_replay_gives_the_same_bytes_and_set_changes_them() {
         "kp=40,dq=5",
         "--record",
         text(&changed),
+        "--bvh-units",
+        "cm",
         "--report",
         text(&r3),
     ]));
@@ -75,10 +90,17 @@ fn record_then_replay_gives_the_same_bytes_and_set_changes_them() {
         "a plain replay writes the same BVH"
     );
     assert!(bvh(&take) != bvh(&changed), "other gains, other motion");
-    assert_eq!(
-        read_bvh_file(take.join("actor.bvh")).unwrap().frame_count(),
-        361
-    );
+    let metres = read_bvh_file(take.join("actor.bvh")).unwrap();
+    assert_eq!(metres.frame_count(), 361);
+    let centimetres = read_bvh_file(changed.join("actor.bvh")).unwrap();
+    for (m, cm) in metres
+        .skeleton()
+        .joints
+        .iter()
+        .zip(&centimetres.skeleton().joints)
+    {
+        assert!((m.offset * 100.0).distance(cm.offset) < 1e-4, "{}", m.name);
+    }
 }
 
 #[test]
@@ -130,7 +152,7 @@ fn a_take_killed_mid_run_reads_back_with_at_most_a_second_missing() {
     // The glTF names no more bytes than its files hold, and its keys trail the BVH by at
     // most a flush.
     let gltf: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(take.join("objects.gltf")).unwrap()).unwrap();
+        serde_json::from_slice(&std::fs::read(take.join(kdcap_take::TAKE_GLTF)).unwrap()).unwrap();
     for buffer in gltf["buffers"].as_array().unwrap() {
         let file = take.join(buffer["uri"].as_str().unwrap());
         let on_disk = std::fs::metadata(&file).unwrap().len();

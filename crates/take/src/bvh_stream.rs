@@ -26,6 +26,9 @@ pub struct BvhStream {
     frames_written: u64,
     frames_field_at: Option<u64>,
     text: String,
+    start_of_day_s: Option<f64>,
+    /// Every length is written multiplied by this (1: the skeleton's own units).
+    length_scale: f64,
 }
 
 impl BvhStream {
@@ -43,6 +46,8 @@ impl BvhStream {
             frames_written: 0,
             frames_field_at: None,
             text: String::new(),
+            start_of_day_s: None,
+            length_scale: 1.0,
         })
     }
 
@@ -51,6 +56,24 @@ impl BvhStream {
         if frame_time_s.is_finite() && frame_time_s > 0.0 {
             self.frame_time_s.get_or_insert(frame_time_s);
         }
+    }
+
+    /// Names the take's start in the header, a comment line after `HIERARCHY`: UTC `seconds`
+    /// since midnight as a SMPTE timecode at the file's frame rate (set before the header is
+    /// written, at the first flush that knows the frame time).
+    pub fn set_start_of_day(&mut self, seconds: f64) {
+        self.start_of_day_s = Some(seconds);
+    }
+
+    /// Writes every length (offsets, end sites, position channels) multiplied by `scale`
+    /// (set before the first flush): `100` turns a metre skeleton's BVH into centimetres.
+    pub fn set_length_scale(&mut self, scale: f64) {
+        self.length_scale = scale;
+    }
+
+    /// The frame time, once set.
+    pub fn frame_time_s(&self) -> Option<f64> {
+        self.frame_time_s
     }
 
     /// Whether the frame time is set.
@@ -81,6 +104,17 @@ impl BvhStream {
     /// Writes the queued frames and patches the frame count. Before the frame time is known
     /// nothing is written unless `closing`, where `fallback_frame_time_s` is used.
     pub fn flush(&mut self, closing: bool, fallback_frame_time_s: f64) -> Result<(), TakeError> {
+        self.flush_with(closing, fallback_frame_time_s, |_, _| {})
+    }
+
+    /// [`BvhStream::flush`], handing `written` the frames it writes and their frame time
+    /// before writing them (the take's glTF keys the same frames).
+    pub fn flush_with(
+        &mut self,
+        closing: bool,
+        fallback_frame_time_s: f64,
+        written: impl FnOnce(&[Pose], f64),
+    ) -> Result<(), TakeError> {
         if self.frames_field_at.is_none() {
             let frame_time_s = match (self.frame_time_s, closing) {
                 (Some(t), _) => t,
@@ -93,7 +127,9 @@ impl BvhStream {
             return Ok(());
         }
         let frame_time_s = self.frame_time_s.unwrap_or(fallback_frame_time_s);
+        written(&self.pending, frame_time_s);
         let clip = Clip::from_poses(self.skeleton.clone(), frame_time_s, &self.pending)
+            .and_then(|clip| self.scaled(clip))
             .map_err(|e| TakeError::format(&self.path, e.to_string()))?;
         self.text.clear();
         if clip.channel_count() > 0 {
@@ -121,13 +157,38 @@ impl BvhStream {
         Ok(())
     }
 
+    /// `clip` in the file's units.
+    fn scaled(&self, clip: Clip) -> Result<Clip, kdcap_mocap::ClipError> {
+        if self.length_scale == 1.0 {
+            Ok(clip)
+        } else {
+            clip.scaled(self.length_scale)
+        }
+    }
+
     fn write_header(&mut self, frame_time_s: f64) -> Result<(), TakeError> {
         self.frame_time_s = Some(frame_time_s);
         let empty = Clip::new(self.skeleton.clone(), frame_time_s, Vec::new())
+            .and_then(|clip| self.scaled(clip))
             .map_err(|e| TakeError::format(&self.path, e.to_string()))?;
         let text = to_bvh_string(&empty);
         let hierarchy_end = text.rfind("MOTION\n").map_or(text.len(), |i| i + 7);
         let mut header = text[..hierarchy_end].to_owned();
+        let timecode = self.start_of_day_s.and_then(|s| {
+            crate::timecode_fps(frame_time_s)
+                .and_then(|fps| crate::Timecode::from_seconds_of_day(s, fps).ok())
+        });
+        if let Some(t) = timecode
+            && let Some(after) = header.find("HIERARCHY\n").map(|i| i + 10)
+        {
+            header.insert_str(
+                after,
+                &format!(
+                    "# kdcap take start timecode {t} at {} fps (UTC time of day)\n",
+                    t.fps()
+                ),
+            );
+        }
         header.push_str("Frames: ");
         let field_at = header.len() as u64;
         let _ = writeln!(

@@ -26,7 +26,7 @@ pub enum TakeError {
         reason: String,
     },
     /// `run.ron` names a take format this version does not read.
-    #[error("{}: take format {found}; this kdcap reads format {TAKE_FORMAT} (and 1 with --force)", path.display())]
+    #[error("{}: take format {found}; this kdcap reads formats 2 to {TAKE_FORMAT} (and 1 with --force)", path.display())]
     UnknownFormat {
         /// `run.ron`.
         path: PathBuf,

@@ -12,9 +12,11 @@
 //! - `commands.ron` — every command applied, with its step ([`RecordedCommand`]);
 //! - `<character>.bvh` — the simulated motion on the input skeleton, at the source's frame
 //!   rate on the simulation clock ([`MotionConverter`], [`BvhStream`]);
-//! - `objects.gltf` with `objects/*.bin` — the scene objects as glTF nodes with meshes and
-//!   one animation (translation, rotation) keyed with the first character's BVH frames
-//!   ([`ObjectsGltf`], [`ShapeMesh`]);
+//! - `take.gltf` with `characters/*.bin` and `objects/*.bin` — the take as one glTF scene:
+//!   every character as its skeleton's nodes with a skin and the mannequin mesh
+//!   ([`kdcap_mannequin`]), animated at its BVH frames (every joint's rotation, the root's
+//!   translation), and the scene objects as nodes with meshes, keyed with the first
+//!   character's BVH frames ([`TakeGltf`], [`ShapeMesh`]);
 //! - `report.json` — the run's [`kdcap_scene::Report`], written at the end.
 //!
 //! A take starts at a SMPTE [`Timecode`] (`HH:MM:SS:FF`, the UTC time of day at the take's
@@ -62,15 +64,19 @@ mod timecode;
 pub use bvh_stream::{BvhStream, FRAMES_FIELD_DIGITS};
 pub use error::TakeError;
 pub use frame_grid::{FALLBACK_FRAME_TIME_S, FRAME_TIME_WAIT_S};
-pub use gltf_out::ObjectsGltf;
+pub use gltf_out::{GltfCharacter, TAKE_GLTF, TakeGltf};
 pub use integrity::{FileDigest, Integrity, MAX_COMMANDS_BYTES, MAX_RON_BYTES, MAX_SAMPLES_BYTES};
-pub use manifest::{RecordedCommand, RecordedOptions, TAKE_FORMAT, TakeCharacter, TakeManifest};
+pub use manifest::{
+    BvhUnits, RecordedCommand, RecordedOptions, TAKE_FORMAT, TakeCharacter, TakeManifest,
+};
 pub use motion::MotionConverter;
 pub use recorder::{FLUSH_SIM_S, FLUSH_WALL_S, TakeRecorder, TakeSetup, TakeSummary};
 pub use samples::{
     RecordedPoll, RecordedSource, SAMPLES_MAGIC, SAMPLES_VERSION, SamplesFile, SamplesWriter,
     SourceHeader,
 };
-pub use session::{ReplayChanges, RunOutcome, TakeContents, replay_take, run_scene};
+pub use session::{
+    ReplayChanges, RunOutcome, TakeContents, replay_take, run_scene, run_scene_with_units,
+};
 pub use shapes::ShapeMesh;
-pub use timecode::{MAX_TIMECODE_FPS, Timecode, TimecodeError};
+pub use timecode::{MAX_TIMECODE_FPS, Timecode, TimecodeError, timecode_fps, utc_seconds_of_day};

@@ -6,13 +6,14 @@ use kdcap_kd::{DampingMode, GainPreset, ServoMode};
 use kdcap_scene::{Command, CommandList, PathRule, RunOptions, TimedCommand};
 use serde::{Deserialize, Serialize};
 
-use crate::TakeError;
 use crate::integrity::FileDigest;
+use crate::{TakeError, Timecode};
 
-/// The version of the take layout this crate writes and reads (2: `run.ron` lists the
-/// SHA-256 of every file a replay reads; 1, without them, is read only with
-/// [`crate::Integrity::Trust`]).
-pub const TAKE_FORMAT: u32 = 2;
+/// The version of the take layout this crate writes and reads (3: `run.ron` gives the start
+/// timecode and the glTF is `take.gltf` with the characters; 2, without a timecode, reads the
+/// same, its start timecode unknown; 2 and 3 list the SHA-256 of every file a replay reads;
+/// 1, without them, is read only with [`crate::Integrity::Trust`]).
+pub const TAKE_FORMAT: u32 = 3;
 
 /// `run.ron`: everything besides the scene file and the inputs that a replay needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -35,6 +36,40 @@ pub struct TakeManifest {
     /// as of the last flush; none in a format 1 take.
     #[serde(default)]
     pub files: Vec<FileDigest>,
+    /// The UTC time of day the recording started at, SMPTE at the take's frame rate (its
+    /// first character's BVH rate); written once that rate is known, so a take killed before
+    /// has none, and none in takes of format 1 and 2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_timecode: Option<Timecode>,
+    /// The length unit of the take's BVH files (written only when not the default).
+    #[serde(default, skip_serializing_if = "BvhUnits::is_source")]
+    pub bvh_units: BvhUnits,
+}
+
+/// The length unit of a take's BVH files.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BvhUnits {
+    /// The input skeleton's own unit (metres for the stand-in, CMU's inch-based unit…).
+    #[default]
+    Source,
+    /// Centimetres, as MotionBuilder reads BVH: the input skeleton's lengths × its metres per
+    /// unit × 100.
+    Centimetres,
+}
+
+impl BvhUnits {
+    /// Whether it is the default, [`BvhUnits::Source`].
+    pub fn is_source(&self) -> bool {
+        *self == Self::Source
+    }
+
+    /// The factor from skeleton units of `metres_per_unit` metres to these units.
+    pub fn factor(self, metres_per_unit: f32) -> f64 {
+        match self {
+            Self::Source => 1.0,
+            Self::Centimetres => f64::from(metres_per_unit) * 100.0,
+        }
+    }
 }
 
 /// Just the format number of a `run.ron`, read before the rest (whose fields depend on it).
@@ -250,6 +285,8 @@ mod tests {
                 file_stem: "a_b".into(),
             }],
             files: vec![FileDigest::of("scene.ron", b"()")],
+            start_timecode: Some(Timecode::parse("09:59:58:119", 120).unwrap()),
+            bvh_units: BvhUnits::Centimetres,
         };
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("run.ron");

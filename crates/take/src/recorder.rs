@@ -10,14 +10,14 @@ use kdcap_scene::{Report, RunObserver, TimedCommand, World};
 
 use crate::bvh_stream::BvhStream;
 use crate::frame_grid::FrameGrid;
-use crate::gltf_out::ObjectsGltf;
+use crate::gltf_out::{GltfCharacter, TakeGltf};
 use crate::integrity::FileDigest;
 use crate::manifest::{
     RecordedCommand, TAKE_FORMAT, TakeCharacter, TakeManifest, file_stem, to_ron, write_atomically,
 };
 use crate::motion::MotionConverter;
 use crate::samples::{SamplesWriter, SourceHeader};
-use crate::{RecordedOptions, TakeError};
+use crate::{BvhUnits, RecordedOptions, TakeError, Timecode, timecode_fps, utc_seconds_of_day};
 
 /// Simulated seconds between flushes at most.
 pub const FLUSH_SIM_S: f64 = 0.5;
@@ -41,6 +41,11 @@ pub struct TakeSetup {
     /// Per character in scene order: metres per skeleton unit (before the character's
     /// scale) and the length of one pass through its source, seconds.
     pub sources: Vec<(f32, f64)>,
+    /// The take's start timecode where it is given (a replay keeps its take's); `None`: the
+    /// UTC time of day when the recorder is created, at the take's rate once known.
+    pub start_timecode: Option<Timecode>,
+    /// The length unit of the take's BVH files.
+    pub bvh_units: BvhUnits,
 }
 
 impl TakeSetup {
@@ -74,6 +79,8 @@ impl TakeSetup {
                 .iter()
                 .map(|s| (s.metres_per_unit, s.duration_s))
                 .collect(),
+            start_timecode: None,
+            bvh_units: BvhUnits::Source,
         })
     }
 }
@@ -113,7 +120,7 @@ struct CharacterTake {
 pub struct TakeRecorder {
     dir: PathBuf,
     characters: Vec<CharacterTake>,
-    objects: ObjectsGltf,
+    gltf: TakeGltf,
     commands: Vec<RecordedCommand>,
     commands_written: Option<usize>,
     /// The digests of `scene.ron` and of `commands.ron` as last written.
@@ -125,6 +132,8 @@ pub struct TakeRecorder {
     recorded_s: f64,
     /// Object keys due so far on the first character's grid.
     object_keys: u64,
+    /// UTC seconds since midnight when the take started (its timecode's, in a replay).
+    start_of_day_s: f64,
     dt_s: f64,
     last_flush_sim_s: f64,
     last_flush_wall_s: f64,
@@ -170,6 +179,10 @@ impl TakeRecorder {
         std::fs::write(&scene_copy, &setup.scene_text)
             .map_err(|e| TakeError::io(&scene_copy, e))?;
         let scene_digest = FileDigest::of("scene.ron", setup.scene_text.as_bytes());
+        let start_of_day_s = setup.start_timecode.map_or_else(
+            || utc_seconds_of_day(std::time::SystemTime::now()),
+            Timecode::seconds_of_day,
+        );
         let manifest = TakeManifest {
             format: TAKE_FORMAT,
             scene_file: setup.scene_file.clone(),
@@ -178,6 +191,8 @@ impl TakeRecorder {
             options: setup.options.clone(),
             characters: names.clone(),
             files: Vec::new(),
+            start_timecode: setup.start_timecode,
+            bvh_units: setup.bvh_units,
         };
         write_manifest(dir, &manifest)?;
         let mut characters = Vec::with_capacity(world.characters.len());
@@ -193,9 +208,12 @@ impl TakeRecorder {
             };
             let samples_path = dir.join(TakeManifest::samples_file(name));
             let bvh_path = dir.join(format!("{}.bvh", name.file_stem));
+            let mut bvh = BvhStream::create(&bvh_path, &spec.skeleton)?;
+            bvh.set_start_of_day(start_of_day_s);
+            bvh.set_length_scale(setup.bvh_units.factor(metres_per_unit));
             characters.push(CharacterTake {
                 samples: SamplesWriter::create(&samples_path, &header)?,
-                bvh: BvhStream::create(&bvh_path, &spec.skeleton)?,
+                bvh,
                 converter: MotionConverter::new(spec),
                 input: kdcap_mocap::Pose::rest(&spec.skeleton),
                 grid: FrameGrid::new(world.dt_s()),
@@ -203,10 +221,21 @@ impl TakeRecorder {
                 spec: spec.clone(),
             });
         }
+        let gltf_characters: Vec<GltfCharacter<'_>> = world
+            .characters
+            .iter()
+            .zip(&names)
+            .map(|(c, n)| GltfCharacter {
+                name: &n.name,
+                file_stem: &n.file_stem,
+                spec: c.character.spec(),
+            })
+            .collect();
+        let gltf = TakeGltf::create(dir, &gltf_characters)?;
         let mut recorder = Self {
             dir: dir.to_owned(),
             characters,
-            objects: ObjectsGltf::create(dir)?,
+            gltf,
             commands: Vec::new(),
             commands_written: None,
             scene_digest,
@@ -214,6 +243,7 @@ impl TakeRecorder {
             manifest,
             recorded_s: world.time_s(),
             object_keys: 0,
+            start_of_day_s,
             dt_s: world.dt_s(),
             last_flush_sim_s: world.time_s(),
             last_flush_wall_s: monotonic_now_s(),
@@ -239,6 +269,18 @@ impl TakeRecorder {
     /// The error that stopped the recording, if any.
     pub fn error(&self) -> Option<&TakeError> {
         self.error.as_ref()
+    }
+
+    /// The take's start timecode: the UTC time of day it started at, at its rate (its first
+    /// character's BVH rate), once that is known.
+    pub fn start_timecode(&self) -> Option<Timecode> {
+        self.manifest.start_timecode
+    }
+
+    /// UTC seconds since midnight when the take started (the start of its timecode's frame
+    /// in a replay).
+    pub fn start_time_of_day_s(&self) -> f64 {
+        self.start_of_day_s
     }
 
     /// Whether the recording is still going (no error so far).
@@ -377,7 +419,7 @@ impl TakeRecorder {
             while due(self.object_keys) {
                 self.object_keys += 1;
             }
-            self.objects.record(world)?;
+            self.gltf.record_objects(world)?;
         }
         Ok(())
     }
@@ -404,11 +446,29 @@ impl TakeRecorder {
     }
 
     fn flush_now(&mut self, closing: bool) -> Result<(), TakeError> {
-        for c in &mut self.characters {
+        let written_timecode = self.manifest.start_timecode;
+        for (i, c) in self.characters.iter_mut().enumerate() {
             c.samples.flush()?;
-            c.bvh.flush(closing, self.dt_s)?;
+            let gltf = &mut self.gltf;
+            c.bvh
+                .flush_with(closing, self.dt_s, |frames, frame_time_s| {
+                    gltf.push_frames(i, frames, frame_time_s);
+                })?;
         }
-        self.objects.flush()?;
+        if self.manifest.start_timecode.is_none()
+            && let Some(t) = self.characters.first().and_then(|c| c.bvh.frame_time_s())
+        {
+            self.manifest.start_timecode = timecode_fps(t)
+                .and_then(|fps| Timecode::from_seconds_of_day(self.start_of_day_s, fps).ok());
+        }
+        if let Some(t) = self.manifest.start_timecode {
+            self.gltf.set_extras(serde_json::json!({
+                "start_timecode": t.to_string(),
+                "timecode_fps": t.fps(),
+                "timecode_clock": "UTC time of day",
+            }));
+        }
+        self.gltf.flush()?;
         let mut files = vec![self.scene_digest.clone()];
         if self.commands_written != Some(self.commands.len()) {
             let path = self.dir.join("commands.ron");
@@ -422,7 +482,10 @@ impl TakeRecorder {
             files.push(c.samples.digest(&TakeManifest::samples_file(name)));
         }
         // Last: what run.ron vouches for is on disk before it.
-        if self.manifest.seconds != self.recorded_s || self.manifest.files != files {
+        if self.manifest.seconds != self.recorded_s
+            || self.manifest.files != files
+            || self.manifest.start_timecode != written_timecode
+        {
             self.manifest.seconds = self.recorded_s;
             self.manifest.files = files;
             write_manifest(&self.dir, &self.manifest)?;

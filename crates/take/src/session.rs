@@ -8,13 +8,13 @@ use kdcap_scene::{
     run_world_observed,
 };
 
-use crate::TakeError;
 use crate::integrity::{
     Extent, Integrity, MAX_COMMANDS_BYTES, MAX_RON_BYTES, read_limited, read_vouched,
 };
 use crate::manifest::{RecordedCommand, TakeManifest, parse_ron};
 use crate::recorder::{TakeRecorder, TakeSetup, TakeSummary};
 use crate::samples::{RecordedSource, SamplesFile};
+use crate::{BvhUnits, TakeError, Timecode};
 
 /// A finished run, with or without a take.
 #[derive(Debug)]
@@ -26,6 +26,9 @@ pub struct RunOutcome {
     /// The take written, or the error that stopped its recording (the run itself went on);
     /// `None` without recording.
     pub take: Option<Result<TakeSummary, TakeError>>,
+    /// A replay's: the start timecode of the take replayed (`None` for a take recorded before
+    /// takes carried one, or killed before its rate was known); a recording's: its own.
+    pub start_timecode: Option<Timecode>,
 }
 
 /// What a replay changes.
@@ -39,6 +42,8 @@ pub struct ReplayChanges {
     pub record: Option<PathBuf>,
     /// Whether the take's files must match their SHA-256 (`kdcap replay --force` trusts them).
     pub integrity: Integrity,
+    /// The length unit of the new take's BVH files, in place of the take's.
+    pub bvh_units: Option<BvhUnits>,
 }
 
 /// A take folder read back.
@@ -106,7 +111,27 @@ pub fn run_scene(
     record: Option<&Path>,
     on_error: impl FnMut(&TakeError) + Send + 'static,
 ) -> Result<RunOutcome, TakeError> {
-    let setup = TakeSetup::for_run(scene_file, options, 0.0, &[])?;
+    run_scene_with_units(
+        scene_file,
+        options,
+        commands,
+        record,
+        BvhUnits::Source,
+        on_error,
+    )
+}
+
+/// [`run_scene`], the take's BVH files in `bvh_units`.
+pub fn run_scene_with_units(
+    scene_file: &Path,
+    options: &RunOptions,
+    commands: &CommandList,
+    record: Option<&Path>,
+    bvh_units: BvhUnits,
+    on_error: impl FnMut(&TakeError) + Send + 'static,
+) -> Result<RunOutcome, TakeError> {
+    let mut setup = TakeSetup::for_run(scene_file, options, 0.0, &[])?;
+    setup.bvh_units = bvh_units;
     let scene = Scene::parse_with(
         &setup.scene_text,
         scene_file,
@@ -172,6 +197,8 @@ pub fn replay_take(
         options: options.clone(),
         seconds: 0.0,
         sources: Vec::new(),
+        start_timecode: manifest.start_timecode,
+        bvh_units: changes.bvh_units.unwrap_or(manifest.bvh_units),
     };
     let run_options = options.to_run(manifest.seconds);
     run_with_sources(
@@ -220,15 +247,18 @@ fn run_with_sources(
             world,
             report,
             take: None,
+            start_timecode: setup.start_timecode,
         });
     };
     let mut recorder = TakeRecorder::create(dir, &setup, &world)?;
     recorder.set_error_handler(on_error);
     let report = run_world_observed(&mut world, seconds, commands, &mut recorder);
+    let start_timecode = recorder.start_timecode();
     let take = recorder.finish(&report);
     Ok(RunOutcome {
         world,
         report,
         take: Some(take),
+        start_timecode,
     })
 }

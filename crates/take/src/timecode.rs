@@ -16,6 +16,25 @@ const DAY_S: u64 = 86_400;
 /// The highest frame rate a timecode takes (frames fit three digits).
 pub const MAX_TIMECODE_FPS: u32 = 999;
 
+/// How far below a frame boundary a time still counts as that frame, in frames: more than the
+/// rounding of `frame / fps * fps` in f64, far less than a frame.
+const FRAME_TOLERANCE: f64 = 1e-6;
+
+/// The whole frame rate of a frame interval (`1/120` s → 120), if it is one timecode takes.
+pub fn timecode_fps(frame_time_s: f64) -> Option<u32> {
+    let fps = (1.0 / frame_time_s).round();
+    (fps.is_finite() && (1.0..=f64::from(MAX_TIMECODE_FPS)).contains(&fps)).then_some(fps as u32)
+}
+
+/// UTC seconds since midnight at `time`, in `[0, 86400)`; a clock before 1970 reads as
+/// midnight.
+pub fn utc_seconds_of_day(time: SystemTime) -> f64 {
+    let since_epoch = time
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .unwrap_or_default();
+    (since_epoch.as_secs() % DAY_S) as f64 + f64::from(since_epoch.subsec_nanos()) * 1e-9
+}
+
 /// A time of day in whole frames at `fps` frames per second, shown as `HH:MM:SS:FF`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "TimecodeRecord", into = "TimecodeRecord")]
@@ -48,24 +67,21 @@ pub enum TimecodeError {
 
 impl Timecode {
     /// The timecode of `seconds` since midnight at `fps`: the frame that is showing then
-    /// (rounded down).
+    /// (rounded down, less a millionth of a frame, so the start of a frame read back from
+    /// [`Timecode::seconds_of_day`] is that frame again).
     pub fn from_seconds_of_day(seconds: f64, fps: u32) -> Result<Self, TimecodeError> {
         check_rate(fps)?;
         if !(0.0..DAY_S as f64).contains(&seconds) {
             return Err(TimecodeError::TimeOfDay(seconds));
         }
-        let frame_of_day = ((seconds * f64::from(fps)).floor() as u64).min(day_frames(fps) - 1);
+        let frames = (seconds * f64::from(fps) + FRAME_TOLERANCE).floor() as u64;
+        let frame_of_day = frames.min(day_frames(fps) - 1);
         Ok(Self { frame_of_day, fps })
     }
 
     /// The UTC time of day of `time` at `fps`; a clock before 1970 reads as midnight.
     pub fn at_utc(time: SystemTime, fps: u32) -> Result<Self, TimecodeError> {
-        let since_epoch = time
-            .duration_since(SystemTime::UNIX_EPOCH)
-            .unwrap_or_default();
-        let seconds =
-            (since_epoch.as_secs() % DAY_S) as f64 + f64::from(since_epoch.subsec_nanos()) * 1e-9;
-        Self::from_seconds_of_day(seconds, fps)
+        Self::from_seconds_of_day(utc_seconds_of_day(time), fps)
     }
 
     /// The UTC time of day now, at `fps`.
@@ -235,9 +251,30 @@ mod tests {
         let t = Timecode::from_seconds_of_day(3661.5, 30).unwrap();
         assert_eq!(t.to_string(), "01:01:01:15");
         // Just before a frame boundary is still the earlier frame.
-        let t = Timecode::from_seconds_of_day(1.0 - 1e-9, 24).unwrap();
+        let t = Timecode::from_seconds_of_day(1.0 - 1e-5, 24).unwrap();
         assert_eq!(t.to_string(), "00:00:00:23");
         assert_eq!(t.seconds_of_day(), 23.0 / 24.0);
+        // Every frame's start reads back as that frame, at any rate.
+        for fps in [24, 25, 30, 60, 120, 999] {
+            for frame in [0, 1, 7, 12_345, 86_399 * u64::from(fps) + 3] {
+                let t = Timecode::parse(
+                    &Timecode::from_seconds_of_day(0.0, fps)
+                        .unwrap()
+                        .after_seconds(frame as f64 / f64::from(fps) + 1e-9)
+                        .to_string(),
+                    fps,
+                )
+                .unwrap();
+                assert_eq!(
+                    Timecode::from_seconds_of_day(t.seconds_of_day(), fps),
+                    Ok(t)
+                );
+            }
+        }
+        assert_eq!(timecode_fps(1.0 / 120.0), Some(120));
+        assert_eq!(timecode_fps(0.0333), Some(30));
+        assert_eq!(timecode_fps(0.0), None);
+        assert_eq!(timecode_fps(10.0), None);
         let last = Timecode::from_seconds_of_day(86_400.0 - 1e-6, 120).unwrap();
         assert_eq!(last.to_string(), "23:59:59:119");
         let noon = SystemTime::UNIX_EPOCH + Duration::from_millis(3 * 86_400_000 + 43_200_250);

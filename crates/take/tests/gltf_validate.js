@@ -22,7 +22,8 @@ validator
   })
   .then((report) => {
     console.log(JSON.stringify(report, null, 1));
-    process.exit(report.issues.numErrors > 0 ? 1 : 0);
+    // Not process.exit: it cuts a long report short on a pipe.
+    process.exitCode = report.issues.numErrors > 0 ? 1 : 0;
   })
   .catch((error) => {
     console.error(error);

@@ -113,13 +113,13 @@ fn an_unknown_format_is_refused_even_when_forced() {
     let tmp = tempfile::tempdir().unwrap();
     let take = tmp.path().join("take");
     record(&take);
-    edit_manifest(&take, |t| t.replacen("format: 2,", "format: 7,", 1));
+    edit_manifest(&take, |t| t.replacen("format: 3,", "format: 7,", 1));
     for integrity in [Integrity::Verify, Integrity::Trust] {
         let err = replay_error(&take, integrity);
         assert_eq!(
             err.to_string(),
             format!(
-                "{}: take format 7; this kdcap reads format 2 (and 1 with --force)",
+                "{}: take format 7; this kdcap reads formats 2 to 3 (and 1 with --force)",
                 take.join("run.ron").display()
             )
         );
@@ -220,4 +220,21 @@ fn a_samples_file_that_never_ends_is_refused() {
             kdcap_take::MAX_SAMPLES_BYTES
         )
     );
+}
+
+#[test]
+fn a_format_2_take_without_a_timecode_replays_verified() {
+    let tmp = tempfile::tempdir().unwrap();
+    let take = tmp.path().join("take");
+    record(&take);
+    // What a format 2 take's run.ron is: no start timecode.
+    edit_manifest(&take, |t| {
+        let start = t.find("    start_timecode: ").unwrap();
+        let end = start + t[start..].find(")),\n").unwrap() + 4;
+        format!("{}{}", &t[..start], &t[end..]).replacen("format: 3,", "format: 2,", 1)
+    });
+    let manifest = TakeContents::read(&take).unwrap().manifest;
+    assert_eq!((manifest.format, manifest.start_timecode), (2, None));
+    let outcome = replay_take(&take, &ReplayChanges::default(), |_| {}).unwrap();
+    assert_eq!(outcome.start_timecode, None);
 }

@@ -195,14 +195,16 @@ fn a_take_with_objects_replays_to_the_same_gltf_bytes() {
     let replayed = replay_into(&take, &again);
     assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
     assert_eq!(replayed.report.objects, recorded.report.objects);
-    let mut files = vec!["objects.gltf".to_owned()];
-    for entry in std::fs::read_dir(take.join("objects")).unwrap() {
-        files.push(format!(
-            "objects/{}",
-            entry.unwrap().file_name().to_string_lossy()
-        ));
+    let mut files = vec![kdcap_take::TAKE_GLTF.to_owned()];
+    for folder in ["objects", "characters"] {
+        for entry in std::fs::read_dir(take.join(folder)).unwrap() {
+            files.push(format!(
+                "{folder}/{}",
+                entry.unwrap().file_name().to_string_lossy()
+            ));
+        }
     }
-    assert!(files.len() > 4, "{files:?}");
+    assert!(files.len() > 4 + 21, "{files:?}");
     for file in &files {
         assert!(
             read(take.join(file)) == read(again.join(file)),
@@ -210,16 +212,29 @@ fn a_take_with_objects_replays_to_the_same_gltf_bytes() {
         );
     }
     // The ball moves: its translations are not all the same.
-    let doc: serde_json::Value = serde_json::from_slice(&read(take.join("objects.gltf"))).unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_slice(&read(take.join(kdcap_take::TAKE_GLTF))).unwrap();
+    // The objects' nodes are those with a mesh and no skin, in the order of their files.
     let ball = doc["nodes"]
         .as_array()
         .unwrap()
         .iter()
+        .filter(|n| n.get("mesh").is_some() && n.get("skin").is_none())
         .position(|n| n["name"] == "ball")
         .unwrap();
     let bin = read(take.join(format!("objects/{ball}.translations.bin")));
     assert_eq!(bin.len(), 241 * 12);
     assert!(bin[..12] != bin[bin.len() - 12..], "the ball never moved");
+    // Its rope (1.35 m) is a capsule of unit length stretched between its ends: never longer
+    // than the rope, taut while the ball hangs.
+    let scales = read(take.join(format!("objects/{ball}.rope.scales.bin")));
+    assert_eq!(scales.len(), 241 * 12);
+    let lengths: Vec<f32> = scales
+        .chunks_exact(12)
+        .map(|s| f32::from_le_bytes(s[4..8].try_into().unwrap()))
+        .collect();
+    assert!(lengths.iter().all(|l| *l > 0.5 && *l <= 1.35 + 0.01), "{lengths:?}");
+    assert!((lengths[0] - 1.35).abs() < 0.05, "{}", lengths[0]);
 }
 
 #[test]
@@ -314,4 +329,49 @@ fn two_characters_get_their_own_inputs_and_bvh_and_replay_bit_for_bit() {
             assert_eq!(clip.frame_count(), 121, "{scene}: {}", c.name);
         }
     }
+}
+
+#[test]
+fn a_take_carries_its_start_timecode_in_run_ron_bvh_and_gltf_and_its_replay_keeps_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (take, again) = (tmp.path().join("take"), tmp.path().join("again"));
+    let before = kdcap_take::utc_seconds_of_day(std::time::SystemTime::now());
+    let recorded = common::record("default.ron", 1.0, &take);
+    let after = kdcap_take::utc_seconds_of_day(std::time::SystemTime::now());
+    let start = TakeContents::read(&take)
+        .unwrap()
+        .manifest
+        .start_timecode
+        .unwrap();
+    assert_eq!(recorded.start_timecode, Some(start));
+    // The time of day the recording started, at the stand-in's 120 Hz (past midnight the
+    // clock wrapped between the two readings).
+    assert_eq!(start.fps(), 120);
+    let at = start.seconds_of_day();
+    assert!(
+        (before - 1.0 / 120.0..=after).contains(&at) || after < before,
+        "{before} ≤ {at} ≤ {after}"
+    );
+    let bvh = String::from_utf8(read(take.join("actor.bvh"))).unwrap();
+    let line = format!("# kdcap take start timecode {start} at 120 fps (UTC time of day)");
+    assert_eq!(bvh.lines().nth(1), Some(line.as_str()), "{}", &bvh[..80]);
+    // The BVH still reads, here and in the take's own reader.
+    assert_eq!(
+        read_bvh_file(take.join("actor.bvh")).unwrap().frame_count(),
+        121
+    );
+    let gltf: serde_json::Value =
+        serde_json::from_slice(&read(take.join(kdcap_take::TAKE_GLTF))).unwrap();
+    assert_eq!(gltf["extras"]["start_timecode"], start.to_string());
+    assert_eq!(gltf["extras"]["timecode_fps"], 120);
+
+    // A replay reports the take's timecode; recorded again, it writes the same one (and so
+    // the same bytes).
+    let replayed = replay_into(&take, &again);
+    assert_eq!(replayed.start_timecode, Some(start));
+    for file in ["actor.bvh", kdcap_take::TAKE_GLTF] {
+        assert!(read(take.join(file)) == read(again.join(file)), "{file}");
+    }
+    let again_start = TakeContents::read(&again).unwrap().manifest.start_timecode;
+    assert_eq!(again_start, Some(start));
 }

@@ -139,6 +139,34 @@ fn validate(modules: &Path, gltf: &Path) -> serde_json::Value {
     report
 }
 
+/// The take's glTF, parsed.
+fn gltf_json(take: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(take.join(kdcap_take::TAKE_GLTF)).unwrap()).unwrap()
+}
+
+/// The names of the nodes of `doc`.
+fn node_names(doc: &serde_json::Value) -> Vec<&str> {
+    doc["nodes"]
+        .as_array()
+        .map(|n| n.iter().map(|n| n["name"].as_str().unwrap()).collect())
+        .unwrap_or_default()
+}
+
+/// The animation channels of `doc` as (node, path).
+fn channels(doc: &serde_json::Value) -> Vec<(u64, &str)> {
+    doc["animations"][0]["channels"]
+        .as_array()
+        .map(|c| {
+            c.iter()
+                .map(|c| {
+                    let t = &c["target"];
+                    (t["node"].as_u64().unwrap(), t["path"].as_str().unwrap())
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 #[test]
 fn exported_gltf_passes_the_khronos_validator_with_its_objects_animated() {
     let Some(modules) = gltf_validator() else {
@@ -146,39 +174,115 @@ fn exported_gltf_passes_the_khronos_validator_with_its_objects_animated() {
     };
     let tmp = tempfile::tempdir().unwrap();
     // A sphere on a rope and a capsule pole; a box and two glTF meshes (the stapler's base and
-    // arm); no objects at all.
-    for (scene, objects) in [
-        ("tetherball.ron", vec!["pole", "ball"]),
-        ("stapler.ron", vec!["plinth", "stapler", "stapler_top"]),
-        ("default.ron", vec![]),
+    // arm); no objects at all (the character alone).
+    for (scene, objects, ropes) in [
+        ("tetherball.ron", vec!["pole", "ball"], vec!["ball rope"]),
+        (
+            "stapler.ron",
+            vec!["plinth", "stapler", "stapler_top"],
+            vec![],
+        ),
+        ("default.ron", vec![], vec![]),
     ] {
         let take = tmp.path().join(scene);
         common::record(scene, 2.0, &take);
-        let gltf = take.join("objects.gltf");
+        let gltf = take.join(kdcap_take::TAKE_GLTF);
         let report = validate(&modules, &gltf);
-        let doc: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(&gltf).unwrap()).unwrap();
-        let nodes: Vec<&str> = doc["nodes"]
-            .as_array()
-            .map(|n| n.iter().map(|n| n["name"].as_str().unwrap()).collect())
-            .unwrap_or_default();
-        for name in &objects {
+        let doc = gltf_json(&take);
+        let nodes = node_names(&doc);
+        for name in objects.iter().chain(&ropes) {
             assert!(nodes.contains(name), "{scene}: {nodes:?}");
         }
-        if scene == "default.ron" {
-            assert!(nodes.is_empty() && doc.get("animations").is_none());
-            continue;
-        }
-        // One animation, a translation and a rotation channel per object, 241 keys each.
-        let animation = &doc["animations"][0];
+        // One animation: a translation and a rotation channel per object and a scale one
+        // more per rope, 241 keys each, beside the character's (its 21 joints' rotations and
+        // its root's translation).
+        let channels = channels(&doc);
         assert_eq!(
-            animation["channels"].as_array().unwrap().len(),
-            2 * nodes.len()
+            channels.len(),
+            2 * objects.len() + 3 * ropes.len() + 21 + 1,
+            "{scene}"
         );
-        let input = animation["samplers"][0]["input"].as_u64().unwrap() as usize;
-        assert_eq!(doc["accessors"][input]["count"], 241, "{scene}");
+        let animation = &doc["animations"][0];
+        for (c, (node, _)) in channels.iter().enumerate() {
+            let name = &nodes[*node as usize];
+            if objects.contains(name) || ropes.contains(name) {
+                let sampler = animation["channels"][c]["sampler"].as_u64().unwrap() as usize;
+                let input = animation["samplers"][sampler]["input"].as_u64().unwrap() as usize;
+                assert_eq!(doc["accessors"][input]["count"], 241, "{scene}");
+            }
+        }
         assert_eq!(report["info"]["animationCount"], 1);
+        assert_eq!(doc["skins"].as_array().unwrap().len(), 1, "{scene}");
     }
+}
+
+#[test]
+fn a_tug_of_war_take_holds_both_characters_skinned_and_animated_per_joint() {
+    let Some(modules) = gltf_validator() else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let take = tmp.path().join("take");
+    common::record("tug_of_war.ron", 1.0, &take);
+    let report = validate(&modules, &take.join(kdcap_take::TAKE_GLTF));
+    assert_eq!(report["issues"]["numErrors"], 0);
+    let doc = gltf_json(&take);
+    let nodes = node_names(&doc);
+    let channels = channels(&doc);
+    let skins = doc["skins"].as_array().unwrap();
+    assert_eq!(skins.len(), 2, "one skin per character");
+    let skinned: Vec<&serde_json::Value> = doc["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|n| n.get("skin").is_some())
+        .collect();
+    let names: Vec<&str> = skinned
+        .iter()
+        .map(|n| n["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["red", "blue"]);
+    for (s, skin) in skins.iter().enumerate() {
+        let joints: Vec<u64> = skin["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j.as_u64().unwrap())
+            .collect();
+        assert!(joints.len() >= 17, "{} joints", joints.len());
+        assert_eq!(nodes[joints[0] as usize], "Hips");
+        for j in &joints {
+            assert!(
+                channels.contains(&(*j, "rotation")),
+                "skin {s}: joint {} has no rotation channel",
+                nodes[*j as usize]
+            );
+        }
+        assert!(channels.contains(&(joints[0], "translation")));
+        // The mesh is the mannequin, bound to the skin.
+        let mesh = &doc["meshes"][skinned[s]["mesh"].as_u64().unwrap() as usize];
+        let attributes = &mesh["primitives"][0]["attributes"];
+        for attribute in ["POSITION", "NORMAL", "JOINTS_0", "WEIGHTS_0"] {
+            assert!(attributes.get(attribute).is_some(), "{attribute}");
+        }
+        let binds = skin["inverseBindMatrices"].as_u64().unwrap() as usize;
+        assert_eq!(doc["accessors"][binds]["count"], joints.len());
+    }
+    // 1 s at the stand-in's 120 Hz: 121 keys per joint.
+    let input = doc["animations"][0]["samplers"][0]["input"]
+        .as_u64()
+        .unwrap() as usize;
+    assert_eq!(doc["accessors"][input]["count"], 121);
+    eprintln!(
+        "tug_of_war take glTF: {} skins, joints {:?}, {} channels, validator errors {}",
+        skins.len(),
+        skins
+            .iter()
+            .map(|s| s["joints"].as_array().unwrap().len())
+            .collect::<Vec<_>>(),
+        channels.len(),
+        report["issues"]["numErrors"]
+    );
 }
 
 #[test]
@@ -209,6 +313,61 @@ fn a_cmu_clip_take_exports_its_31_joint_skeleton_to_pybvh_and_replays_bit_for_bi
     assert_eq!(replayed.report.state_hash, recorded.report.state_hash);
     assert!(
         std::fs::read(take.join("actor.bvh")).unwrap()
+            == std::fs::read(again.join("actor.bvh")).unwrap()
+    );
+}
+
+#[test]
+fn a_centimetre_bvh_loads_in_pybvh_a_hundred_times_larger() {
+    if !available("pybvh", "python3", &["-c", "import pybvh"]) {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let (metres, centimetres) = (tmp.path().join("m"), tmp.path().join("cm"));
+    let options = common::for_seconds(0.5);
+    for (dir, units) in [
+        (&metres, kdcap_take::BvhUnits::Source),
+        (&centimetres, kdcap_take::BvhUnits::Centimetres),
+    ] {
+        let outcome = kdcap_take::run_scene_with_units(
+            &common::scene("default.ron"),
+            &options,
+            &CommandList::default(),
+            Some(dir),
+            units,
+            |e| panic!("write error: {e}"),
+        )
+        .unwrap();
+        outcome.take.unwrap().unwrap();
+    }
+    let (m, cm) = (
+        pybvh_read(&metres.join("actor.bvh")),
+        pybvh_read(&centimetres.join("actor.bvh")),
+    );
+    assert_eq!(m["names"], cm["names"]);
+    assert_eq!(m["frames"], cm["frames"]);
+    for key in ["root_first", "root_last"] {
+        for axis in 0..3 {
+            let (a, b) = (
+                m[key][axis].as_f64().unwrap(),
+                cm[key][axis].as_f64().unwrap(),
+            );
+            assert!(
+                (a * 100.0 - b).abs() < 1e-3 * (1.0 + b.abs()),
+                "{key}: {a} m, {b} cm"
+            );
+        }
+    }
+    // The take says so, and its replay (recorded again) keeps the unit.
+    let contents = kdcap_take::TakeContents::read(&centimetres).unwrap();
+    assert_eq!(
+        contents.manifest.bvh_units,
+        kdcap_take::BvhUnits::Centimetres
+    );
+    let again = tmp.path().join("again");
+    common::replay_into(&centimetres, &again);
+    assert!(
+        std::fs::read(centimetres.join("actor.bvh")).unwrap()
             == std::fs::read(again.join("actor.bvh")).unwrap()
     );
 }

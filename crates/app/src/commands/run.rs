@@ -66,6 +66,10 @@ pub struct RunArgs {
     /// see `kdcap replay`); headless only.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+    /// The length unit of the take's BVH files: `source` (the input skeleton's, default) or
+    /// `cm` (centimetres, for MotionBuilder).
+    #[arg(long, value_enum, requires = "record")]
+    pub bvh_units: Option<super::take::BvhUnitsArg>,
     /// Size of the headless `--screenshot` of the final frame, `WIDTHxHEIGHT` [default: 1280x720].
     #[arg(long, value_name = "WxH", value_parser = screenshot::parse_size, requires = "screenshot")]
     pub size: Option<(u32, u32)>,
@@ -177,7 +181,8 @@ pub fn run(
                 "--record copies the scene file into the take: name one (e.g. scenes/default.ron)",
             ));
         };
-        super::take::run_recorded(scene_file, &options, &commands, dir)?
+        let units = args.bvh_units.map(Into::into).unwrap_or_default();
+        super::take::run_recorded(scene_file, &options, &commands, dir, units)?
     } else {
         let (world, report) = run_with_progress(&scene, &options, &commands).bad_input()?;
         (world, report, None)

@@ -4,10 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use kdcap_kd::Gains;
 use kdcap_scene::{CommandList, Report, RunOptions, World};
-use kdcap_take::{Integrity, ReplayChanges, RunOutcome, TakeError, replay_take, run_scene};
+use kdcap_take::{
+    BvhUnits, Integrity, ReplayChanges, RunOutcome, TakeError, Timecode, replay_take,
+    run_scene_with_units,
+};
 
 use crate::failure::{InputResult as _, bad_input};
 
@@ -25,6 +28,10 @@ pub struct ReplayArgs {
     /// Record the replay as a new take in this folder.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+    /// The length unit of the new take's BVH files (default: the take's): `source` (the input
+    /// skeleton's) or `cm` (centimetres, for MotionBuilder).
+    #[arg(long, value_enum, requires = "record")]
+    pub bvh_units: Option<BvhUnitsArg>,
     /// Write the report (JSON, fields in docs/report.md) to this file instead of stdout.
     #[arg(long, value_name = "PATH")]
     pub report: Option<PathBuf>,
@@ -33,11 +40,45 @@ pub struct ReplayArgs {
     pub force: bool,
 }
 
+/// `--bvh-units`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BvhUnitsArg {
+    /// The input skeleton's own unit.
+    Source,
+    /// Centimetres (MotionBuilder reads BVH as centimetres).
+    Cm,
+}
+
+impl From<BvhUnitsArg> for BvhUnits {
+    fn from(units: BvhUnitsArg) -> Self {
+        match units {
+            BvhUnitsArg::Source => Self::Source,
+            BvhUnitsArg::Cm => Self::Centimetres,
+        }
+    }
+}
+
 /// Prints a take's write error the moment it happens (the run goes on, recording stops).
 fn print_at_once(e: &TakeError) {
     #[expect(clippy::print_stderr, reason = "the CLI reports a write error at once")]
     {
         eprintln!("take recording stopped: {e:#}");
+    }
+}
+
+/// The line `kdcap replay` prints about the take's start timecode.
+fn start_line(take: &Path, timecode: Option<Timecode>) -> String {
+    match timecode {
+        Some(t) => format!(
+            "take {}: start timecode {t} at {} fps (UTC time of day)",
+            take.display(),
+            t.fps()
+        ),
+        None => format!(
+            "take {}: no start timecode (recorded before takes carried one, or cut short before \
+             its frame rate was known)",
+            take.display()
+        ),
     }
 }
 
@@ -58,10 +99,18 @@ pub(super) fn run_recorded(
     options: &RunOptions,
     commands: &CommandList,
     dir: &Path,
+    bvh_units: BvhUnits,
 ) -> anyhow::Result<(World, Report, Option<anyhow::Error>)> {
-    let outcome = run_scene(scene, options, commands, Some(dir), print_at_once)
-        .with_context(|| format!("recording the take {}", dir.display()))
-        .bad_input()?;
+    let outcome = run_scene_with_units(
+        scene,
+        options,
+        commands,
+        Some(dir),
+        bvh_units,
+        print_at_once,
+    )
+    .with_context(|| format!("recording the take {}", dir.display()))
+    .bad_input()?;
     Ok(split(outcome))
 }
 
@@ -87,10 +136,18 @@ pub fn replay(args: &ReplayArgs) -> anyhow::Result<()> {
         } else {
             Integrity::Verify
         },
+        bvh_units: args.bvh_units.map(Into::into),
     };
     let outcome = replay_take(&args.take, &changes, print_at_once)
         .with_context(|| format!("replaying the take {}", args.take.display()))
         .bad_input()?;
+    #[expect(
+        clippy::print_stderr,
+        reason = "what the take says of itself, beside the report"
+    )]
+    {
+        eprintln!("{}", start_line(&args.take, outcome.start_timecode));
+    }
     let (_, report, error) = split(outcome);
     super::report_out::write_json(&report.to_json(), args.report.as_deref())?;
     error.map_or(Ok(()), Err)

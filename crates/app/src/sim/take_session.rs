@@ -71,6 +71,8 @@ impl TakeConfig {
                 .iter()
                 .map(|s| (s.metres_per_unit, s.duration_s))
                 .collect(),
+            start_timecode: None,
+            bvh_units: kdcap_take::BvhUnits::Source,
         };
         let world = World::from_scene_with_sources(&scene, &self.options, sources)
             .map_err(|e| e.to_string())?;

@@ -1,78 +1,98 @@
-//! `objects.gltf`: the scene objects as glTF 2.0 nodes with meshes and one animation
-//! (translation and rotation, linear, at the instants of the first character's BVH frames).
-//!
-//! Written incrementally: every data stream (an object's key times, translations,
-//! rotations) is its own append-only file under `objects/`, appended at each flush; the
-//! small JSON is then rewritten whole (temporary file and rename) with the lengths written
-//! so far. The JSON never claims more bytes than its files hold, so the take is a valid glTF
-//! after a kill.
+//! The scene objects of `take.gltf`: a node with the mesh of its shape per object, and its
+//! translation and rotation keys at time 0 and then on the first character's BVH frame grid.
+//! An object on a rope also has a rope node: a thin capsule of unit length whose
+//! translation, rotation and scale keys stretch it between the rope's two ends.
 
-use std::fs::File;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::{Quat, Vec3};
 use kdcap_scene::World;
-use kdcap_scene::objects::ObjectView;
-use serde_json::{Value, json};
+use kdcap_scene::objects::{ObjectView, ShapeSpec};
+use serde_json::json;
 
+use super::{ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, FLOAT, Parts, Stream, UNSIGNED_INT};
 use crate::TakeError;
-use crate::manifest::write_atomically;
 use crate::shapes::ShapeMesh;
 
-const ARRAY_BUFFER: u32 = 34962;
-const ELEMENT_ARRAY_BUFFER: u32 = 34963;
-const FLOAT: u32 = 5126;
-const UNSIGNED_INT: u32 = 5125;
+/// The radius of a rope's capsule, metres.
+const ROPE_RADIUS_M: f32 = 0.01;
 
-/// An append-only binary file that backs one glTF buffer.
+/// A rope's keys: its unit-length capsule (along Y) placed and stretched between its ends.
 #[derive(Debug)]
-struct Stream {
-    uri: String,
-    path: PathBuf,
-    file: Option<File>,
-    pending: Vec<u8>,
-    written: u64,
+struct RopeTrack {
+    mesh: ShapeMesh,
+    mesh_stream: Stream,
+    translations: Stream,
+    rotations: Stream,
+    scales: Stream,
+    first: [Vec3; 2],
+    last: [Vec3; 2],
 }
 
-impl Stream {
-    fn new(dir: &Path, uri: String) -> Self {
+impl RopeTrack {
+    fn new(dir: &Path, stem: &str, ends: (Vec3, Vec3)) -> Self {
+        let mesh = ShapeMesh::of(&ShapeSpec::Capsule {
+            half_height_m: 0.5,
+            radius_m: ROPE_RADIUS_M,
+        })
+        .unwrap_or_default();
+        let mut mesh_stream = Stream::new(dir, format!("{stem}.rope.mesh.bin"));
+        push_mesh(&mut mesh_stream, &mesh);
         Self {
-            path: dir.join(&uri),
-            uri,
-            file: None,
-            pending: Vec::new(),
-            written: 0,
+            mesh,
+            mesh_stream,
+            translations: Stream::new(dir, format!("{stem}.rope.translations.bin")),
+            rotations: Stream::new(dir, format!("{stem}.rope.rotations.bin")),
+            scales: Stream::new(dir, format!("{stem}.rope.scales.bin")),
+            first: [ends.0, ends.1],
+            last: [ends.0, ends.1],
         }
     }
 
-    fn push_floats(&mut self, values: &[f32]) {
-        for v in values {
-            self.pending.extend_from_slice(&v.to_le_bytes());
+    /// A key with the rope between `ends` (its last ends where it has none now).
+    fn push(&mut self, ends: Option<(Vec3, Vec3)>) {
+        if let Some((a, b)) = ends.filter(|(a, b)| a.is_finite() && b.is_finite()) {
+            self.last = [a, b];
         }
+        let (translation, rotation, scale) = stretched(self.last);
+        self.translations.push_floats(&translation.to_array());
+        self.rotations.push_floats(&rotation.to_array());
+        self.scales.push_floats(&scale.to_array());
     }
 
     fn flush(&mut self) -> Result<(), TakeError> {
-        if self.pending.is_empty() {
-            return Ok(());
-        }
-        let file = match &mut self.file {
-            Some(f) => f,
-            None => self
-                .file
-                .insert(File::create(&self.path).map_err(|e| TakeError::io(&self.path, e))?),
-        };
-        file.write_all(&self.pending)
-            .map_err(|e| TakeError::io(&self.path, e))?;
-        self.written += self.pending.len() as u64;
-        self.pending.clear();
-        Ok(())
+        self.mesh_stream.flush()?;
+        self.translations.flush()?;
+        self.rotations.flush()?;
+        self.scales.flush()
+    }
+}
+
+/// The TRS that puts a unit capsule along Y between `ends`.
+fn stretched([a, b]: [Vec3; 2]) -> (Vec3, Quat, Vec3) {
+    let along = b - a;
+    let rotation = Quat::from_rotation_arc(Vec3::Y, along.normalize_or(Vec3::Y));
+    // A zero scale makes a singular node matrix; a rope has some length.
+    (
+        (a + b) * 0.5,
+        rotation,
+        Vec3::new(1.0, along.length().max(1e-4), 1.0),
+    )
+}
+
+/// Queues `mesh` (positions, then u32 indices) on `stream`.
+fn push_mesh(stream: &mut Stream, mesh: &ShapeMesh) {
+    for p in &mesh.positions {
+        stream.push_floats(&p.to_array());
+    }
+    for i in &mesh.indices {
+        stream.pending.extend_from_slice(&i.to_le_bytes());
     }
 }
 
 /// One object's track: its mesh and its keyframes.
 #[derive(Debug)]
-struct ObjectTrack {
+pub(super) struct ObjectTrack {
     name: String,
     mesh: ShapeMesh,
     mesh_stream: Stream,
@@ -84,6 +104,7 @@ struct ObjectTrack {
     last_time_s: f32,
     keys: u64,
     keys_written: u64,
+    rope: Option<RopeTrack>,
 }
 
 impl ObjectTrack {
@@ -99,13 +120,9 @@ impl ObjectTrack {
         let mesh = ShapeMesh::of(view.shape).map_err(|reason| TakeError::format(gltf, reason))?;
         let stem = format!("objects/{index}");
         let mut mesh_stream = Stream::new(dir, format!("{stem}.mesh.bin"));
-        for p in &mesh.positions {
-            mesh_stream.push_floats(&p.to_array());
-        }
-        for i in &mesh.indices {
-            mesh_stream.pending.extend_from_slice(&i.to_le_bytes());
-        }
+        push_mesh(&mut mesh_stream, &mesh);
         Ok(Self {
+            rope: view.rope_m.map(|ends| RopeTrack::new(dir, &stem, ends)),
             name: view.name.to_owned(),
             mesh,
             mesh_stream,
@@ -121,187 +138,124 @@ impl ObjectTrack {
     }
 }
 
-/// Writes `objects.gltf` and its `objects/*.bin` streams.
-#[derive(Debug)]
-pub struct ObjectsGltf {
-    dir: PathBuf,
-    path: PathBuf,
-    tracks: Vec<ObjectTrack>,
+/// Adds a keyframe of every object in `world` to `tracks` (objects met for the first time
+/// get a track, its mesh queued, now).
+pub(super) fn record(
+    tracks: &mut Vec<ObjectTrack>,
+    dir: &Path,
+    gltf: &Path,
+    world: &World,
+) -> Result<(), TakeError> {
+    let time_s = world.time_s() as f32;
+    for object in world.objects.iter() {
+        let view = object.view(&world.physics);
+        let known = tracks.iter().position(|t| t.name == view.name);
+        let index = if let Some(i) = known {
+            i
+        } else {
+            tracks.push(ObjectTrack::new(dir, gltf, tracks.len(), &view, time_s)?);
+            tracks.len() - 1
+        };
+        let track = &mut tracks[index];
+        // Key times must increase strictly.
+        if time_s <= track.last_time_s {
+            continue;
+        }
+        let rotation = view.rotation.normalize();
+        if !(view.position_m.is_finite() && rotation.is_finite()) {
+            continue;
+        }
+        track.times.push_floats(&[time_s]);
+        track.translations.push_floats(&view.position_m.to_array());
+        track.rotations.push_floats(&rotation.to_array());
+        track.last_time_s = time_s;
+        track.keys += 1;
+        if let Some(rope) = &mut track.rope {
+            rope.push(view.rope_m);
+        }
+    }
+    Ok(())
 }
 
-impl ObjectsGltf {
-    /// Starts the export in the take folder `dir` (creates `dir/objects/`).
-    pub fn create(dir: &Path) -> Result<Self, TakeError> {
-        let objects = dir.join("objects");
-        std::fs::create_dir_all(&objects).map_err(|e| TakeError::io(&objects, e))?;
-        Ok(Self {
-            dir: dir.to_owned(),
-            path: dir.join("objects.gltf"),
-            tracks: Vec::new(),
-        })
-    }
-
-    /// Adds a keyframe of every object in `world` at its time (objects met for the first
-    /// time get a node and the mesh of their shape now).
-    pub fn record(&mut self, world: &World) -> Result<(), TakeError> {
-        let time_s = world.time_s() as f32;
-        for object in world.objects.iter() {
-            let view = object.view(&world.physics);
-            let known = self.tracks.iter().position(|t| t.name == view.name);
-            let index = if let Some(i) = known {
-                i
-            } else {
-                let track =
-                    ObjectTrack::new(&self.dir, &self.path, self.tracks.len(), &view, time_s)?;
-                self.tracks.push(track);
-                self.tracks.len() - 1
-            };
-            let track = &mut self.tracks[index];
-            // Key times must increase strictly.
-            if time_s <= track.last_time_s {
-                continue;
-            }
-            let rotation = view.rotation.normalize();
-            if !(view.position_m.is_finite() && rotation.is_finite()) {
-                continue;
-            }
-            track.times.push_floats(&[time_s]);
-            track.translations.push_floats(&view.position_m.to_array());
-            track.rotations.push_floats(&rotation.to_array());
-            track.last_time_s = time_s;
-            track.keys += 1;
+impl ObjectTrack {
+    /// Appends the queued mesh and keys to their files.
+    pub(super) fn flush(&mut self) -> Result<(), TakeError> {
+        self.mesh_stream.flush()?;
+        self.times.flush()?;
+        self.translations.flush()?;
+        self.rotations.flush()?;
+        if let Some(rope) = &mut self.rope {
+            rope.flush()?;
         }
+        self.keys_written = self.keys;
         Ok(())
     }
 
-    /// Appends the queued keyframes to their files, then rewrites the JSON.
-    pub fn flush(&mut self) -> Result<(), TakeError> {
-        for t in &mut self.tracks {
-            t.mesh_stream.flush()?;
-            t.times.flush()?;
-            t.translations.flush()?;
-            t.rotations.flush()?;
-            t.keys_written = t.keys;
-        }
-        write_atomically(&self.path, &self.json().to_string())
-    }
-
-    /// The glTF JSON for what is on disk.
-    fn json(&self) -> Value {
-        let mut doc = Document::default();
-        let mut nodes = Vec::new();
-        let mut meshes = Vec::new();
-        let mut samplers = Vec::new();
-        let mut channels = Vec::new();
-        for (i, t) in self.tracks.iter().enumerate() {
-            let (lo, hi) = t.mesh.bounds();
-            let vertices = t.mesh.positions.len() as u64;
-            let buffer = doc.buffer(&t.mesh_stream);
-            let positions = doc.view(buffer, 0, vertices * 12, Some(ARRAY_BUFFER));
-            let indices = doc.view(
-                buffer,
-                vertices * 12,
-                t.mesh.indices.len() as u64 * 4,
-                Some(ELEMENT_ARRAY_BUFFER),
-            );
-            let position = doc.accessor(json!({
-                "bufferView": positions, "componentType": FLOAT, "count": vertices,
-                "type": "VEC3", "min": lo.to_array(), "max": hi.to_array(),
+    /// Adds the object's node, mesh and channels (for what is on disk) to `parts`.
+    pub(super) fn add_to(&self, parts: &mut Parts) {
+        let mesh = add_mesh(parts, &self.name, &self.mesh, &self.mesh_stream);
+        let (translation, rotation) = self.first;
+        let node = parts.node(json!({
+            "name": self.name, "mesh": mesh,
+            "translation": translation.to_array(), "rotation": rotation.to_array(),
+        }));
+        parts.scene_nodes.push(node);
+        let rope_node = self.rope.as_ref().map(|rope| {
+            let name = format!("{} rope", self.name);
+            let mesh = add_mesh(parts, &name, &rope.mesh, &rope.mesh_stream);
+            let (translation, rotation, scale) = stretched(rope.first);
+            let node = parts.node(json!({
+                "name": name, "mesh": mesh, "translation": translation.to_array(),
+                "rotation": rotation.to_array(), "scale": scale.to_array(),
             }));
-            let index = doc.accessor(json!({
-                "bufferView": indices, "componentType": UNSIGNED_INT,
-                "count": t.mesh.indices.len(), "type": "SCALAR",
-            }));
-            meshes.push(json!({
-                "name": t.name,
-                "primitives": [{"attributes": {"POSITION": position}, "indices": index, "mode": 4}],
-            }));
-            let (translation, rotation) = t.first;
-            nodes.push(json!({
-                "name": t.name, "mesh": i,
-                "translation": translation.to_array(), "rotation": rotation.to_array(),
-            }));
-            // A linear sampler needs two keys at least.
-            if t.keys_written < 2 {
-                continue;
-            }
-            let n = t.keys_written;
-            let streams = [(&t.times, 4), (&t.translations, 12), (&t.rotations, 16)];
-            let [input, translation_out, rotation_out] = streams.map(|(stream, size)| {
-                let buffer = doc.buffer(stream);
-                doc.view(buffer, 0, n * size, None)
-            });
-            let input = doc.accessor(json!({
-                "bufferView": input, "componentType": FLOAT, "count": n, "type": "SCALAR",
-                "min": [t.first_time_s], "max": [t.last_time_s],
-            }));
-            let translations = doc.accessor(json!({
-                "bufferView": translation_out, "componentType": FLOAT, "count": n, "type": "VEC3",
-            }));
-            let rotations = doc.accessor(json!({
-                "bufferView": rotation_out, "componentType": FLOAT, "count": n, "type": "VEC4",
-            }));
-            for (output, path) in [(translations, "translation"), (rotations, "rotation")] {
-                channels
-                    .push(json!({"sampler": samplers.len(), "target": {"node": i, "path": path}}));
-                samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
-            }
-        }
-        let mut root = json!({
-            "asset": {"version": "2.0", "generator": "kdcap-take"},
-            "scene": 0,
-            "scenes": [if nodes.is_empty() {
-                json!({"name": "objects"})
-            } else {
-                json!({"name": "objects", "nodes": (0..nodes.len()).collect::<Vec<_>>()})
-            }],
+            parts.scene_nodes.push(node);
+            (rope, node)
         });
-        let fields = [
-            ("nodes", nodes),
-            ("meshes", meshes),
-            ("buffers", doc.buffers),
-            ("bufferViews", doc.views),
-            ("accessors", doc.accessors),
-        ];
-        for (key, list) in fields {
-            if !list.is_empty() {
-                root[key] = Value::Array(list);
-            }
+        // A linear sampler needs two keys at least.
+        if self.keys_written < 2 {
+            return;
         }
-        if !channels.is_empty() {
-            root["animations"] =
-                json!([{"name": "take", "samplers": samplers, "channels": channels}]);
+        let n = self.keys_written;
+        let input = parts.key_times(&self.times, n, self.first_time_s, self.last_time_s);
+        let translations = parts.key_values(&self.translations, n, "VEC3");
+        let rotations = parts.key_values(&self.rotations, n, "VEC4");
+        parts.channel(node, "translation", input, translations);
+        parts.channel(node, "rotation", input, rotations);
+        if let Some((rope, node)) = rope_node {
+            let translations = parts.key_values(&rope.translations, n, "VEC3");
+            let rotations = parts.key_values(&rope.rotations, n, "VEC4");
+            let scales = parts.key_values(&rope.scales, n, "VEC3");
+            parts.channel(node, "translation", input, translations);
+            parts.channel(node, "rotation", input, rotations);
+            parts.channel(node, "scale", input, scales);
         }
-        root
     }
 }
 
-/// The glTF arrays being built.
-#[derive(Debug, Default)]
-struct Document {
-    buffers: Vec<Value>,
-    views: Vec<Value>,
-    accessors: Vec<Value>,
-}
-
-impl Document {
-    fn buffer(&mut self, stream: &Stream) -> usize {
-        self.buffers
-            .push(json!({"uri": stream.uri, "byteLength": stream.written}));
-        self.buffers.len() - 1
-    }
-
-    fn view(&mut self, buffer: usize, offset: u64, length: u64, target: Option<u32>) -> usize {
-        let mut view = json!({"buffer": buffer, "byteOffset": offset, "byteLength": length});
-        if let Some(target) = target {
-            view["target"] = json!(target);
-        }
-        self.views.push(view);
-        self.views.len() - 1
-    }
-
-    fn accessor(&mut self, accessor: Value) -> usize {
-        self.accessors.push(accessor);
-        self.accessors.len() - 1
-    }
+/// Adds a triangle mesh named `name` held by `stream` (positions, then indices); its index.
+fn add_mesh(parts: &mut Parts, name: &str, mesh: &ShapeMesh, stream: &Stream) -> usize {
+    let (lo, hi) = mesh.bounds();
+    let vertices = mesh.positions.len() as u64;
+    let doc = &mut parts.doc;
+    let buffer = doc.buffer(stream);
+    let positions = doc.view(buffer, 0, vertices * 12, Some(ARRAY_BUFFER));
+    let indices = doc.view(
+        buffer,
+        vertices * 12,
+        mesh.indices.len() as u64 * 4,
+        Some(ELEMENT_ARRAY_BUFFER),
+    );
+    let position = doc.accessor(json!({
+        "bufferView": positions, "componentType": FLOAT, "count": vertices,
+        "type": "VEC3", "min": lo.to_array(), "max": hi.to_array(),
+    }));
+    let index = doc.accessor(json!({
+        "bufferView": indices, "componentType": UNSIGNED_INT,
+        "count": mesh.indices.len(), "type": "SCALAR",
+    }));
+    parts.meshes.push(json!({
+        "name": name,
+        "primitives": [{"attributes": {"POSITION": position}, "indices": index, "mode": 4}],
+    }));
+    parts.meshes.len() - 1
 }
