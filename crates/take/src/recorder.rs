@@ -445,30 +445,14 @@ impl TakeRecorder {
         }
     }
 
+    /// Writes the inputs (samples, commands), then `run.ron` vouching for them, then the
+    /// outputs (BVH, glTF): a kill between two of these leaves the outputs a flush behind
+    /// the inputs a replay reads, never ahead of them.
     fn flush_now(&mut self, closing: bool) -> Result<(), TakeError> {
         let written_timecode = self.manifest.start_timecode;
-        for (i, c) in self.characters.iter_mut().enumerate() {
+        for c in &mut self.characters {
             c.samples.flush()?;
-            let gltf = &mut self.gltf;
-            c.bvh
-                .flush_with(closing, self.dt_s, |frames, frame_time_s| {
-                    gltf.push_frames(i, frames, frame_time_s);
-                })?;
         }
-        if self.manifest.start_timecode.is_none()
-            && let Some(t) = self.characters.first().and_then(|c| c.bvh.frame_time_s())
-        {
-            self.manifest.start_timecode = timecode_fps(t)
-                .and_then(|fps| Timecode::from_seconds_of_day(self.start_of_day_s, fps).ok());
-        }
-        if let Some(t) = self.manifest.start_timecode {
-            self.gltf.set_extras(serde_json::json!({
-                "start_timecode": t.to_string(),
-                "timecode_fps": t.fps(),
-                "timecode_clock": "UTC time of day",
-            }));
-        }
-        self.gltf.flush()?;
         let mut files = vec![self.scene_digest.clone()];
         if self.commands_written != Some(self.commands.len()) {
             let path = self.dir.join("commands.ron");
@@ -481,7 +465,19 @@ impl TakeRecorder {
         for (c, name) in self.characters.iter().zip(&self.manifest.characters) {
             files.push(c.samples.digest(&TakeManifest::samples_file(name)));
         }
-        // Last: what run.ron vouches for is on disk before it.
+        // The take's rate is its first character's BVH rate (the fallback a closing BVH
+        // flush takes where its source told none).
+        let rate = self
+            .characters
+            .first()
+            .and_then(|c| c.bvh.frame_time_s().or(closing.then_some(self.dt_s)));
+        if self.manifest.start_timecode.is_none()
+            && let Some(t) = rate
+        {
+            self.manifest.start_timecode = timecode_fps(t)
+                .and_then(|fps| Timecode::from_seconds_of_day(self.start_of_day_s, fps).ok());
+        }
+        // What run.ron vouches for is on disk before it.
         if self.manifest.seconds != self.recorded_s
             || self.manifest.files != files
             || self.manifest.start_timecode != written_timecode
@@ -490,6 +486,21 @@ impl TakeRecorder {
             self.manifest.files = files;
             write_manifest(&self.dir, &self.manifest)?;
         }
+        for (i, c) in self.characters.iter_mut().enumerate() {
+            let gltf = &mut self.gltf;
+            c.bvh
+                .flush_with(closing, self.dt_s, |frames, frame_time_s| {
+                    gltf.push_frames(i, frames, frame_time_s);
+                })?;
+        }
+        if let Some(t) = self.manifest.start_timecode {
+            self.gltf.set_extras(serde_json::json!({
+                "start_timecode": t.to_string(),
+                "timecode_fps": t.fps(),
+                "timecode_clock": "UTC time of day",
+            }));
+        }
+        self.gltf.flush()?;
         self.flushes += 1;
         Ok(())
     }

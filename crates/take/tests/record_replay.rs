@@ -233,7 +233,10 @@ fn a_take_with_objects_replays_to_the_same_gltf_bytes() {
         .chunks_exact(12)
         .map(|s| f32::from_le_bytes(s[4..8].try_into().unwrap()))
         .collect();
-    assert!(lengths.iter().all(|l| *l > 0.5 && *l <= 1.35 + 0.01), "{lengths:?}");
+    assert!(
+        lengths.iter().all(|l| *l > 0.5 && *l <= 1.35 + 0.01),
+        "{lengths:?}"
+    );
     assert!((lengths[0] - 1.35).abs() < 0.05, "{}", lengths[0]);
 }
 

@@ -315,6 +315,15 @@ fn a_cmu_clip_take_exports_its_31_joint_skeleton_to_pybvh_and_replays_bit_for_bi
         std::fs::read(take.join("actor.bvh")).unwrap()
             == std::fs::read(again.join("actor.bvh")).unwrap()
     );
+    // Its glTF skins the mannequin on the same 31 joints, one rotation channel each.
+    if let Some(modules) = gltf_validator() {
+        validate(&modules, &take.join(kdcap_take::TAKE_GLTF));
+        let doc = gltf_json(&take);
+        let joints = doc["skins"][0]["joints"].as_array().unwrap().len();
+        assert_eq!(joints, 31);
+        let rotations = channels(&doc).iter().filter(|c| c.1 == "rotation").count();
+        assert_eq!(rotations, 31);
+    }
 }
 
 #[test]

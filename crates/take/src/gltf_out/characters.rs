@@ -37,8 +37,12 @@ pub(super) struct CharacterTrack {
     root: Stream,
     rotations: Vec<Stream>,
     metres_per_unit: f32,
+    /// BVH frames given so far (frame `k` is due at `k × frame time`).
     frames: u64,
-    frames_written: u64,
+    /// Keys queued and written (a frame whose time does not follow the last key's is
+    /// skipped).
+    keys: u64,
+    keys_written: u64,
     last_time_s: f32,
 }
 
@@ -105,7 +109,8 @@ impl CharacterTrack {
                 .collect(),
             metres_per_unit: m,
             frames: 0,
-            frames_written: 0,
+            keys: 0,
+            keys_written: 0,
             last_time_s: f32::NEG_INFINITY,
         })
     }
@@ -115,6 +120,7 @@ impl CharacterTrack {
     pub(super) fn push_frames(&mut self, frames: &[Pose], frame_time_s: f64) {
         for pose in frames {
             let time_s = (self.frames as f64 * frame_time_s) as f32;
+            self.frames += 1;
             // Key times must increase strictly (they do unless a take runs for days).
             let fits =
                 pose.rotations.len() == self.rotations.len() && !pose.translations.is_empty();
@@ -128,7 +134,7 @@ impl CharacterTrack {
                 stream.push_floats(&rotation.normalize().to_array());
             }
             self.last_time_s = time_s;
-            self.frames += 1;
+            self.keys += 1;
         }
     }
 
@@ -140,7 +146,7 @@ impl CharacterTrack {
         for stream in &mut self.rotations {
             stream.flush()?;
         }
-        self.frames_written = self.frames;
+        self.keys_written = self.keys;
         Ok(())
     }
 
@@ -226,10 +232,10 @@ impl CharacterTrack {
         parts.scene_nodes.push(mesh_node);
 
         // A linear sampler needs two keys at least.
-        if self.frames_written < 2 {
+        if self.keys_written < 2 {
             return;
         }
-        let k = self.frames_written;
+        let k = self.keys_written;
         let input = parts.key_times(&self.times, k, 0.0, self.last_time_s);
         let root = parts.key_values(&self.root, k, "VEC3");
         parts.channel(base, "translation", input, root);
