@@ -3,6 +3,7 @@
 use glam::{Mat4, Vec2, Vec3};
 
 use crate::model::ModelId;
+use crate::skin::SkinnedMeshId;
 
 /// A linear-light RGBA colour (not premultiplied).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -139,6 +140,18 @@ pub struct Primitive {
     /// `Mat4::from_scale_rotation_translation` for position/rotation/scale.
     pub world_from_local: Mat4,
     /// How it looks.
+    pub material: Material,
+}
+
+/// A lit skinned mesh deformed by joint matrices (an opaque character's body).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkinnedPrimitive {
+    /// The mesh, uploaded with [`crate::Renderer::upload_skinned_mesh`].
+    pub mesh: SkinnedMeshId,
+    /// Its joint matrices in [`DrawList::joint_matrices`]: one world-from-bind matrix per
+    /// joint of the mesh, in the mesh's joint order.
+    pub joints: std::ops::Range<usize>,
+    /// How it looks (drawn opaque: an opacity below 1 is treated as 1, 0 hides it).
     pub material: Material,
 }
 
@@ -286,6 +299,10 @@ pub struct DrawList {
     pub lighting: Lighting,
     /// Lit primitives and models.
     pub primitives: Vec<Primitive>,
+    /// Skinned meshes.
+    pub skinned: Vec<SkinnedPrimitive>,
+    /// The joint matrices of every skinned primitive, back to back.
+    pub joint_matrices: Vec<Mat4>,
     /// Lines.
     pub lines: Vec<Line>,
     /// Arrows.
@@ -304,6 +321,8 @@ impl Default for DrawList {
             background: Color::linear(0.55, 0.62, 0.7),
             lighting: Lighting::default(),
             primitives: Vec::new(),
+            skinned: Vec::new(),
+            joint_matrices: Vec::new(),
             lines: Vec::new(),
             arrows: Vec::new(),
             polygons: Vec::new(),
@@ -317,6 +336,8 @@ impl DrawList {
     /// Removes every item, keeping the background, lighting, grid and allocations.
     pub fn clear(&mut self) {
         self.primitives.clear();
+        self.skinned.clear();
+        self.joint_matrices.clear();
         self.lines.clear();
         self.arrows.clear();
         self.polygons.clear();
@@ -328,6 +349,23 @@ impl DrawList {
         self.primitives.push(Primitive {
             shape,
             world_from_local,
+            material,
+        });
+    }
+
+    /// Adds a skinned mesh posed by `joint_matrices` (world from bind, one per joint of the
+    /// mesh, in its joint order).
+    pub fn push_skinned(
+        &mut self,
+        mesh: SkinnedMeshId,
+        joint_matrices: impl IntoIterator<Item = Mat4>,
+        material: Material,
+    ) {
+        let start = self.joint_matrices.len();
+        self.joint_matrices.extend(joint_matrices);
+        self.skinned.push(SkinnedPrimitive {
+            mesh,
+            joints: start..self.joint_matrices.len(),
             material,
         });
     }

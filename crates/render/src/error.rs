@@ -72,4 +72,26 @@ pub enum RenderError {
         /// How many models the renderer has.
         uploaded: usize,
     },
+    /// A skinned mesh whose data cannot be drawn.
+    #[error("invalid skinned mesh: {reason}")]
+    InvalidSkinnedMesh {
+        /// What is wrong.
+        reason: String,
+    },
+    /// A draw list refers to a skinned mesh this renderer does not hold.
+    #[error("draw list refers to skinned mesh {id}, which this renderer does not hold")]
+    UnknownSkinnedMesh {
+        /// The mesh's index.
+        id: u32,
+    },
+    /// A skinned draw gives a different number of joint matrices than its mesh has joints.
+    #[error("skinned mesh {id} has {expected} joints but the draw gives {given} matrices")]
+    JointCount {
+        /// The mesh's index.
+        id: u32,
+        /// Joints of the mesh.
+        expected: usize,
+        /// Matrices given.
+        given: usize,
+    },
 }

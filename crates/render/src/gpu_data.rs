@@ -93,6 +93,32 @@ pub(crate) struct OverlayVertex {
     pub color: [f32; 4],
 }
 
+/// One skinned mesh vertex. Keep in sync with `struct SkinnedVertexIn` in
+/// `shaders/skinned.wgsl` (locations 0..=4).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub(crate) struct SkinnedMeshVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub uv: [f32; 2],
+    pub joints: [u32; 4],
+    pub weights: [f32; 4],
+}
+
+/// One skinned draw. Keep in sync with `struct SkinnedInstanceIn` in `shaders/skinned.wgsl`
+/// (locations 5..=7).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub(crate) struct SkinnedInstance {
+    /// Linear RGB and opacity.
+    pub color: [f32; 4],
+    /// x: roughness 0..1; y, z, w: unused.
+    pub params: [f32; 4],
+    /// Index of the draw's first joint matrix in the frame's joint buffer.
+    pub joint_base: u32,
+    pub _padding: [u32; 3],
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,5 +133,7 @@ mod tests {
         assert_eq!(size_of::<LineInstance>(), 48);
         assert_eq!(size_of::<PointInstance>(), 32);
         assert_eq!(size_of::<OverlayVertex>(), 28);
+        assert_eq!(size_of::<SkinnedMeshVertex>(), 64);
+        assert_eq!(size_of::<SkinnedInstance>(), 48);
     }
 }

@@ -14,6 +14,10 @@
 //!   caller's command encoder, so it draws into an eframe/egui-wgpu texture as well as offscreen.
 //! - [`OffscreenRenderer`]: its own adapter and device, [`OffscreenRenderer::render_to_image`].
 //! - [`Model`]: a static glTF model ([`Model::load_gltf`]).
+//! - [`SkinnedMesh`]: a mesh bound to joints, uploaded with [`Renderer::upload_skinned_mesh`]
+//!   and drawn with [`DrawList::push_skinned`] and one world-from-bind matrix per joint: the
+//!   vertex shader blends up to four joint matrices per vertex (read from a storage buffer
+//!   holding the frame's joints). [`SkinnedModel::load_gltf`] reads one from a glTF skin.
 //!
 //! **Frame.** A shadow pass renders opaque instances from the key light into a 2048² depth map;
 //! the main pass draws opaque instances (one instanced draw per mesh kind and part), then
@@ -69,11 +73,13 @@ mod pipelines;
 mod renderer;
 mod resources;
 mod shaders;
+mod skin;
+mod skinned_model;
 
 pub use camera::{Camera, FirstPersonCamera, FollowCamera, OrbitCamera};
 pub use draw_list::{
     Arrow, Color, DepthMode, DrawList, Grid, Lighting, Line, Marker, Material, Polygon, Primitive,
-    Shape,
+    Shape, SkinnedPrimitive,
 };
 pub use error::RenderError;
 pub use model::{Model, ModelId, ModelPart};
@@ -82,3 +88,5 @@ pub use offscreen::{
     supported_sample_count,
 };
 pub use renderer::{FrameStats, Renderer};
+pub use skin::{SkinnedMesh, SkinnedMeshId, SkinnedVertex};
+pub use skinned_model::{SkinJoint, SkinnedModel};

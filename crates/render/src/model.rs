@@ -71,7 +71,7 @@ impl Model {
             feature,
         };
         if document.animations().len() > 0 || document.skins().len() > 0 {
-            tracing::warn!(path = %path.display(), "glTF animations and skins are ignored: drawing the static pose");
+            tracing::warn!(path = %path.display(), "glTF animations and skins are ignored: drawing the static pose (a skinned mesh loads with SkinnedModel::load_gltf)");
         }
         let scene = document
             .default_scene()
@@ -198,7 +198,7 @@ fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     normals.iter().map(|n| n.normalize_or(Vec3::Y)).collect()
 }
 
-fn to_rgba(data: &gltf::image::Data) -> Option<RgbaImage> {
+pub(crate) fn to_rgba(data: &gltf::image::Data) -> Option<RgbaImage> {
     use gltf::image::Format;
     let pixels: Vec<u8> = match data.format {
         Format::R8G8B8A8 => data.pixels.clone(),

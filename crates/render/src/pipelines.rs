@@ -1,6 +1,9 @@
 //! Bind group layouts and render pipelines, created once per renderer.
 
-use crate::gpu_data::{LineInstance, MeshInstance, MeshVertex, OverlayVertex, PointInstance};
+use crate::gpu_data::{
+    LineInstance, MeshInstance, MeshVertex, OverlayVertex, PointInstance, SkinnedInstance,
+    SkinnedMeshVertex,
+};
 use crate::shaders::{self, ShaderSource};
 
 /// Depth format of the main pass and the shadow map.
@@ -19,6 +22,11 @@ const LINE_ATTRIBUTES: [wgpu::VertexAttribute; 4] = [
     attribute(wgpu::VertexFormat::Float32x3, 16, 2),
     attribute(wgpu::VertexFormat::Float32x4, 32, 3),
 ];
+const SKINNED_VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Uint32x4, 4 => Float32x4
+];
+const SKINNED_INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![5 => Float32x4, 6 => Float32x4, 7 => Uint32];
 const POINT_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32, 2 => Float32x4];
 const OVERLAY_VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
@@ -55,6 +63,10 @@ pub(crate) struct Layouts {
     pub frame_plain: wgpu::BindGroupLayout,
     /// Group 1 of the mesh pipeline: part uniforms, base colour texture, sampler.
     pub part: wgpu::BindGroupLayout,
+    /// Group 0 of the skinned pipeline: `frame_lit`'s entries plus the joint matrices.
+    pub frame_skinned_lit: wgpu::BindGroupLayout,
+    /// Group 0 of the skinned shadow pipeline: frame uniforms and the joint matrices.
+    pub frame_skinned_plain: wgpu::BindGroupLayout,
 }
 
 fn entry(
@@ -78,29 +90,48 @@ fn uniform() -> wgpu::BindingType {
     }
 }
 
+fn joints_storage() -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only: true },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
 impl Layouts {
     pub fn new(device: &wgpu::Device) -> Self {
         let both = wgpu::ShaderStages::VERTEX_FRAGMENT;
         let fragment = wgpu::ShaderStages::FRAGMENT;
+        let lit_entries = [
+            entry(0, both, uniform()),
+            entry(
+                1,
+                fragment,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Depth,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+            ),
+            entry(
+                2,
+                fragment,
+                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+            ),
+        ];
+        let joints = entry(3, wgpu::ShaderStages::VERTEX, joints_storage());
+        let frame_skinned_lit = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("kdcap-render frame (skinned, lit)"),
+            entries: &[lit_entries[0], lit_entries[1], lit_entries[2], joints],
+        });
+        let frame_skinned_plain =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("kdcap-render frame (skinned, plain)"),
+                entries: &[entry(0, both, uniform()), joints],
+            });
         let frame_lit = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("kdcap-render frame (lit)"),
-            entries: &[
-                entry(0, both, uniform()),
-                entry(
-                    1,
-                    fragment,
-                    wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                ),
-                entry(
-                    2,
-                    fragment,
-                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                ),
-            ],
+            entries: &lit_entries,
         });
         let frame_plain = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("kdcap-render frame (plain)"),
@@ -130,6 +161,8 @@ impl Layouts {
             frame_lit,
             frame_plain,
             part,
+            frame_skinned_lit,
+            frame_skinned_plain,
         }
     }
 }
@@ -141,6 +174,8 @@ pub(crate) struct Pipelines {
     pub mesh_translucent_depth: wgpu::RenderPipeline,
     pub mesh_translucent: wgpu::RenderPipeline,
     pub shadow: wgpu::RenderPipeline,
+    pub skinned: wgpu::RenderPipeline,
+    pub skinned_shadow: wgpu::RenderPipeline,
     pub lines: [wgpu::RenderPipeline; 2],
     pub points: [wgpu::RenderPipeline; 2],
     pub triangles: [wgpu::RenderPipeline; 2],
@@ -247,6 +282,27 @@ impl Pipelines {
         let mesh_module = factory.module(&shaders::mesh());
         let shadow_module = factory.module(&shaders::shadow());
         let overlay_module = factory.module(&shaders::overlay());
+        let skinned_module = factory.module(&shaders::skinned());
+        let skinned_lit_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("kdcap-render skinned lit"),
+            bind_group_layouts: &[Some(&layouts.frame_skinned_lit), Some(&layouts.part)],
+            immediate_size: 0,
+        });
+        let skinned_plain_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("kdcap-render skinned plain"),
+            bind_group_layouts: &[Some(&layouts.frame_skinned_plain)],
+            immediate_size: 0,
+        });
+        let skinned_buffers = [
+            Some(buffer_layout::<SkinnedMeshVertex>(
+                wgpu::VertexStepMode::Vertex,
+                &SKINNED_VERTEX_ATTRIBUTES,
+            )),
+            Some(buffer_layout::<SkinnedInstance>(
+                wgpu::VertexStepMode::Instance,
+                &SKINNED_INSTANCE_ATTRIBUTES,
+            )),
+        ];
         let lit_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("kdcap-render lit"),
             bind_group_layouts: &[Some(&layouts.frame_lit), Some(&layouts.part)],
@@ -352,6 +408,32 @@ impl Pipelines {
                 vertex_entry: "vs_shadow",
                 fragment_entry: None,
                 buffers: &mesh_buffers,
+                cull_mode: None,
+                blend: None,
+                color_writes: wgpu::ColorWrites::ALL,
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::LessEqual,
+            }),
+            skinned: factory.build(&PipelineSpec {
+                label: "kdcap-render skinned",
+                module: &skinned_module,
+                layout: &skinned_lit_layout,
+                vertex_entry: "vs_skinned",
+                fragment_entry: Some("fs_main"),
+                buffers: &skinned_buffers,
+                cull_mode: Some(wgpu::Face::Back),
+                blend: None,
+                color_writes: wgpu::ColorWrites::ALL,
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::Less,
+            }),
+            skinned_shadow: factory.build(&PipelineSpec {
+                label: "kdcap-render skinned shadow",
+                module: &skinned_module,
+                layout: &skinned_plain_layout,
+                vertex_entry: "vs_skinned_shadow",
+                fragment_entry: None,
+                buffers: &skinned_buffers,
                 cull_mode: None,
                 blend: None,
                 color_writes: wgpu::ColorWrites::ALL,

@@ -6,12 +6,13 @@ use crate::camera::Camera;
 use crate::draw_list::{Color, DrawList};
 use crate::error::RenderError;
 use crate::frame::{SHADOW_MAP_SIZE, frame_uniforms, linear_to_srgb};
-use crate::gpu_data::FrameUniforms;
+use crate::gpu_data::{FrameUniforms, SkinnedInstance};
 use crate::mesh;
 use crate::model::{Model, ModelId};
 use crate::overlay::Overlays;
 use crate::pipelines::{DEPTH_FORMAT, Layouts, Pipelines};
-use crate::resources::{GpuMesh, GrowableBuffer, PartFactory, upload_srgb_texture};
+use crate::resources::{GpuMesh, GpuSkinnedMesh, GrowableBuffer, PartFactory, upload_srgb_texture};
+use crate::skin::{SkinnedMesh, SkinnedMeshId};
 
 /// Counts from the last [`Renderer::render`], for tests and profiling.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -25,6 +26,22 @@ pub struct FrameStats {
     pub shadow_draws: u32,
     /// Overlay draws (lines, points, triangles in both depth modes).
     pub overlay_draws: u32,
+    /// Skinned mesh draws in the main pass.
+    pub skinned_draws: u32,
+}
+
+/// One skinned draw of the frame: which mesh, and its instance in the instance buffer.
+struct SkinnedDraw {
+    mesh: usize,
+    instance: u32,
+}
+
+/// The frame's skinned draws and the GPU copies of their instances and joint matrices.
+#[derive(Default)]
+struct SkinnedFrame {
+    draws: Vec<SkinnedDraw>,
+    instances: Vec<SkinnedInstance>,
+    joints: Vec<[f32; 16]>,
 }
 
 /// Depth (and multisampled colour) textures matching the current target size.
@@ -50,9 +67,16 @@ pub struct Renderer {
     frame_lit: wgpu::BindGroup,
     frame_plain: wgpu::BindGroup,
     shadow_map: wgpu::TextureView,
+    shadow_sampler: wgpu::Sampler,
+    frame_skinned_lit: wgpu::BindGroup,
+    frame_skinned_plain: wgpu::BindGroup,
     part_sampler: wgpu::Sampler,
     white: wgpu::TextureView,
     meshes: Vec<GpuMesh>,
+    skinned_meshes: Vec<Option<GpuSkinnedMesh>>,
+    skinned: SkinnedFrame,
+    skinned_instances: GrowableBuffer,
+    joints: GrowableBuffer,
     batches: MeshBatches,
     overlays: Overlays,
     instances: GrowableBuffer,
@@ -146,6 +170,19 @@ impl Renderer {
             &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
         );
         let vertex = wgpu::BufferUsages::VERTEX;
+        let joints = GrowableBuffer::new(
+            device,
+            "kdcap-render joint matrices",
+            wgpu::BufferUsages::STORAGE,
+        );
+        let (frame_skinned_lit, frame_skinned_plain) = skinned_frame_groups(
+            device,
+            &layouts,
+            &frame_uniforms,
+            &shadow_map,
+            &shadow_sampler,
+            joints.buffer(),
+        );
         let mut renderer = Self {
             device: device.clone(),
             queue: queue.clone(),
@@ -156,9 +193,20 @@ impl Renderer {
             frame_lit,
             frame_plain,
             shadow_map,
+            shadow_sampler,
+            frame_skinned_lit,
+            frame_skinned_plain,
             part_sampler,
             white,
             meshes: Vec::new(),
+            skinned_meshes: Vec::new(),
+            skinned: SkinnedFrame::default(),
+            skinned_instances: GrowableBuffer::new(
+                device,
+                "kdcap-render skinned instances",
+                vertex,
+            ),
+            joints,
             batches: MeshBatches::default(),
             overlays: Overlays::default(),
             instances: GrowableBuffer::new(device, "kdcap-render mesh instances", vertex),
@@ -230,6 +278,32 @@ impl Renderer {
         ModelId((self.meshes.len() - 1 - builtin::COUNT) as u32)
     }
 
+    /// Uploads a skinned mesh; draw it with [`DrawList::push_skinned`].
+    pub fn upload_skinned_mesh(&mut self, mesh: &SkinnedMesh) -> SkinnedMeshId {
+        let gpu = self
+            .part_factory()
+            .skinned("kdcap-render skinned mesh", mesh);
+        let free = self.skinned_meshes.iter().position(Option::is_none);
+        let index = match free {
+            Some(index) => {
+                self.skinned_meshes[index] = Some(gpu);
+                index
+            }
+            None => {
+                self.skinned_meshes.push(Some(gpu));
+                self.skinned_meshes.len() - 1
+            }
+        };
+        SkinnedMeshId(index as u32)
+    }
+
+    /// Frees a skinned mesh's GPU buffers; its id may be given to a later upload.
+    pub fn remove_skinned_mesh(&mut self, id: SkinnedMeshId) {
+        if let Some(slot) = self.skinned_meshes.get_mut(id.0 as usize) {
+            *slot = None;
+        }
+    }
+
     /// Loads a glTF file ([`Model::load_gltf`]) and uploads it.
     pub fn load_gltf(&mut self, path: impl AsRef<std::path::Path>) -> Result<ModelId, RenderError> {
         let model = Model::load_gltf(path)?;
@@ -257,12 +331,68 @@ impl Renderer {
         self.batches
             .build(draw_list, camera.eye, self.meshes.len() - builtin::COUNT)?;
         self.overlays.build(draw_list);
+        self.build_skinned(draw_list)?;
         self.upload(draw_list, camera, target_size);
         self.ensure_targets(target_size);
         let shadows = draw_list.lighting.shadows;
         self.stats = FrameStats::default();
         self.shadow_pass(encoder, shadows);
         self.main_pass(encoder, target, draw_list.background);
+        Ok(())
+    }
+
+    /// Checks the draw list's skinned primitives and lays out their instances and joints.
+    fn build_skinned(&mut self, draw_list: &DrawList) -> Result<(), RenderError> {
+        let frame = &mut self.skinned;
+        frame.draws.clear();
+        frame.instances.clear();
+        frame.joints.clear();
+        for primitive in &draw_list.skinned {
+            let id = primitive.mesh.0;
+            let mesh = self
+                .skinned_meshes
+                .get(id as usize)
+                .and_then(Option::as_ref)
+                .ok_or(RenderError::UnknownSkinnedMesh { id })?;
+            let matrices = draw_list
+                .joint_matrices
+                .get(primitive.joints.clone())
+                .unwrap_or_default();
+            if matrices.len() != mesh.joint_count || primitive.joints.len() != mesh.joint_count {
+                return Err(RenderError::JointCount {
+                    id,
+                    expected: mesh.joint_count,
+                    given: matrices.len(),
+                });
+            }
+            let material = &primitive.material;
+            let c = material.color;
+            let finite = matrices.iter().all(|m| m.is_finite())
+                && [c.r, c.g, c.b, material.roughness]
+                    .iter()
+                    .all(|v| v.is_finite());
+            if !finite {
+                tracing::trace!("skipping a skinned primitive with non-finite joints or material");
+                continue;
+            }
+            if material.opacity <= 0.0 {
+                continue;
+            }
+            let joint_base = frame.joints.len() as u32;
+            frame
+                .joints
+                .extend(matrices.iter().map(glam::Mat4::to_cols_array));
+            frame.draws.push(SkinnedDraw {
+                mesh: id as usize,
+                instance: frame.instances.len() as u32,
+            });
+            frame.instances.push(SkinnedInstance {
+                color: [c.r, c.g, c.b, 1.0],
+                params: [material.roughness.clamp(0.0, 1.0), 0.0, 0.0, 0.0],
+                joint_base,
+                _padding: [0; 3],
+            });
+        }
         Ok(())
     }
 
@@ -281,6 +411,24 @@ impl Renderer {
             queue,
             &[bytemuck::cast_slice(&self.batches.instances)],
         );
+        self.skinned_instances.write(
+            device,
+            queue,
+            &[bytemuck::cast_slice(&self.skinned.instances)],
+        );
+        if self
+            .joints
+            .write(device, queue, &[bytemuck::cast_slice(&self.skinned.joints)])
+        {
+            (self.frame_skinned_lit, self.frame_skinned_plain) = skinned_frame_groups(
+                device,
+                &self.layouts,
+                &self.frame_uniforms,
+                &self.shadow_map,
+                &self.shadow_sampler,
+                self.joints.buffer(),
+            );
+        }
         let [tested, on_top] = &self.overlays.by_depth;
         self.lines.write(
             device,
@@ -366,6 +514,20 @@ impl Renderer {
                 self.stats.shadow_draws += 1;
             }
         }
+        if !self.skinned.draws.is_empty() {
+            pass.set_pipeline(&self.pipelines.skinned_shadow);
+            pass.set_bind_group(0, &self.frame_skinned_plain, &[]);
+            pass.set_vertex_buffer(1, self.skinned_instances.buffer().slice(..));
+            for draw in &self.skinned.draws {
+                let Some(mesh) = &self.skinned_meshes[draw.mesh] else {
+                    continue;
+                };
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
+                self.stats.shadow_draws += 1;
+            }
+        }
     }
 
     fn main_pass(
@@ -420,6 +582,7 @@ impl Renderer {
         pass.set_bind_group(0, &self.frame_lit, &[]);
         pass.set_pipeline(&self.pipelines.mesh_opaque);
         self.draw_meshes(&mut pass, &self.batches.opaque, &mut stats);
+        self.draw_skinned(&mut pass, &mut stats);
         // Depth-tested overlays come before the ghosts, so a ghost tints them but never hides
         // them.
         stats.overlay_draws += self.draw_overlays(&mut pass, 0);
@@ -461,6 +624,26 @@ impl Renderer {
         }
     }
 
+    /// Draws the frame's skinned meshes (opaque), counting into `stats`.
+    fn draw_skinned(&self, pass: &mut wgpu::RenderPass<'_>, stats: &mut FrameStats) {
+        if self.skinned.draws.is_empty() {
+            return;
+        }
+        pass.set_pipeline(&self.pipelines.skinned);
+        pass.set_bind_group(0, &self.frame_skinned_lit, &[]);
+        pass.set_vertex_buffer(1, self.skinned_instances.buffer().slice(..));
+        for draw in &self.skinned.draws {
+            let Some(mesh) = &self.skinned_meshes[draw.mesh] else {
+                continue;
+            };
+            pass.set_bind_group(1, &mesh.material, &[]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, draw.instance..draw.instance + 1);
+            stats.skinned_draws += 1;
+        }
+    }
+
     /// Draws the overlays of depth mode `depth` (0 tested, 1 on top); returns the draw count.
     /// Each kind's buffer holds the tested run followed by the on-top run.
     fn draw_overlays(&self, pass: &mut wgpu::RenderPass<'_>, depth: usize) -> u32 {
@@ -498,4 +681,52 @@ impl Renderer {
         }
         draws
     }
+}
+
+/// The skinned pipelines' group 0 (lit and shadow), on the current joint buffer.
+fn skinned_frame_groups(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    frame_uniforms: &wgpu::Buffer,
+    shadow_map: &wgpu::TextureView,
+    shadow_sampler: &wgpu::Sampler,
+    joints: &wgpu::Buffer,
+) -> (wgpu::BindGroup, wgpu::BindGroup) {
+    let lit = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("kdcap-render frame (skinned, lit)"),
+        layout: &layouts.frame_skinned_lit,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(shadow_map),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::Sampler(shadow_sampler),
+            },
+            wgpu::BindGroupEntry {
+                binding: 3,
+                resource: joints.as_entire_binding(),
+            },
+        ],
+    });
+    let plain = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("kdcap-render frame (skinned, plain)"),
+        layout: &layouts.frame_skinned_plain,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 3,
+                resource: joints.as_entire_binding(),
+            },
+        ],
+    });
+    (lit, plain)
 }

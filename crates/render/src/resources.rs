@@ -2,8 +2,9 @@
 
 use wgpu::util::DeviceExt as _;
 
-use crate::gpu_data::PartUniforms;
+use crate::gpu_data::{PartUniforms, SkinnedMeshVertex};
 use crate::mesh::MeshData;
+use crate::skin::SkinnedMesh;
 
 /// One drawable part: geometry plus its material bind group.
 pub(crate) struct GpuPart {
@@ -51,6 +52,21 @@ impl PartFactory<'_> {
                 contents: bytemuck::cast_slice(&mesh.indices),
                 usage: wgpu::BufferUsages::INDEX,
             });
+        GpuPart {
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            material: self.material(label, base_color, texture),
+        }
+    }
+
+    /// A material bind group: base colour factor and an optional sRGB texture (white without).
+    pub fn material(
+        &self,
+        label: &str,
+        base_color: [f32; 4],
+        texture: Option<&image::RgbaImage>,
+    ) -> wgpu::BindGroup {
         let uniforms = self
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -60,7 +76,7 @@ impl PartFactory<'_> {
             });
         let texture_view =
             texture.map(|image| upload_srgb_texture(self.device, self.queue, label, image));
-        let material = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some(label),
             layout: self.layout,
             entries: &[
@@ -79,14 +95,50 @@ impl PartFactory<'_> {
                     resource: wgpu::BindingResource::Sampler(self.sampler),
                 },
             ],
-        });
-        GpuPart {
-            vertices,
-            indices,
-            index_count: mesh.indices.len() as u32,
-            material,
+        })
+    }
+
+    /// Uploads a skinned mesh with its material.
+    pub fn skinned(&self, label: &str, mesh: &SkinnedMesh) -> GpuSkinnedMesh {
+        let vertices: Vec<SkinnedMeshVertex> = mesh
+            .vertices()
+            .iter()
+            .map(|v| SkinnedMeshVertex {
+                position: v.position.to_array(),
+                normal: v.normal.to_array(),
+                uv: v.uv,
+                joints: v.joints.map(u32::from),
+                weights: v.weights,
+            })
+            .collect();
+        let buffer = |contents: &[u8], usage| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage,
+                })
+        };
+        GpuSkinnedMesh {
+            vertices: buffer(bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
+            indices: buffer(
+                bytemuck::cast_slice(mesh.indices()),
+                wgpu::BufferUsages::INDEX,
+            ),
+            index_count: mesh.indices().len() as u32,
+            joint_count: mesh.joint_count(),
+            material: self.material(label, mesh.base_color(), mesh.base_color_texture()),
         }
     }
+}
+
+/// An uploaded skinned mesh.
+pub(crate) struct GpuSkinnedMesh {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+    pub joint_count: usize,
+    pub material: wgpu::BindGroup,
 }
 
 /// Uploads an sRGB-encoded RGBA image as a sampled texture.
@@ -150,10 +202,11 @@ impl GrowableBuffer {
     }
 
     /// Queues `parts` for upload back to back from offset 0, growing the buffer first if
-    /// needed.
-    pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, parts: &[&[u8]]) {
+    /// needed; returns whether it grew (a new buffer: bind groups on it must be remade).
+    pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, parts: &[&[u8]]) -> bool {
         let needed: u64 = parts.iter().map(|p| p.len() as u64).sum();
-        if needed > self.buffer.size() {
+        let grow = needed > self.buffer.size();
+        if grow {
             let size = needed.next_power_of_two();
             tracing::debug!(label = self.label, size, "growing buffer");
             self.buffer = Self::create(device, self.label, self.usage, size);
@@ -163,6 +216,7 @@ impl GrowableBuffer {
             queue.write_buffer(&self.buffer, offset, part);
             offset += part.len() as u64;
         }
+        grow
     }
 
     pub fn buffer(&self) -> &wgpu::Buffer {

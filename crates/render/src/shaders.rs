@@ -1,4 +1,5 @@
-//! WGSL sources. Each program is `common.wgsl` followed by its own file.
+//! WGSL sources. Each program is `common.wgsl` followed by its own file (the skinned program
+//! also includes `mesh.wgsl`, whose shading it shares).
 
 const COMMON: &str = include_str!("shaders/common.wgsl");
 
@@ -20,6 +21,18 @@ pub(crate) fn mesh() -> ShaderSource {
     program("mesh.wgsl", include_str!("shaders/mesh.wgsl"))
 }
 
+/// Skinned meshes: the lit mesh program plus skinned vertex entry points (lit and shadow).
+pub(crate) fn skinned() -> ShaderSource {
+    ShaderSource {
+        name: "skinned.wgsl",
+        source: format!(
+            "{COMMON}\n{}\n{}",
+            include_str!("shaders/mesh.wgsl"),
+            include_str!("shaders/skinned.wgsl")
+        ),
+    }
+}
+
 /// Shadow-map depth pass.
 pub(crate) fn shadow() -> ShaderSource {
     program("shadow.wgsl", include_str!("shaders/shadow.wgsl"))
@@ -32,8 +45,8 @@ pub(crate) fn overlay() -> ShaderSource {
 
 /// Every program the renderer compiles.
 #[cfg(test)]
-pub(crate) fn all() -> [ShaderSource; 3] {
-    [mesh(), shadow(), overlay()]
+pub(crate) fn all() -> [ShaderSource; 4] {
+    [mesh(), shadow(), overlay(), skinned()]
 }
 
 #[cfg(test)]

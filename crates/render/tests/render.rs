@@ -7,3 +7,4 @@ mod support;
 mod behaviour;
 mod gltf_loading;
 mod golden;
+mod skinned;

@@ -2,6 +2,7 @@
 //! the canonical scenes.
 
 pub mod scenes;
+pub mod skinned_gltf;
 pub mod snapshot;
 
 use kdcap_render::{AdapterPreference, OffscreenOptions, OffscreenRenderer, RenderError};

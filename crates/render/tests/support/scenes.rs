@@ -275,3 +275,48 @@ pub fn first_person_world() -> DrawList {
 pub fn head_transform() -> Mat4 {
     Mat4::from_rotation_translation(Quat::from_rotation_x(0.35), HEAD)
 }
+
+/// A tube of radius 0.08 m from y = 0 to y = 1 m skinned to two joints: joint 0 at the
+/// origin holds the lower part, joint 1 at y = 0.5 m the upper part, blended over 0.4..0.6 m.
+pub fn skinned_bar() -> kdcap_render::SkinnedMesh {
+    const SIDES: u32 = 16;
+    const RINGS: u32 = 21;
+    let mut vertices = Vec::new();
+    for ring in 0..RINGS {
+        let y = ring as f32 / (RINGS - 1) as f32;
+        let upper = ((y - 0.4) / 0.2).clamp(0.0, 1.0);
+        for side in 0..SIDES {
+            let a = side as f32 / SIDES as f32 * std::f32::consts::TAU;
+            let normal = Vec3::new(a.cos(), 0.0, a.sin());
+            vertices.push(kdcap_render::SkinnedVertex {
+                position: normal * 0.08 + Vec3::Y * y,
+                normal,
+                uv: [0.0; 2],
+                joints: [0, 1, 0, 0],
+                weights: [1.0 - upper, upper, 0.0, 0.0],
+            });
+        }
+    }
+    let mut indices = Vec::new();
+    for ring in 0..RINGS - 1 {
+        for side in 0..SIDES {
+            let at = |r: u32, s: u32| r * SIDES + s % SIDES;
+            let (p00, p01) = (at(ring, side), at(ring, side + 1));
+            let (p10, p11) = (at(ring + 1, side), at(ring + 1, side + 1));
+            indices.extend([p00, p10, p01, p01, p10, p11]);
+        }
+    }
+    kdcap_render::SkinnedMesh::new(vertices, indices, 2).expect("a valid bar")
+}
+
+/// The bar's joint 1 bent by `angle_rad` about +Z at its pivot (0, 0.5, 0), joint 0 left
+/// in place: the skinning matrices of that pose.
+pub fn bar_pose(angle_rad: f32) -> [Mat4; 2] {
+    let pivot = Vec3::Y * 0.5;
+    [
+        Mat4::IDENTITY,
+        Mat4::from_translation(pivot)
+            * Mat4::from_quat(Quat::from_rotation_z(angle_rad))
+            * Mat4::from_translation(-pivot),
+    ]
+}
