@@ -110,6 +110,9 @@ pub struct DrivenCharacter {
     pub metrics: TrackingMetrics,
     /// Contacts, balance, impact softening, support-aware multipliers and grasps.
     pub contacts: CharacterContacts,
+    /// The skinned glTF the views draw it with (the scene's `mesh`, resolved against the
+    /// scene's folder); `None`: the generated mannequin.
+    pub mesh: Option<std::path::PathBuf>,
     source: Box<dyn LiveSource>,
     /// Every sample the latest poll delivered (see [`DrivenCharacter::last_poll`]).
     samples: SampleBuffer,
@@ -181,6 +184,7 @@ impl DrivenCharacter {
             name,
             metrics: TrackingMetrics::new(n, n.saturating_sub(1)),
             contacts: CharacterContacts::new(&character, index, &controller),
+            mesh: None,
             character,
             controller,
             source,

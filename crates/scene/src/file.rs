@@ -170,6 +170,10 @@ pub struct CharacterSpec {
     /// `--clip` replaces the source).
     #[serde(default, skip_serializing_if = "RootModifiers::is_identity")]
     pub root: RootModifiers,
+    /// A skinned glTF/GLB to draw the character with, relative to the scene file's folder;
+    /// its joints are mapped onto the segments by name (default: the generated mannequin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<PathBuf>,
 }
 
 fn default_preset() -> String {

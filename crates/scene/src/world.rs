@@ -173,7 +173,7 @@ impl World {
             let mut controller = KdController::new(&character, gains, &spec.multipliers);
             controller.servo = options.servo.unwrap_or_default();
             controller.damping = options.damping.unwrap_or_default();
-            characters.push(DrivenCharacter::new(
+            let mut driven = DrivenCharacter::new(
                 spec.name.clone(),
                 i,
                 character,
@@ -181,7 +181,9 @@ impl World {
                 source,
                 (&first, initial_poll),
                 lift,
-            ));
+            );
+            driven.mesh = spec.mesh.as_ref().map(|m| scene.base_dir.join(m));
+            characters.push(driven);
         }
         let mut registry = kdcap_contact::ColliderRegistry::new(&physics);
         for (i, c) in characters.iter().enumerate() {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use indicatif::ProgressBar;
-use kdcap::sim::{Snapshot, fill_world_view};
+use kdcap::sim::{SkinSet, Snapshot, fill_world_view};
 use kdcap::ui::gui_args::GuiArgs;
 use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
@@ -185,6 +185,7 @@ pub fn run(
     if let Some(path) = &args.gui.screenshot {
         let mut snap = Snapshot::default();
         fill_world_view(&world, &mut snap);
+        SkinSet::for_world(&world).fill(&mut snap);
         let (width, height) = args.size.unwrap_or(DEFAULT_SHOT_SIZE);
         let camera = screenshot::camera_for(&snap, args.camera.unwrap_or_default());
         screenshot::write_png(&snap, &camera, width, height, path)?;

@@ -7,6 +7,7 @@ mod pacer;
 pub mod priority;
 mod remote_view;
 mod scene_world;
+mod skins;
 mod snapshot;
 mod take_session;
 mod thread;
@@ -18,6 +19,7 @@ pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
 pub use remote_view::RemoteView;
 pub use scene_world::SceneSim;
+pub use skins::{CharacterSkin, SkinSet};
 pub use snapshot::{
     BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
     SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,

@@ -11,11 +11,12 @@ use kdcap_net::control::Welcome;
 use kdcap_net::datagram::{Datagram, ObjectsDatagram, SegmentPose, StateDatagram};
 use kdcap_scene::{RunOptions, Scene, SceneError, World};
 
-use super::{SimCommand, SimWorld, Snapshot, StepTiming, fill_world_view};
+use super::{SimCommand, SimWorld, SkinSet, Snapshot, StepTiming, fill_world_view};
 
 /// A [`SimWorld`] that shows the received states instead of simulating.
 pub struct RemoteView {
     world: World,
+    skins: SkinSet,
     states: Receiver<Datagram>,
     latest: Vec<Option<StateDatagram>>,
     /// Per scene object: the step and body pose of the newest objects datagram that held it.
@@ -43,8 +44,10 @@ impl RemoteView {
         )?;
         let world = World::from_scene(&scene, &RunOptions::default())?;
         let latest = vec![None; world.characters.len()];
+        let skins = SkinSet::for_world(&world);
         let objects = vec![None; world.objects.len()];
         Ok(Self {
+            skins,
             world,
             states,
             latest,
@@ -108,6 +111,7 @@ impl SimWorld for RemoteView {
 
     fn fill_snapshot(&self, out: &mut Snapshot) {
         fill_world_view(&self.world, out);
+        self.skins.fill(out);
         out.sim_time_s = self.time_s;
         let characters = out.characters.iter_mut().zip(&self.world.characters);
         for ((view, character), state) in characters.zip(&self.latest) {
@@ -119,6 +123,7 @@ impl SimWorld for RemoteView {
                     continue;
                 }
                 body.position = pose.origin_m + pose.rotation * segment.com_in_body_m;
+                body.origin = pose.origin_m;
                 body.rotation = pose.rotation;
                 body.bone = segment
                     .bone_in_body_m

@@ -8,6 +8,7 @@ use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton};
 use kdcap_scene::{Command, TimedCommand, World};
 
 use super::command::SimCommand;
+use super::skins::SkinSet;
 use super::snapshot::Snapshot;
 use super::take_session::{ActiveTake, TakeConfig};
 use super::thread::{SimWorld, StepTiming};
@@ -19,6 +20,7 @@ pub struct SceneSim {
     world: World,
     scene_name: String,
     transports: Vec<Arc<Mutex<TransportState>>>,
+    skins: SkinSet,
     timing: StepTiming,
     nan_scratch: Vec<bool>,
     takes: Option<TakeConfig>,
@@ -54,6 +56,7 @@ impl SceneSim {
     pub fn new(mut world: World, scene_name: &str) -> Self {
         let transports = behind_transports(&mut world);
         Self {
+            skins: SkinSet::for_world(&world),
             world,
             scene_name: scene_name.to_owned(),
             transports,
@@ -83,6 +86,7 @@ impl SceneSim {
             .ok_or("this simulation was started without a scene file to record takes of")?;
         let (mut world, take) = config.start(&self.scene_name)?;
         self.transports = behind_transports(&mut world);
+        self.skins = SkinSet::for_world(&world);
         self.world = world;
         self.take_message = Some(format!("recording to {}", take.dir().display()));
         self.take = Some(take);
@@ -249,6 +253,7 @@ impl SimWorld for SceneSim {
         out.take.error = self.take.as_ref().and_then(ActiveTake::error);
         out.take.message.clone_from(&self.take_message);
         fill_world_view(&self.world, out);
+        self.skins.fill(out);
         out.transport.clear();
         let mut newest: Option<f64> = None;
         for state in &self.transports {

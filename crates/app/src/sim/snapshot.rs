@@ -15,6 +15,7 @@ use kdcap_scene::SampleRejections;
 use kdcap_scene::objects::Controls;
 
 use super::command::GraspKind;
+use super::skins::CharacterSkin;
 
 /// One rigid body of a character, as drawn.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +26,8 @@ pub struct BodyView {
     pub class: LimbClass,
     /// Centre of mass in the world, metres.
     pub position: Vec3,
+    /// The body frame's origin (the segment's joint with its parent) in the world, metres.
+    pub origin: Vec3,
     /// Orientation in the world.
     pub rotation: Quat,
     /// The capsule's segment (bone) end points in the world, metres.
@@ -162,6 +165,8 @@ pub struct CharacterView {
     pub samples_rejected: SampleRejections,
     /// Whether the source has given no good sample for a while (the pose is held).
     pub source_stale: bool,
+    /// The skinned mesh the views draw it with (`None`: capsules only).
+    pub skin: Option<Arc<CharacterSkin>>,
 }
 
 /// The performance source's transport, as the simulation runs it.

@@ -156,6 +156,7 @@ fn fill_character(c: &DrivenCharacter, view: &mut CharacterView) {
             name: segment.kind.name().to_owned(),
             class: limb_class(segment.kind),
             position: s.com_m,
+            origin: s.origin_m,
             rotation: s.rotation,
             bone: segment.bone_in_body_m.map(|p| s.origin_m + s.rotation * p),
             radius: segment.radius_m,

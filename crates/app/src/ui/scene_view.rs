@@ -1,9 +1,14 @@
 //! Snapshot → draw list: what the operator viewport and the actor projection show.
 
-use glam::{Mat4, Vec3};
-use kdcap_render::{Color, DepthMode, DrawList, Grid, Material, Polygon, Shape};
+use std::sync::{Arc, Weak};
 
-use crate::sim::{CharacterView, ObjectShape, ObjectView, Snapshot};
+use glam::{Mat4, Vec3};
+use kdcap_render::{
+    Color, DepthMode, DrawList, Grid, Material, Polygon, Renderer, Shape, SkinnedMeshId,
+    SkinnedPrimitive,
+};
+
+use crate::sim::{CharacterSkin, CharacterView, ObjectShape, ObjectView, Snapshot};
 
 /// What to include in a view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,6 +25,8 @@ pub struct ViewOptions {
     pub servo_forces: bool,
     /// Support polygon and centre of mass (green inside, red outside).
     pub balance: bool,
+    /// The physics view: the simulated capsules instead of the skinned characters.
+    pub physics_view: bool,
 }
 
 impl Default for ViewOptions {
@@ -29,7 +36,56 @@ impl Default for ViewOptions {
             forces: true,
             servo_forces: false,
             balance: true,
+            physics_view: false,
         }
+    }
+}
+
+impl ViewOptions {
+    /// The actor's defaults: the character and the scene, no debug overlays.
+    pub const ACTOR: Self = Self {
+        ghost: false,
+        forces: false,
+        servo_forces: false,
+        balance: false,
+        physics_view: false,
+    };
+}
+
+/// The skinned meshes one renderer holds, uploaded on first sight of a character's skin and
+/// freed when no snapshot holds that skin any more (a restarted scene builds new ones).
+#[derive(Debug, Default)]
+pub struct SkinUploads {
+    uploaded: Vec<(Weak<CharacterSkin>, SkinnedMeshId)>,
+}
+
+impl SkinUploads {
+    /// Uploads what `snap`'s characters need and frees what none holds; returns each
+    /// character's mesh (`None`: capsules).
+    pub fn sync(&mut self, renderer: &mut Renderer, snap: &Snapshot) -> Vec<Option<SkinnedMeshId>> {
+        self.uploaded.retain(|(skin, id)| {
+            let alive = skin.strong_count() > 0;
+            if !alive {
+                renderer.remove_skinned_mesh(*id);
+            }
+            alive
+        });
+        snap.characters
+            .iter()
+            .map(|c| {
+                let skin = c.skin.as_ref()?;
+                let known = self
+                    .uploaded
+                    .iter()
+                    .find(|(s, _)| std::ptr::eq(s.as_ptr(), Arc::as_ptr(skin)))
+                    .map(|(_, id)| *id);
+                Some(known.unwrap_or_else(|| {
+                    let id = renderer.upload_skinned_mesh(&skin.mesh);
+                    self.uploaded.push((Arc::downgrade(skin), id));
+                    id
+                }))
+            })
+            .collect()
     }
 }
 
@@ -44,8 +100,14 @@ fn character_color(index: usize) -> Color {
     Color::from_srgb8(r, g, b)
 }
 
-/// Fills `out` with the scene of `snap` (clearing it first).
-pub fn build(snap: &Snapshot, options: ViewOptions, out: &mut DrawList) {
+/// Fills `out` with the scene of `snap` (clearing it first); `meshes` are the characters'
+/// uploaded skins ([`SkinUploads::sync`]; missing ones are drawn as capsules).
+pub fn build(
+    snap: &Snapshot,
+    options: ViewOptions,
+    meshes: &[Option<SkinnedMeshId>],
+    out: &mut DrawList,
+) {
     out.clear();
     out.grid = Some(Grid::default());
     out.push_primitive(
@@ -56,7 +118,8 @@ pub fn build(snap: &Snapshot, options: ViewOptions, out: &mut DrawList) {
         Material::from_color(Color::from_srgb8(150, 150, 145)),
     );
     for (i, character) in snap.characters.iter().enumerate() {
-        push_character(i, character, options, out);
+        let mesh = meshes.get(i).copied().flatten();
+        push_character(i, character, options, mesh, out);
     }
     for object in &snap.objects {
         push_object(object, out);
@@ -104,10 +167,31 @@ fn push_object(object: &ObjectView, out: &mut DrawList) {
     }
 }
 
-fn push_character(index: usize, c: &CharacterView, options: ViewOptions, out: &mut DrawList) {
+fn push_character(
+    index: usize,
+    c: &CharacterView,
+    options: ViewOptions,
+    mesh: Option<SkinnedMeshId>,
+    out: &mut DrawList,
+) {
     let material = Material::from_color(character_color(index));
+    let skinned = match (&c.skin, mesh) {
+        (Some(skin), Some(mesh)) if !options.physics_view && !c.bodies.is_empty() => {
+            let start = out.joint_matrices.len();
+            skin.joint_matrices(&c.bodies, &mut out.joint_matrices);
+            out.skinned.push(SkinnedPrimitive {
+                mesh,
+                joints: start..out.joint_matrices.len(),
+                material: material.with_roughness(0.5),
+            });
+            true
+        }
+        _ => false,
+    };
     for body in &c.bodies {
-        out.push_capsule_between(body.bone[0], body.bone[1], body.radius, material);
+        if !skinned {
+            out.push_capsule_between(body.bone[0], body.bone[1], body.radius, material);
+        }
         if options.servo_forces && body.force.length_squared() > 1e-6 {
             out.push_arrow(
                 body.position,
@@ -194,6 +278,7 @@ mod tests {
             name: "pelvis".to_owned(),
             class: LimbClass::Other,
             position: Vec3::new(0.0, 1.0, 0.0),
+            origin: Vec3::new(0.0, 0.9, 0.0),
             rotation: Quat::IDENTITY,
             bone: [Vec3::new(0.0, 0.9, 0.0), Vec3::new(0.0, 1.1, 0.0)],
             radius: 0.1,
@@ -222,7 +307,7 @@ mod tests {
             ..Snapshot::default()
         };
         let mut list = DrawList::default();
-        build(&snap, ViewOptions::default(), &mut list);
+        build(&snap, ViewOptions::default(), &[], &mut list);
         assert_eq!(list.primitives.len(), 2, "floor and one body");
         assert_eq!(list.arrows.len(), 1, "the contact force (servo pulls off)");
         assert!((list.arrows[0].end - list.arrows[0].start).y > 0.0);
@@ -236,7 +321,7 @@ mod tests {
         let com_marker = list.markers.last().unwrap();
         assert!(com_marker.color.r > 0.5 && com_marker.color.g < 0.5);
         snap.characters[0].com_inside = true;
-        build(&snap, ViewOptions::default(), &mut list);
+        build(&snap, ViewOptions::default(), &[], &mut list);
         let com_marker = list.markers.last().unwrap();
         assert!(
             com_marker.color.g > 0.5 && com_marker.color.r < 0.5,
@@ -249,7 +334,9 @@ mod tests {
                 servo_forces: true,
                 ghost: false,
                 balance: false,
+                physics_view: false,
             },
+            &[],
             &mut list,
         );
         assert_eq!(list.arrows.len(), 1, "the servo pull only");

@@ -12,7 +12,7 @@ use kdcap_render::{
 };
 
 use super::body_map::BodyRegion;
-use super::scene_view::{self, ViewOptions};
+use super::scene_view::{self, SkinUploads, ViewOptions};
 use crate::sim::{BodyView, Snapshot};
 
 /// Which camera a screenshot is taken from.
@@ -65,8 +65,9 @@ pub fn write_png(
     path: &Path,
 ) -> anyhow::Result<()> {
     let mut draw_list = DrawList::default();
-    scene_view::build(snap, ViewOptions::default(), &mut draw_list);
     let mut renderer = OffscreenRenderer::new(OffscreenOptions::default())?;
+    let meshes = SkinUploads::default().sync(renderer.renderer_mut(), snap);
+    scene_view::build(snap, ViewOptions::default(), &meshes, &mut draw_list);
     let image = renderer.render_to_image(&draw_list, camera, width, height)?;
     image
         .save(path)

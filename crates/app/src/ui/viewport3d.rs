@@ -5,7 +5,7 @@
 use egui::{Sense, Ui};
 use kdcap_render::{Camera, DrawList, OrbitCamera, Renderer, supported_sample_count};
 
-use super::scene_view::{self, ViewOptions};
+use super::scene_view::{self, SkinUploads, ViewOptions};
 use crate::sim::Snapshot;
 
 /// The colour format of the view's texture (sRGB like the offscreen images).
@@ -14,6 +14,7 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// The GPU side, created on first use.
 struct Gpu {
     renderer: Renderer,
+    skins: SkinUploads,
     target: Option<Target>,
 }
 
@@ -110,8 +111,7 @@ impl SceneViewport {
             ((rect.width() * ppp).round() as u32).max(1),
             ((rect.height() * ppp).round() as u32).max(1),
         ];
-        scene_view::build(snap, options, &mut self.draw_list);
-        match self.render(render, size, camera) {
+        match self.render(render, size, snap, options, camera) {
             Ok(id) => {
                 let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
                 ui.painter().image(id, rect, uv, egui::Color32::WHITE);
@@ -137,6 +137,8 @@ impl SceneViewport {
         &mut self,
         render: &egui_wgpu::RenderState,
         size: [u32; 2],
+        snap: &Snapshot,
+        options: ViewOptions,
         camera: &Camera,
     ) -> Result<egui::TextureId, String> {
         let gpu = self.gpu.get_or_insert_with(|| {
@@ -153,9 +155,12 @@ impl SceneViewport {
                     FORMAT,
                     supported_sample_count(&render.adapter, FORMAT, wanted),
                 ),
+                skins: SkinUploads::default(),
                 target: None,
             }
         });
+        let meshes = gpu.skins.sync(&mut gpu.renderer, snap);
+        scene_view::build(snap, options, &meshes, &mut self.draw_list);
         if gpu.target.as_ref().is_none_or(|t| t.size != size) {
             let texture = render.device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(self.label),
