@@ -225,6 +225,10 @@ impl eframe::App for KdcapApp {
         let rest = self.panel.shortcuts(&pressed, &snap, &mut commands);
         self.handle_window_shortcuts(&ctx, &rest);
 
+        egui::Panel::top("toolbar").show(ui, |ui| {
+            let timecode = kdcap_take::Timecode::now_utc(super::toolbar::TIMECODE_FPS).ok();
+            super::toolbar::show(ui, &snap, timecode, &mut commands);
+        });
         egui::Panel::left("operator panel")
             .default_size(430.0)
             .resizable(true)
@@ -239,6 +243,19 @@ impl eframe::App for KdcapApp {
                 ui.checkbox(&mut self.view_options.forces, "contact forces (F)");
                 ui.checkbox(&mut self.view_options.servo_forces, "servo pulls");
                 ui.checkbox(&mut self.view_options.balance, "support polygon + COM");
+                ui.checkbox(
+                    &mut self.view_options.physics_view,
+                    "physics view (capsules)",
+                );
+            });
+            ui.horizontal(|ui| {
+                ui.label("actor window:");
+                let mut actor = self.actor.options();
+                ui.checkbox(&mut actor.ghost, "ghost");
+                ui.checkbox(&mut actor.forces, "contact forces");
+                ui.checkbox(&mut actor.balance, "support polygon + COM");
+                ui.checkbox(&mut actor.physics_view, "physics view");
+                self.actor.set_options(actor);
                 ui.separator();
                 ui.label("actor camera (C):");
                 let mut mode = self.actor.camera_mode();
@@ -252,7 +269,7 @@ impl eframe::App for KdcapApp {
             self.operator_view
                 .show_orbit(ui, render.as_ref(), &snap, self.view_options);
         });
-        self.actor.show(&ctx, render.as_ref(), self.view_options);
+        self.actor.show(&ctx, render.as_ref());
         if ctx.input(|i| i.key_pressed(Key::Escape)) && self.actor.is_fullscreen() {
             self.actor.toggle_fullscreen(&ctx);
         }

@@ -228,6 +228,28 @@ pub fn grasps(
     }
 }
 
+/// Pauses every source when any plays, else plays them all (space).
+pub fn play_pause_all(snap: &Snapshot, out: &mut Vec<SimCommand>) {
+    for (source, t) in snap.transport.iter().enumerate() {
+        let command = if t.playing {
+            TransportCommand::Pause
+        } else {
+            TransportCommand::Play
+        };
+        out.push(SimCommand::Transport { source, command });
+    }
+}
+
+/// Restarts every source (Backspace).
+pub fn restart_all(snap: &Snapshot, out: &mut Vec<SimCommand>) {
+    for source in 0..snap.transport.len() {
+        out.push(SimCommand::Transport {
+            source,
+            command: TransportCommand::Restart,
+        });
+    }
+}
+
 /// Play/pause, loop, restart, speed and time offset of each source.
 pub fn transport(ui: &mut Ui, snap: &Snapshot, out: &mut Vec<SimCommand>) {
     if snap.transport.is_empty() {

@@ -1,6 +1,7 @@
 //! The GUI: the operator panel, the 3D views and the actor projection.
 
 pub mod actor;
+pub mod actor_hud;
 pub mod app;
 pub mod body_map;
 pub mod controls;
@@ -15,4 +16,5 @@ pub mod scene_view;
 pub mod screenshot;
 pub mod shortcuts;
 pub mod status;
+pub mod toolbar;
 pub mod viewport3d;

@@ -8,7 +8,7 @@ use super::objects_panel::ObjectsPanel;
 use super::plots::PlotHistory;
 use super::shortcuts::{self, Shortcut};
 use super::{body_map, status};
-use crate::sim::{Hand, LatencySummary, SimCommand, Snapshot, TransportCommand};
+use crate::sim::{Hand, LatencySummary, SimCommand, Snapshot};
 
 /// The operator panel's own state (what the simulation does not hold).
 #[derive(Debug, Clone, Default)]
@@ -97,24 +97,8 @@ impl OperatorPanel {
         let character = self.character.min(snap.characters.len().saturating_sub(1));
         for &shortcut in pressed {
             match shortcut {
-                Shortcut::PlayPause => {
-                    for (source, t) in snap.transport.iter().enumerate() {
-                        let command = if t.playing {
-                            TransportCommand::Pause
-                        } else {
-                            TransportCommand::Play
-                        };
-                        out.push(SimCommand::Transport { source, command });
-                    }
-                }
-                Shortcut::Restart => {
-                    for source in 0..snap.transport.len() {
-                        out.push(SimCommand::Transport {
-                            source,
-                            command: TransportCommand::Restart,
-                        });
-                    }
-                }
+                Shortcut::PlayPause => controls::play_pause_all(snap, out),
+                Shortcut::Restart => controls::restart_all(snap, out),
                 Shortcut::ToggleKinematic => {
                     if let Some(c) = snap.characters.get(character) {
                         out.push(SimCommand::SetKinematic {

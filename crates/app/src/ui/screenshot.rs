@@ -48,8 +48,9 @@ pub fn camera_for(snap: &Snapshot, mode: ShotCamera) -> Camera {
         }
         (ShotCamera::Follow | ShotCamera::FirstPerson, _) => {
             let mut follow = FollowCamera::default();
-            if let Some(root) = root {
-                follow.update(Mat4::from_translation(root.position), 0.0);
+            if let Some(bounds) = super::actor::characters_bounds(snap) {
+                let offset = follow.offset_m;
+                super::actor::frame_characters(&mut follow, offset, bounds, 0.0);
             }
             follow.camera()
         }
