@@ -13,8 +13,9 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use glam::Vec3;
 use kdcap::sim::{GraspKind, SceneSim, SimHandle, SimOptions, Snapshot, TakeConfig};
-use kdcap::ui::panel::OperatorPanel;
+use kdcap::ui::panel::{OperatorPanel, PanelTab};
 use kdcap::ui::shortcuts;
+use kdcap::ui::{actor, toolbar};
 use kdcap_mocap::testdata::skip;
 use kdcap_physics::SegmentKind;
 use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
@@ -73,7 +74,7 @@ fn harness_on_sim(sim: SimHandle) -> Harness<'static, State> {
         panel: OperatorPanel::default(),
     };
     Harness::builder()
-        .with_size([520.0, 1900.0])
+        .with_size([520.0, 1000.0])
         // The panel follows a live simulation: a new object or grid row can take a few
         // frames to settle.
         .with_max_steps(16)
@@ -184,6 +185,7 @@ fn editing_a_multiplier_changes_that_segments_multiplier_in_the_simulation() {
 #[test]
 fn grasp_button_is_disabled_with_its_reason_when_out_of_reach() {
     let mut harness = harness_on(world_with_boxes());
+    harness.state_mut().panel.tab = PanelTab::Grasp;
     harness.state_mut().panel.grasp[0].target = Some("far".to_owned());
     harness.run();
     let snap = wait_for(&harness.state().sim, |s| s.stats.steps > 0);
@@ -223,6 +225,7 @@ fn grasp_button_is_disabled_with_its_reason_when_out_of_reach() {
 #[test]
 fn grasp_button_in_reach_starts_a_grasp_in_the_simulation_and_stop_releases_it() {
     let mut harness = harness_on(world_with_boxes());
+    harness.state_mut().panel.tab = PanelTab::Grasp;
     harness.run();
     wait_for(&harness.state().sim, |s| s.stats.steps > 0);
     harness.run();
@@ -277,6 +280,7 @@ fn object<'a>(snap: &'a Snapshot, name: &str) -> Option<&'a kdcap::sim::ObjectVi
 #[test]
 fn objects_are_listed_edited_added_removed_and_the_car_drives_from_the_arrow_keys() {
     let mut harness = harness_on(world_with_balloon_and_car());
+    harness.state_mut().panel.tab = PanelTab::Objects;
     harness.run();
     wait_for(&harness.state().sim, |s| s.stats.steps > 0);
     harness.run();
@@ -344,6 +348,7 @@ fn r_records_a_take_from_the_scene_start_that_replays_bit_for_bit() {
     let mut harness = harness_on_sim(
         SimHandle::spawn(sim, SimOptions::default()).expect("the simulation thread starts"),
     );
+    harness.state_mut().panel.tab = PanelTab::Transport;
     harness.run();
     wait_for(&harness.state().sim, |s| s.sim_time_s > 0.3);
     harness.key_press(egui::Key::R);
@@ -359,6 +364,8 @@ fn r_records_a_take_from_the_scene_start_that_replays_bit_for_bit() {
     harness.run();
     harness.get_by_label_contains("recording to");
     // A gain change while recording is a recorded command.
+    harness.state_mut().panel.tab = PanelTab::Controller;
+    harness.run();
     harness
         .get_by_role_and_label(Role::Slider, "kp")
         .set_value_accesskit(300.0);
@@ -420,20 +427,10 @@ fn panel_snapshot() {
     let mut harness = harness();
     wait_for(&harness.state().sim, |s| s.stats.steps > 0);
     harness.run();
-    // Mask what changes every frame (the source clock, plots, live figures).
-    let clock = harness.get_by_label_contains(" - t = ").rect();
-    harness.mask(clock);
-    let plots = harness.get_by_label("Plots").rect();
-    harness.mask(egui::Rect::from_min_max(
-        egui::pos2(0.0, plots.bottom()),
-        egui::pos2(
-            520.0,
-            harness
-                .get_by_label_contains("Keyboard shortcuts")
-                .rect()
-                .top(),
-        ),
-    ));
+    // Every tab is one click away.
+    for tab in PanelTab::ALL {
+        harness.get_by_label(tab.title());
+    }
     let image = harness.render().unwrap();
     assert!(image.width() > 100 && image.height() > 100);
     harness.snapshot("operator_panel");
@@ -459,4 +456,104 @@ fn keyboard_shortcuts_reach_the_simulation() {
         harness.state().sim.latest().transport[0].source_time_s,
         paused_at
     );
+}
+
+/// The toolbar alone, on the live simulation, with a fixed timecode.
+fn toolbar_harness(sim: SimHandle) -> Harness<'static, State> {
+    let state = State {
+        sim,
+        panel: OperatorPanel::default(),
+    };
+    Harness::builder()
+        .with_size([900.0, 40.0])
+        .with_max_steps(16)
+        .build_ui_state(
+            |ui, state: &mut State| {
+                let snap = state.sim.latest();
+                let mut commands = Vec::new();
+                let timecode = kdcap_take::Timecode::parse("14:03:27:12", 30).ok();
+                toolbar::show(ui, &snap, timecode, &mut commands);
+                for command in commands {
+                    state.sim.send(command);
+                }
+            },
+            state,
+        )
+}
+
+#[test]
+fn the_toolbar_records_a_take_and_both_windows_say_rec() {
+    let takes = tempfile::tempdir().unwrap();
+    let config = TakeConfig {
+        scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
+        scene_text: None,
+        options: RunOptions::default(),
+        takes_dir: takes.path().to_owned(),
+    };
+    let sim = SceneSim::new(default_world(), "default").with_takes(config);
+    let mut harness = toolbar_harness(
+        SimHandle::spawn(sim, SimOptions::default()).expect("the simulation thread starts"),
+    );
+    harness.run();
+    harness.get_by_label("TC 14:03:27:12");
+    assert_eq!(
+        actor::window_title(&harness.state().sim.latest()),
+        "kdcap - actor projection"
+    );
+    harness.get_by_label("REC").click();
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| s.take.recording.is_some());
+    harness.run();
+    // The tally names the take and counts its time.
+    harness.get_by_label_contains("REC  default-001  0:0");
+    assert!(actor::window_title(&snap).starts_with("REC default-001"));
+    harness.get_by_label("Stop REC").click();
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| s.take.recording.is_none());
+    assert!(
+        snap.take
+            .message
+            .as_deref()
+            .unwrap_or("")
+            .starts_with("take written to"),
+        "{:?}",
+        snap.take.message
+    );
+    harness.run();
+    assert!(harness.query_by_label_contains("REC  default").is_none());
+    harness.get_by_label("REC");
+}
+
+/// The toolbar while recording, on a fixed snapshot (golden `tests/snapshots/toolbar_rec.png`,
+/// also the README's picture of it).
+#[test]
+fn toolbar_rec_snapshot() {
+    if !adapter_available() {
+        return;
+    }
+    let snap = Snapshot {
+        scene: "tug_of_war".to_owned(),
+        sim_time_s: 12.43,
+        take: kdcap::sim::TakeView {
+            available: true,
+            recording: Some("takes/tug_of_war-003".to_owned()),
+            ..Default::default()
+        },
+        transport: vec![kdcap::sim::TransportView {
+            source: "standin:tug_of_war".to_owned(),
+            playing: true,
+            looping: true,
+            speed: 1.0,
+            offset_s: 0.0,
+            source_time_s: 12.43,
+        }],
+        ..Snapshot::default()
+    };
+    let mut harness = Harness::builder().with_size([840.0, 36.0]).build_ui(|ui| {
+        let timecode = kdcap_take::Timecode::parse("14:03:27:12", 30).ok();
+        toolbar::show(ui, &snap, timecode, &mut Vec::new());
+    });
+    harness.run();
+    harness.get_by_label("REC  tug_of_war-003  0:12.4");
+    harness.snapshot("toolbar_rec");
 }

@@ -4,6 +4,7 @@
 mod command;
 mod latency;
 mod pacer;
+mod plot_history;
 pub mod priority;
 mod remote_view;
 mod scene_world;
@@ -17,6 +18,7 @@ mod world_view;
 pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
+pub use plot_history::{PlotHistory, SAMPLE_S, SharedPlots};
 pub use remote_view::RemoteView;
 pub use scene_world::SceneSim;
 pub use skins::{CharacterSkin, SkinSet};

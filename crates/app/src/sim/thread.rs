@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 use super::command::{SimCommand, TimedCommand};
 use super::latency::{LatencySummary, LatencyWindow};
 use super::pacer::Pacer;
+use super::plot_history::SharedPlots;
 use super::priority;
 use super::snapshot::{Snapshot, SnapshotSlot};
 
@@ -62,6 +63,7 @@ impl Default for SimOptions {
 #[derive(Debug)]
 pub struct SimHandle {
     slot: Arc<SnapshotSlot>,
+    plots: SharedPlots,
     commands: Sender<SimCommand>,
     stop: Arc<AtomicBool>,
     clock_start: Instant,
@@ -78,9 +80,11 @@ impl SimHandle {
         let slot = Arc::new(SnapshotSlot::new(first));
         let (commands, receiver) = mpsc::channel();
         let stop = Arc::new(AtomicBool::new(false));
+        let plots = SharedPlots::default();
         let runner = Runner {
             world,
             slot: Arc::clone(&slot),
+            plots: Arc::clone(&plots),
             receiver,
             stop: Arc::clone(&stop),
             clock_start,
@@ -91,6 +95,7 @@ impl SimHandle {
             .spawn(move || runner.run())?;
         Ok(Self {
             slot,
+            plots,
             commands,
             stop,
             clock_start,
@@ -101,6 +106,11 @@ impl SimHandle {
     /// The newest published snapshot.
     pub fn latest(&self) -> Arc<Snapshot> {
         self.slot.latest()
+    }
+
+    /// The live plots' history, recorded on the simulation thread.
+    pub fn plots(&self) -> SharedPlots {
+        Arc::clone(&self.plots)
     }
 
     /// The slot snapshots are published through, for readers on other threads or windows.
@@ -151,6 +161,7 @@ const LATENCY_SUMMARY_EVERY: u64 = 64;
 struct Runner<W> {
     world: W,
     slot: Arc<SnapshotSlot>,
+    plots: SharedPlots,
     receiver: Receiver<SimCommand>,
     stop: Arc<AtomicBool>,
     clock_start: Instant,
@@ -247,6 +258,10 @@ impl<W: SimWorld> Runner<W> {
                 stats.last_command_error.clone_from(&last_error);
                 stats.sim_priority.clone_from(&sim_priority);
                 snap.published_at_s = now;
+                self.plots
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+                    .record(snap);
                 spare = Some(self.slot.publish(next));
             }
         }

@@ -61,8 +61,11 @@ impl KdcapApp {
     pub fn new(sim: SimHandle, unattended: Unattended) -> Self {
         Self {
             actor: ActorWindow::new(sim.snapshots()),
+            panel: OperatorPanel {
+                plots: sim.plots(),
+                ..OperatorPanel::default()
+            },
             sim,
-            panel: OperatorPanel::default(),
             operator_view: SceneViewport::new("operator view"),
             view_options: ViewOptions::default(),
             unattended,
@@ -233,9 +236,7 @@ impl eframe::App for KdcapApp {
             .default_size(430.0)
             .resizable(true)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    commands.extend(self.panel.show(ui, &snap));
-                });
+                commands.extend(self.panel.show(ui, &snap));
             });
         egui::CentralPanel::default().show(ui, |ui| {
             ui.horizontal(|ui| {

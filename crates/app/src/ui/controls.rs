@@ -166,10 +166,26 @@ pub fn grasps(
         let distance = |t: &GraspTargetView| {
             t.distance_m[hand.index()].map_or_else(String::new, |d| format!(" ({d:.2} m)"))
         };
+        let held_kind = c.hands[hand.index()]
+            .holding
+            .as_ref()
+            .map(|(_, kind)| *kind);
         ui.horizontal(|ui| {
             ui.label(format!("{name} hand ({key}):"));
-            ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
-            ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
+            // While the hand holds something the radio shows how (soft or hard), fixed until
+            // release; otherwise it is the choice for the next grasp.
+            match held_kind {
+                Some(kind) => {
+                    ui.add_enabled_ui(false, |ui| {
+                        let _ = ui.radio(kind == GraspKind::Soft, "soft");
+                        let _ = ui.radio(kind == GraspKind::Hard, "hard");
+                    });
+                }
+                None => {
+                    ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
+                    ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
+                }
+            }
             let selected = match (&choice.target, chosen_target(c, hand, choice)) {
                 (None, Some(t)) => format!("nearest: {}{}", t.name, distance(t)),
                 (None, None) => "nearest".to_owned(),

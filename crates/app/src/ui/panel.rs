@@ -1,40 +1,84 @@
-//! The operator panel: every control of the running simulation, in one scrollable column.
+//! The operator panel: every control of the running simulation, in tabs of a few sections
+//! each (the toolbar above it holds transport and REC).
 
 use egui::{CollapsingHeader, Ui};
 
 use super::controls::{self, GraspChoice};
 use super::gains_section::GainsSection;
 use super::objects_panel::ObjectsPanel;
-use super::plots::PlotHistory;
+
 use super::shortcuts::{self, Shortcut};
 use super::{body_map, status};
-use crate::sim::{Hand, LatencySummary, SimCommand, Snapshot};
+use crate::sim::{Hand, LatencySummary, SharedPlots, SimCommand, Snapshot};
+
+/// The panel's tabs: each holds a few sections that fit the window, so every control is one
+/// click away.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PanelTab {
+    /// Gains, controller modes and the per-segment multipliers.
+    #[default]
+    Controller,
+    /// The hands' grasps.
+    Grasp,
+    /// The scene's objects.
+    Objects,
+    /// Source transport and takes.
+    Transport,
+    /// Live plots.
+    Plots,
+    /// Pipeline health and the keyboard shortcuts.
+    Status,
+}
+
+impl PanelTab {
+    /// Every tab, in the tab bar's order.
+    pub const ALL: [Self; 6] = [
+        Self::Controller,
+        Self::Grasp,
+        Self::Objects,
+        Self::Transport,
+        Self::Plots,
+        Self::Status,
+    ];
+
+    /// The tab's label.
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::Controller => "Controller",
+            Self::Grasp => "Grasp",
+            Self::Objects => "Objects",
+            Self::Transport => "Transport + take",
+            Self::Plots => "Plots",
+            Self::Status => "Status + keys",
+        }
+    }
+}
 
 /// The operator panel's own state (what the simulation does not hold).
 #[derive(Debug, Clone, Default)]
 pub struct OperatorPanel {
     /// Character the controls act on.
     pub character: usize,
+    /// The tab shown.
+    pub tab: PanelTab,
     /// Gain set file and the last save/load message.
     pub gains: GainsSection,
     /// Grasp choices, left hand then right hand.
     pub grasp: [GraspChoice; 2],
     /// The objects section (selection, add).
     pub objects: ObjectsPanel,
-    /// History for the live plots.
-    pub plots: PlotHistory,
-    /// Whether the help panel is shown.
-    pub show_help: bool,
+    /// The live plots' history (the simulation's: [`crate::sim::SimHandle::plots`]).
+    pub plots: SharedPlots,
     /// Capture → frame-presented latency, measured by the window around the panel.
     pub presented: LatencySummary,
 }
 
 impl OperatorPanel {
-    /// Draws the panel for `snap`; returns the commands the operator issued this frame.
+    /// Draws the panel for `snap`: the character choice and the tab bar, then the tab's
+    /// sections (scrolling if the window is small); returns the commands the operator issued
+    /// this frame.
     pub fn show(&mut self, ui: &mut Ui, snap: &Snapshot) -> Vec<SimCommand> {
         let mut out = Vec::new();
-        self.plots.record(snap);
-        ui.heading(format!("kdcap — {}", snap.scene));
         if snap.characters.is_empty() {
             ui.label("The scene has no character.");
         }
@@ -46,42 +90,50 @@ impl OperatorPanel {
                 }
             });
         }
+        ui.horizontal_wrapped(|ui| {
+            for tab in PanelTab::ALL {
+                ui.selectable_value(&mut self.tab, tab, tab.title());
+            }
+        });
+        ui.separator();
         let index = self.character.min(snap.characters.len().saturating_sub(1));
-        if let Some(character) = snap.characters.get(index) {
-            CollapsingHeader::new("Gains")
-                .default_open(true)
-                .show(ui, |ui| self.gains.show(ui, index, character, &mut out));
-            CollapsingHeader::new("Multipliers (kinematic servo, per segment)")
-                .default_open(true)
-                .show(ui, |ui| body_map::show(ui, index, character, &mut out));
-            CollapsingHeader::new("Controller")
-                .default_open(true)
-                .show(ui, |ui| controls::modes(ui, index, character, &mut out));
-            CollapsingHeader::new("Grasp")
-                .default_open(true)
-                .show(ui, |ui| {
+        let character = snap.characters.get(index);
+        egui::ScrollArea::vertical().show(ui, |ui| match self.tab {
+            PanelTab::Controller => {
+                if let Some(character) = character {
+                    CollapsingHeader::new("Gains")
+                        .default_open(true)
+                        .show(ui, |ui| self.gains.show(ui, index, character, &mut out));
+                    CollapsingHeader::new("Modes (kinematic forces, damping, servo)")
+                        .default_open(true)
+                        .show(ui, |ui| controls::modes(ui, index, character, &mut out));
+                    CollapsingHeader::new("Multipliers (kinematic servo, per segment)")
+                        .default_open(true)
+                        .show(ui, |ui| body_map::show(ui, index, character, &mut out));
+                }
+            }
+            PanelTab::Grasp => {
+                if character.is_some() {
                     controls::grasps(ui, snap, index, &mut self.grasp, &mut out);
-                });
-        }
-        CollapsingHeader::new("Objects")
-            .default_open(true)
-            .show(ui, |ui| self.objects.show(ui, snap, &mut out));
+                }
+            }
+            PanelTab::Objects => self.objects.show(ui, snap, &mut out),
+            PanelTab::Transport => {
+                ui.heading("Source transport");
+                controls::transport(ui, snap, &mut out);
+                ui.separator();
+                ui.heading("Take");
+                controls::record(ui, snap, &mut out);
+            }
+            PanelTab::Plots => super::plots::show(ui, &self.plots),
+            PanelTab::Status => {
+                status::show(ui, snap, self.presented);
+                ui.separator();
+                ui.heading("Keyboard shortcuts (F1)");
+                shortcuts::help(ui);
+            }
+        });
         self.objects.car_keys(ui.ctx(), snap, &mut out);
-        CollapsingHeader::new("Source transport")
-            .default_open(true)
-            .show(ui, |ui| controls::transport(ui, snap, &mut out));
-        CollapsingHeader::new("Take")
-            .default_open(true)
-            .show(ui, |ui| controls::record(ui, snap, &mut out));
-        CollapsingHeader::new("Plots")
-            .default_open(true)
-            .show(ui, |ui| self.plots.show(ui));
-        CollapsingHeader::new("Status")
-            .default_open(true)
-            .show(ui, |ui| status::show(ui, snap, self.presented));
-        CollapsingHeader::new("Keyboard shortcuts (F1)")
-            .open(self.show_help.then_some(true))
-            .show(ui, shortcuts::help);
         out
     }
 
@@ -116,7 +168,13 @@ impl OperatorPanel {
                     out.extend(controls::grasp_toggle(snap, character, hand, choice));
                 }
                 Shortcut::Record => out.extend(controls::record_toggle(snap)),
-                Shortcut::ToggleHelp => self.show_help = !self.show_help,
+                Shortcut::ToggleHelp => {
+                    self.tab = if self.tab == PanelTab::Status {
+                        PanelTab::Controller
+                    } else {
+                        PanelTab::Status
+                    };
+                }
                 other => rest.push(other),
             }
         }

@@ -156,10 +156,12 @@ fn push_object(object: &ObjectView, out: &mut DrawList) {
             pose * Mat4::from_translation(centre),
         ),
     };
+    // Moving objects get a sand colour of their own, apart from the characters' palette (a
+    // bluish one read as the second character's, the tug-of-war bar as a blue limb).
     let color = if object.is_static {
         Color::from_srgb8(120, 125, 140)
     } else {
-        Color::from_srgb8(110, 120, 190)
+        Color::from_srgb8(190, 165, 100)
     };
     out.push_primitive(shape, pose, Material::from_color(color));
     if let Some([a, b]) = object.rope {
