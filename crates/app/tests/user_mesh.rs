@@ -184,7 +184,7 @@ fn a_mixamo_named_gltf_follows_the_characters_segments() {
     let mut matrices = Vec::new();
     skin.joint_matrices(&character.bodies, &mut matrices);
     assert_eq!(matrices.len(), JOINTS.len());
-    assert!(matrices.iter().all(|m| m.is_finite()));
+    assert!(matrices.iter().all(glam::Mat4::is_finite));
     // Each box, posed, lies on the body of the same name: its centre within 10 cm of that
     // body's bone (the mesh keeps its own proportions, so it does not match the character's
     // bones exactly) and nearer to it than to the other side's.

@@ -284,15 +284,12 @@ impl Renderer {
             .part_factory()
             .skinned("kdcap-render skinned mesh", mesh);
         let free = self.skinned_meshes.iter().position(Option::is_none);
-        let index = match free {
-            Some(index) => {
-                self.skinned_meshes[index] = Some(gpu);
-                index
-            }
-            None => {
-                self.skinned_meshes.push(Some(gpu));
-                self.skinned_meshes.len() - 1
-            }
+        let index = if let Some(index) = free {
+            self.skinned_meshes[index] = Some(gpu);
+            index
+        } else {
+            self.skinned_meshes.push(Some(gpu));
+            self.skinned_meshes.len() - 1
         };
         SkinnedMeshId(index as u32)
     }
@@ -367,7 +364,7 @@ impl Renderer {
             }
             let material = &primitive.material;
             let c = material.color;
-            let finite = matrices.iter().all(|m| m.is_finite())
+            let finite = matrices.iter().all(glam::Mat4::is_finite)
                 && [c.r, c.g, c.b, material.roughness]
                     .iter()
                     .all(|v| v.is_finite());

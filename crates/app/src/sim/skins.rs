@@ -229,17 +229,14 @@ impl Retarget {
                             .unwrap_or_default()
                 })
             };
-            let at = match joint.parent {
-                Some(p) => {
-                    let parent = &self.joints[p];
-                    posed[p] + turn(parent.segment) * (joint.position - parent.position)
-                }
-                None => {
-                    let s = joint.segment;
-                    let origin = bodies.get(s).map_or(Vec3::ZERO, |b| b.origin);
-                    let reference = self.reference_origin.get(s).copied().unwrap_or_default();
-                    origin + turn(s) * (joint.position - reference)
-                }
+            let at = if let Some(p) = joint.parent {
+                let parent = &self.joints[p];
+                posed[p] + turn(parent.segment) * (joint.position - parent.position)
+            } else {
+                let s = joint.segment;
+                let origin = bodies.get(s).map_or(Vec3::ZERO, |b| b.origin);
+                let reference = self.reference_origin.get(s).copied().unwrap_or_default();
+                origin + turn(s) * (joint.position - reference)
             };
             posed.push(at);
             let world = Mat4::from_scale_rotation_translation(

@@ -11,7 +11,7 @@ use super::toolbar::{TALLY_RED, elapsed_text, recording};
 use crate::sim::{CharacterView, Snapshot};
 
 /// Side of one balance indicator, points.
-const INDICATOR_PT: f32 = 200.0;
+const INDICATOR_PT: f32 = 170.0;
 /// Ground distance across an indicator, metres.
 const INDICATOR_SPAN_M: f32 = 0.8;
 

@@ -239,7 +239,7 @@ impl eframe::App for KdcapApp {
                 commands.extend(self.panel.show(ui, &snap));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.checkbox(&mut self.view_options.ghost, "ghost");
                 ui.checkbox(&mut self.view_options.forces, "contact forces (F)");
                 ui.checkbox(&mut self.view_options.servo_forces, "servo pulls");
@@ -249,7 +249,7 @@ impl eframe::App for KdcapApp {
                     "physics view (capsules)",
                 );
             });
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.label("actor window:");
                 let mut actor = self.actor.options();
                 ui.checkbox(&mut actor.ghost, "ghost");

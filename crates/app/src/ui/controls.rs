@@ -174,17 +174,14 @@ pub fn grasps(
             ui.label(format!("{name} hand ({key}):"));
             // While the hand holds something the radio shows how (soft or hard), fixed until
             // release; otherwise it is the choice for the next grasp.
-            match held_kind {
-                Some(kind) => {
-                    ui.add_enabled_ui(false, |ui| {
-                        let _ = ui.radio(kind == GraspKind::Soft, "soft");
-                        let _ = ui.radio(kind == GraspKind::Hard, "hard");
-                    });
-                }
-                None => {
-                    ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
-                    ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
-                }
+            if let Some(kind) = held_kind {
+                ui.add_enabled_ui(false, |ui| {
+                    let _ = ui.radio(kind == GraspKind::Soft, "soft");
+                    let _ = ui.radio(kind == GraspKind::Hard, "hard");
+                });
+            } else {
+                ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
+                ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
             }
             let selected = match (&choice.target, chosen_target(c, hand, choice)) {
                 (None, Some(t)) => format!("nearest: {}{}", t.name, distance(t)),

@@ -53,44 +53,44 @@ pub fn show(ui: &mut Ui, snap: &Snapshot, timecode: Option<Timecode>, out: &mut 
             controls::restart_all(snap, out);
         }
         ui.separator();
-        match recording(snap) {
-            Some((name, elapsed)) => {
-                let stop = egui::Button::new(RichText::new("Stop REC").strong());
-                if ui.add(stop).on_hover_text("R").clicked() {
-                    out.extend(controls::record_toggle(snap));
-                }
-                egui::Frame::new()
-                    .fill(TALLY_RED)
-                    .corner_radius(4.0)
-                    .inner_margin(egui::Margin::symmetric(6, 2))
-                    .show(ui, |ui| {
-                        tally_dot(ui);
-                        ui.label(
-                            RichText::new(format!("REC  {name}  {}", elapsed_text(elapsed)))
-                                .color(Color32::WHITE)
-                                .strong(),
-                        );
-                    });
+        if let Some((name, elapsed)) = recording(snap) {
+            let stop = egui::Button::new(RichText::new("Stop REC").strong());
+            if ui.add(stop).on_hover_text("R").clicked() {
+                out.extend(controls::record_toggle(snap));
             }
-            None => {
-                let button = ui.add_enabled(
-                    snap.take.available,
-                    egui::Button::new(RichText::new("REC").color(TALLY_RED).strong()),
-                );
-                if button.clicked() {
-                    out.extend(controls::record_toggle(snap));
-                }
-                if snap.take.available {
-                    button.on_hover_text("R: record a take (restarts the scene)");
-                } else {
-                    button.on_disabled_hover_text(
-                        "this simulation was started without its scene file, so it cannot record takes",
+            egui::Frame::new()
+                .fill(TALLY_RED)
+                .corner_radius(4.0)
+                .inner_margin(egui::Margin::symmetric(6, 2))
+                .show(ui, |ui| {
+                    tally_dot(ui);
+                    ui.label(
+                        RichText::new(format!("REC  {name}  {}", elapsed_text(elapsed)))
+                            .color(Color32::WHITE)
+                            .strong(),
                     );
-                }
+                });
+        } else {
+            let button = ui.add_enabled(
+                snap.take.available,
+                egui::Button::new(RichText::new("REC").color(TALLY_RED).strong()),
+            );
+            if button.clicked() {
+                out.extend(controls::record_toggle(snap));
+            }
+            if snap.take.available {
+                button.on_hover_text("R: record a take (restarts the scene)");
+            } else {
+                button.on_disabled_hover_text(
+                    "this simulation was started without its scene file, so it cannot record takes",
+                );
             }
         }
         if let Some(e) = &snap.take.error {
-            ui.colored_label(ui.visuals().error_fg_color, format!("recording stopped: {e}"));
+            ui.colored_label(
+                ui.visuals().error_fg_color,
+                format!("recording stopped: {e}"),
+            );
         }
         ui.separator();
         ui.label(RichText::new(format!("t {:.2} s", snap.sim_time_s)).monospace());

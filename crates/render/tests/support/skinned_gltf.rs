@@ -39,7 +39,7 @@ pub fn write_skinned_gltf(
     let mut accessors = String::new();
     let mut next = 0;
     let mut add = |bytes: &[u8], count: usize, kind: &str, component: u32, minmax: &str| {
-        while bin.len() % 4 != 0 {
+        while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
         let index = next;
