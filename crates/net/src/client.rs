@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use kdcap_mocap::{LiveSource, ReceiverAccess, SampleBuffer, monotonic_now_s};
+use kdcap_mocap::{LiveSource, ReceiverAccess, SampleBuffer, Skeleton, monotonic_now_s};
 use tokio::sync::mpsc;
 
 use crate::NetError;
@@ -122,12 +122,14 @@ async fn connect(config: &ClientConfig) -> Result<(quinn::Endpoint, quinn::Conne
 
 async fn join(
     config: &ClientConfig,
+    skeleton: Option<Skeleton>,
     send: &mut quinn::SendStream,
     recv: &mut quinn::RecvStream,
 ) -> Result<Welcome, NetError> {
     let join = ControlMessage::Join {
         token: config.token.clone(),
         character: config.character.clone(),
+        skeleton,
     };
     write_message(send, &join).await?;
     match read_message(recv).await? {
@@ -201,12 +203,15 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
         });
     }
     let started_s = monotonic_now_s();
+    // A clip or script brings its own skeleton, which the server builds the character on.
+    let playback = config.source.open_playback()?;
     let (endpoint, connection) = connect(config).await?;
     let (mut send, mut recv) = connection
         .open_bi()
         .await
         .map_err(|e| NetError::Connection(e.to_string()))?;
-    let welcome = join(config, &mut send, &mut recv).await?;
+    let skeleton = playback.as_ref().map(|p| p.skeleton().clone());
+    let welcome = join(config, skeleton, &mut send, &mut recv).await?;
     tracing::info!(character = %welcome.character_name, client_id = welcome.client_id, "joined");
     let states_feed = config.view.as_ref().map(|view| {
         // A viewer that went away does not stop the session.
@@ -214,8 +219,8 @@ async fn session(config: &ClientConfig) -> Result<ClientReport, NetError> {
         view.states.clone()
     });
     let (source, clock) = config.source.open(
+        playback,
         &welcome.skeleton,
-        welcome.skeleton_id,
         monotonic_now_s(),
         &config.receiver_access,
     )?;

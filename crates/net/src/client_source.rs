@@ -88,12 +88,24 @@ impl ClientSource {
         }
     }
 
-    /// Opens the source for a character on `skeleton` (with id `id`): a clip or script must
-    /// be on the same skeleton; receivers take it as theirs, bound and filtered by `access`.
+    /// Opens a clip or script (`None` for a receiver): what the client plays, on its own
+    /// skeleton, which the join sends the server.
+    pub(crate) fn open_playback(&self) -> Result<Option<Box<dyn LiveSource>>, NetError> {
+        let spec = match self {
+            Self::Clip(path) => SourceSpec::Clip(path.clone()),
+            Self::Standin(path) => Self::standin_spec(path),
+            Self::Udp(_) | Self::Vmc(_) => return Ok(None),
+        };
+        Ok(Some(open_source(&spec, None)?.source))
+    }
+
+    /// The source to stream for a character on `skeleton` (the welcome's): the `playback`
+    /// opened before the join, which must be on that skeleton (the server built the character
+    /// on it), or a receiver taking it as its own, bound and filtered by `access`.
     pub(crate) fn open(
         &self,
+        playback: Option<Box<dyn LiveSource>>,
         skeleton: &Skeleton,
-        id: u32,
         start_s: f64,
         access: &ReceiverAccess,
     ) -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
@@ -101,22 +113,19 @@ impl ClientSource {
             what: format!("binding UDP {}", access.socket_addr(port)),
             source: e,
         };
-        let playback = |spec: SourceSpec| -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
-            let opened = open_source(&spec, None)?;
-            let found = skeleton_id(opened.source.skeleton());
-            if found != id {
+        if let Some(source) = playback {
+            if source.skeleton() != skeleton {
+                let (found, id) = (skeleton_id(source.skeleton()), skeleton_id(skeleton));
                 return Err(NetError::Source(format!(
                     "{} is on another skeleton ({} joints, id {found:08x}) than the character ({} joints, id {id:08x})",
-                    opened.source.name(),
-                    opened.source.skeleton().joint_count(),
+                    source.name(),
+                    source.skeleton().joint_count(),
                     skeleton.joint_count()
                 )));
             }
-            Ok((opened.source, SourceClock::SinceStart(start_s)))
-        };
+            return Ok((source, SourceClock::SinceStart(start_s)));
+        }
         match self {
-            Self::Clip(path) => playback(SourceSpec::Clip(path.clone())),
-            Self::Standin(path) => playback(Self::standin_spec(path)),
             Self::Udp(port) => {
                 let receiver = UdpReceiver::bind(
                     access.socket_addr(*port),
@@ -137,6 +146,9 @@ impl ClientSource {
                 .allowing(access.senders().clone());
                 Ok((Box::new(receiver), SourceClock::Monotonic))
             }
+            Self::Clip(_) | Self::Standin(_) => Err(NetError::Source(format!(
+                "{self:?}: a clip or script is opened before the join"
+            ))),
         }
     }
 }
@@ -174,7 +186,7 @@ mod tests {
         let skeleton = Skeleton { joints: vec![] };
         for source in [ClientSource::Udp(0), ClientSource::Vmc(0)] {
             let (opened, _) = source
-                .open(&skeleton, 0, 0.0, &ReceiverAccess::default())
+                .open(None, &skeleton, 0.0, &ReceiverAccess::default())
                 .unwrap();
             let port: u16 = opened.name()[4..].parse().unwrap();
             // Bound to 127.0.0.1 only: the port is still free on another loopback address.

@@ -16,13 +16,17 @@ pub const MAX_SHORT_STRING: usize = 256;
 /// One session-control message.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ControlMessage {
-    /// Client → server, first message: the credentials and the character wanted (its name, or
-    /// its index in the scene as decimal text). Carries the magic and protocol version.
+    /// Client → server, first message: the credentials, the character wanted (its name, or
+    /// its index in the scene as decimal text) and the skeleton the client's samples will be
+    /// on. Carries the magic and protocol version.
     Join {
         /// The session token.
         token: String,
         /// Name or index of the character.
         character: String,
+        /// The client's own skeleton (a clip's, a script's): the server builds the character
+        /// on it. `None` (a receiver that takes the character's): the character stays as it is.
+        skeleton: Option<Skeleton>,
     },
     /// Server → client: the join is accepted.
     Welcome(Welcome),
@@ -115,12 +119,23 @@ impl ControlMessage {
         let mut body = Vec::new();
         let short = |s: &str| clipped(s, MAX_SHORT_STRING).to_owned();
         match self {
-            Self::Join { token, character } => {
+            Self::Join {
+                token,
+                character,
+                skeleton,
+            } => {
                 body.u8(KIND_JOIN);
                 body.put(&MAGIC);
                 body.u16(VERSION);
                 body.string(&short(token));
                 body.string(&short(character));
+                match skeleton {
+                    Some(skeleton) => {
+                        body.u8(1);
+                        write_skeleton(&mut body, skeleton)?;
+                    }
+                    None => body.u8(0),
+                }
             }
             Self::Welcome(w) => {
                 body.u8(KIND_WELCOME);
@@ -210,9 +225,25 @@ pub fn decode_control(body: &[u8]) -> Result<ControlMessage, WireError> {
     let message = match kind {
         KIND_JOIN => {
             r.header(MAGIC, VERSION)?;
+            let token = r.string("token", MAX_SHORT_STRING)?;
+            let character = r.string("character", MAX_SHORT_STRING)?;
+            let at = r.position();
+            let skeleton = match r.u8()? {
+                0 => None,
+                1 => Some(read_skeleton(&mut r)?),
+                flag => {
+                    return Err(WireError::Field {
+                        at,
+                        field: "skeleton flag",
+                        value: flag.into(),
+                        reason: "must be 0 or 1",
+                    });
+                }
+            };
             ControlMessage::Join {
-                token: r.string("token", MAX_SHORT_STRING)?,
-                character: r.string("character", MAX_SHORT_STRING)?,
+                token,
+                character,
+                skeleton,
             }
         }
         KIND_WELCOME => {
@@ -330,6 +361,12 @@ mod tests {
             ControlMessage::Join {
                 token: "abc123".into(),
                 character: "left".into(),
+                skeleton: Some(two_joints()),
+            },
+            ControlMessage::Join {
+                token: "abc123".into(),
+                character: "0".into(),
+                skeleton: None,
             },
             ControlMessage::Welcome(Welcome {
                 client_id: 2,
@@ -406,10 +443,10 @@ mod tests {
         };
         assert!(reason.len() <= MAX_SHORT_STRING && reason.starts_with('é'));
         let mut join = all()[0].encode().unwrap();
-        join[4 + 5] = 1; // version 1: before the objects datagram
+        join[4 + 5] = 2; // version 2: before the join carried the client's skeleton
         let err = decode_control(&join[4..]).unwrap_err();
         assert!(
-            matches!(err, WireError::UnsupportedVersion { version: 1, .. }),
+            matches!(err, WireError::UnsupportedVersion { version: 2, .. }),
             "{err}"
         );
         assert!(matches!(

@@ -13,7 +13,7 @@ use crate::wire::{Reader, WireError, Writer};
 /// The four bytes every datagram and the join message start with: ASCII `KDCN`.
 pub const MAGIC: [u8; 4] = *b"KDCN";
 /// The protocol version this code writes and reads.
-pub const VERSION: u16 = 2;
+pub const VERSION: u16 = 3;
 /// The largest datagram accepted, bytes (larger ones are rejected before parsing).
 pub const MAX_DATAGRAM_LEN: usize = 4096;
 /// The most joints an uplink sample may carry.
@@ -328,7 +328,7 @@ mod tests {
         let mut out = Vec::new();
         sample().encode_into(&mut out).unwrap();
         assert_eq!(out.len(), 44 + 2 * 16);
-        assert_eq!(&out[..8], b"KDCN\x02\x00\x01\x00");
+        assert_eq!(&out[..8], b"KDCN\x03\x00\x01\x00");
         assert_eq!(decode_datagram(&out).unwrap(), Datagram::Sample(sample()));
         state().encode_into(&mut out).unwrap();
         assert_eq!(out.len(), 40 + 3 * 28);

@@ -63,7 +63,7 @@ fn datagram_seeds_decode_as_documented() {
 #[test]
 fn control_seeds_decode_as_documented() {
     let files = seeds("control");
-    assert_eq!(files.len(), 7);
+    assert_eq!(files.len(), 8);
     for (name, bytes) in files {
         let message = decode_control(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
         if let ControlMessage::Welcome(w) = &message {
@@ -71,6 +71,18 @@ fn control_seeds_decode_as_documented() {
             assert_eq!(w.skeleton.joints[1].parent, Some(0));
             assert_eq!(w.skeleton.joints[0].channels.len(), 6);
             assert!(w.skeleton.joints[1].end_site.is_some());
+        }
+        if let ControlMessage::Join {
+            skeleton: Some(skeleton),
+            ..
+        } = &message
+        {
+            assert_eq!(skeleton.joints[1].parent, Some(0));
+            assert_eq!(skeleton.joints[0].channels.len(), 6);
+            assert_eq!(
+                skeleton.joints[1].end_site,
+                Some(glam::Vec3::new(0.0, 0.25, 0.0))
+            );
         }
         assert_eq!(
             &message.encode().expect("encodes")[4..],

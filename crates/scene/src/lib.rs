@@ -35,6 +35,7 @@ pub mod limits;
 mod live_source;
 pub mod objects;
 pub mod paths;
+mod rebuild;
 mod report;
 mod root_modifiers;
 mod runner;
@@ -55,6 +56,7 @@ pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
 pub use live_source::vmc_humanoid_clip;
 pub use objects::{ObjectCommand, ObjectReport, ObjectSpec, SceneObject, SceneObjects};
 pub use paths::PathRule;
+pub use rebuild::Rebuilt;
 pub use report::{CharacterReport, Report, median};
 pub use root_modifiers::{ModifiedSource, RootModifiers};
 pub use runner::{

@@ -69,6 +69,12 @@ pub trait RunObserver {
     fn stepped(&mut self, world: &World) {
         let _ = world;
     }
+
+    /// At each step boundary, before the step: the observer may change `world` (a server
+    /// rebuilding a joining actor's character on their skeleton).
+    fn between_steps(&mut self, world: &mut World) {
+        let _ = world;
+    }
 }
 
 /// The observer that observes nothing.
@@ -95,6 +101,10 @@ impl<'a> WallClockPaced<'a> {
 impl RunObserver for WallClockPaced<'_> {
     fn command_applied(&mut self, world: &World, command: &TimedCommand) {
         self.inner.command_applied(world, command);
+    }
+
+    fn between_steps(&mut self, world: &mut World) {
+        self.inner.between_steps(world);
     }
 
     fn stepped(&mut self, world: &World) {
@@ -141,6 +151,7 @@ pub fn run_world_observed(
             world.apply_command(c);
             observer.command_applied(world, c);
         }
+        observer.between_steps(world);
         let (controller_s, physics_s) = world.step_timed(&mut nan_met, &mut clock);
         times.push(controller_s * 1e6, physics_s * 1e6);
         observer.stepped(world);

@@ -4,14 +4,9 @@
 use std::path::PathBuf;
 
 use glam::Vec3;
-use kdcap_kd::{DampingMode, GainPreset, KdController, ServoMode};
-use kdcap_mocap::SampleBuffer;
-use kdcap_physics::{
-    BuildOptions, Character, CharacterOptions, CharacterSpec as BodySpec, PhysicsWorld,
-    WorldSettings,
-};
+use kdcap_kd::{DampingMode, GainPreset, ServoMode};
+use kdcap_physics::{PhysicsWorld, WorldSettings};
 
-use crate::driven::lift_onto_floor;
 use crate::sources::{OpenedSource, open_source_with};
 use crate::{DrivenCharacter, Scene, SceneError, SourceSpec};
 
@@ -176,67 +171,14 @@ impl World {
         let mut longest_source_s: f64 = 0.0;
         for (i, (spec, opened)) in scene.characters.iter().zip(sources).enumerate() {
             longest_source_s = longest_source_s.max(opened.duration_s);
-            let fail = |reason: String| SceneError::Character {
-                character: spec.name.clone(),
-                reason,
-            };
-            let body = BodySpec::from_skeleton(
-                opened.source.skeleton(),
-                opened.metres_per_unit,
-                &BuildOptions {
-                    total_mass_kg: f64::from(spec.mass_kg),
-                    scale: spec.scale,
-                    ..BuildOptions::default()
-                },
-            )
-            .map_err(|e| fail(e.to_string()))?;
-            let mut source = opened.source;
-            let mut initial_poll = SampleBuffer::new();
-            source.poll(0.0, &mut initial_poll);
-            let first = initial_poll
-                .iter()
-                .rev()
-                .find(|s| s.pose.is_finite())
-                .cloned()
-                .ok_or_else(|| fail("its source gave no pose at time 0".into()))?;
-            let mut layout = body.targets(&first.pose).poses;
-            let mut gains = options
-                .preset
-                .map_or_else(|| spec.gains(), GainPreset::gains);
-            if options.preset.is_some() {
-                gains = spec.gains.apply(gains);
-            }
-            if let Some(set) = &options.set {
-                gains = gains
-                    .with_overrides(set)
-                    .map_err(|e| SceneError::BadOption {
-                        field: "--set".into(),
-                        reason: e.to_string(),
+            let name = spec.name.clone();
+            let character =
+                crate::rebuild::build_character(&mut physics, spec, i, options, opened, 0.0)?
+                    .map_err(|_| SceneError::Character {
+                        character: name,
+                        reason: "its source gave no pose at time 0".into(),
                     })?;
-            }
-            // The joint friction is applied before each step (cheaper than rapier's motors).
-            let body_options = CharacterOptions {
-                joint_damping_in_solver: false,
-                ..CharacterOptions::default()
-            };
-            let character = Character::insert(&mut physics, body, &layout, &body_options);
-            let lift = lift_onto_floor(character.lowest_point_y_m(&physics));
-            for o in &mut layout.origins_m {
-                *o += lift;
-            }
-            character.teleport(&mut physics, &layout, None);
-            let mut controller = KdController::new(&character, gains, &spec.multipliers);
-            controller.servo = options.servo.unwrap_or_default();
-            controller.damping = options.damping.unwrap_or_default();
-            characters.push(DrivenCharacter::new(
-                spec.name.clone(),
-                i,
-                character,
-                controller,
-                source,
-                (&first, initial_poll),
-                lift,
-            ));
+            characters.push(character);
         }
         let mut registry = kdcap_contact::ColliderRegistry::new(&physics);
         for (i, c) in characters.iter().enumerate() {

@@ -53,8 +53,20 @@ impl RemoteView {
         })
     }
 
+    /// Keeps each character's newest state. A state with another segment count than the
+    /// character built here is of a character the server rebuilt on a joining actor's own
+    /// skeleton: its segments are not these, so it is ignored (the character stays put).
     fn receive_state(&mut self, state: StateDatagram) {
-        let Some(slot) = self.latest.get_mut(state.character as usize) else {
+        let index = state.character as usize;
+        let segments = self
+            .world
+            .characters
+            .get(index)
+            .map(|c| c.character.bodies().len());
+        if segments != Some(state.segments.len()) {
+            return;
+        }
+        let Some(slot) = self.latest.get_mut(index) else {
             return;
         };
         // Reordered states are older than what is shown: skip them.
@@ -186,6 +198,10 @@ mod tests {
         // Late: ignored.
         tx.send(Datagram::State(at(4, Vec3::new(-5.0, 1.0, 0.0))))
             .unwrap();
+        // On another skeleton (the server rebuilt it on a joining actor's): ignored.
+        let mut rebuilt = at(12, Vec3::new(9.0, 1.0, 0.0));
+        rebuilt.segments.push(rebuilt.segments[0]);
+        tx.send(Datagram::State(rebuilt)).unwrap();
         view.step(0.0);
         let mut snap = Snapshot::default();
         view.fill_snapshot(&mut snap);

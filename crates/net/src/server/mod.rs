@@ -1,6 +1,7 @@
 //! The server: owns the one simulation, admits clients that hold the token, gives each a
 //! character, feeds that character from the client's samples and sends everyone the state.
 
+mod remote;
 pub(crate) mod session;
 mod simulation;
 
@@ -79,6 +80,7 @@ pub struct Server {
     runtime: tokio::runtime::Runtime,
     endpoint: quinn::Endpoint,
     world: World,
+    rebuilds: std::sync::mpsc::Receiver<remote::RebuildRequest>,
     shared: Arc<Shared>,
     end: watch::Sender<Option<(u64, u64)>>,
     token: String,
@@ -209,6 +211,8 @@ impl Server {
             what: "reading the bound address".into(),
             source,
         })?;
+        let (remote, rebuilds) =
+            remote::RemoteSkeletons::new(scene.characters.clone(), config.conditioning);
         let (end, end_rx) = watch::channel(None);
         let shared = Arc::new(Shared {
             token: token.clone(),
@@ -220,6 +224,7 @@ impl Server {
             max_pending: config.max_pending_handshakes.max(1),
             allow_takeover: config.allow_takeover,
             slots,
+            remote,
             counters: Mutex::new(SessionCounters::default()),
             next_client_id: AtomicU32::new(1),
             connections: AtomicUsize::new(0),
@@ -230,6 +235,7 @@ impl Server {
             runtime,
             endpoint,
             world,
+            rebuilds,
             shared,
             end,
             token,
@@ -277,6 +283,7 @@ impl Server {
             runtime,
             endpoint,
             world,
+            rebuilds,
             shared,
             end,
             ..
@@ -293,7 +300,10 @@ impl Server {
         let sim_shared = shared.clone();
         let sim = std::thread::Builder::new()
             .name("kdcap-net-sim".into())
-            .spawn(move || simulation::run_simulation(world, &sim_shared, seconds))
+            .spawn(move || {
+                let rebuilds = remote::Rebuilds::new(rebuilds);
+                simulation::run_simulation(world, rebuilds, &sim_shared, seconds)
+            })
             .map_err(|source| NetError::Socket {
                 what: "starting the simulation thread".into(),
                 source,

@@ -51,15 +51,33 @@ pub(crate) struct Holder {
     replaced: oneshot::Sender<String>,
 }
 
+/// What a character's samples must be on and where they go: replaced when a client joins
+/// with another skeleton (the simulation then rebuilds the character on it).
+#[derive(Debug)]
+pub(crate) struct Link {
+    pub(crate) skeleton: Skeleton,
+    pub(crate) skeleton_id: u32,
+    rest: Pose,
+    uplink: UplinkSender,
+}
+
+impl Link {
+    pub(crate) fn new(skeleton: Skeleton, uplink: UplinkSender) -> Self {
+        Self {
+            skeleton_id: kdcap_mocap::udp::packet::skeleton_id(&skeleton),
+            rest: Pose::rest(&skeleton),
+            skeleton,
+            uplink,
+        }
+    }
+}
+
 /// One character of the scene, as the network sees it.
 #[derive(Debug)]
 pub(crate) struct Slot {
     pub(crate) name: String,
     pub(crate) index: u16,
-    pub(crate) skeleton: Skeleton,
-    pub(crate) skeleton_id: u32,
-    rest: Pose,
-    uplink: UplinkSender,
+    pub(crate) link: Mutex<Link>,
     pub(crate) holder: Mutex<Option<Holder>>,
     pub(crate) stats: Mutex<LinkStats>,
     /// Written by the character's [`NetSource`](crate::NetSource) after every poll.
@@ -77,10 +95,7 @@ impl Slot {
         Self {
             name,
             index,
-            skeleton_id: kdcap_mocap::udp::packet::skeleton_id(&skeleton),
-            rest: Pose::rest(&skeleton),
-            skeleton,
-            uplink,
+            link: Mutex::new(Link::new(skeleton, uplink)),
             holder: Mutex::new(None),
             stats: Mutex::new(LinkStats::default()),
             source,
@@ -118,6 +133,9 @@ pub(crate) struct Shared {
     /// Whether a join may take a played character over (else it is refused).
     pub(crate) allow_takeover: bool,
     pub(crate) slots: Vec<Slot>,
+    /// Builds the sources of joining clients' own skeletons and asks the simulation to
+    /// rebuild their characters on them.
+    pub(crate) remote: crate::server::remote::RemoteSkeletons,
     pub(crate) counters: Mutex<SessionCounters>,
     pub(crate) next_client_id: AtomicU32,
     /// Joined clients now.
@@ -227,8 +245,12 @@ async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Shared>) {
         return;
     };
     let join = tokio::time::timeout(JOIN_TIMEOUT, read_message(&mut recv)).await;
-    let (token, character) = match join {
-        Ok(Ok(Some(ControlMessage::Join { token, character }))) => (token, character),
+    let (token, character, skeleton) = match join {
+        Ok(Ok(Some(ControlMessage::Join {
+            token,
+            character,
+            skeleton,
+        }))) => (token, character, skeleton),
         other => {
             // Not a join (or not in time, or not our protocol version): refuse with why.
             let reason = match other {
@@ -259,7 +281,7 @@ async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Shared>) {
     };
     drop(pending);
     let client_id = shared.next_client_id.fetch_add(1, Ordering::SeqCst);
-    let replaced = match claim(&shared, slot, client_id, &connection) {
+    let replaced = match claim(&shared, slot, client_id, &connection, skeleton) {
         Ok(replaced) => replaced,
         Err(reason) => {
             let reason = shared.refuse_reason(format!("{remote}: {reason}"));
@@ -267,13 +289,17 @@ async fn handle_incoming(incoming: quinn::Incoming, shared: Arc<Shared>) {
             return;
         }
     };
+    let (skeleton, skeleton_id) = {
+        let link = lock(&slot.link);
+        (link.skeleton.clone(), link.skeleton_id)
+    };
     let welcome = ControlMessage::Welcome(Welcome {
         client_id,
         character: slot.index,
         character_name: slot.name.clone(),
         scene_text: shared.scene_text.clone(),
-        skeleton: slot.skeleton.clone(),
-        skeleton_id: slot.skeleton_id,
+        skeleton,
+        skeleton_id,
         physics_dt_s: shared.physics_dt_s,
         state_every_steps: shared.state_every_steps,
     });
@@ -317,13 +343,17 @@ async fn refuse(connection: &quinn::Connection, send: &mut quinn::SendStream, re
 pub(crate) const CLOSE_REPLACED: u32 = 3;
 
 /// Gives `slot` to the new client, or says why not: a played character is refused unless
-/// take-over is allowed, and then its holder is told why it is replaced. The source restarts
-/// its numbering. Returns what tells this client, in turn, that it was replaced.
+/// take-over is allowed, and then its holder is told why it is replaced; a skeleton the
+/// character cannot be built on is refused. The source restarts its numbering, or, when the
+/// client brings another skeleton than the character's, a new source on it takes over and
+/// the simulation rebuilds the character on it. Returns what tells this client, in turn,
+/// that it was replaced.
 fn claim(
     shared: &Shared,
     slot: &Slot,
     client_id: u32,
     connection: &quinn::Connection,
+    skeleton: Option<Skeleton>,
 ) -> Result<oneshot::Receiver<String>, String> {
     let mut holder = lock(&slot.holder);
     if let Some(current) = holder.as_ref()
@@ -336,6 +366,10 @@ fn claim(
             current.connection.remote_address()
         ));
     }
+    let new_skeleton = skeleton.filter(|s| *s != lock(&slot.link).skeleton);
+    let rebuild = new_skeleton
+        .map(|s| shared.remote.rebuild(slot, s))
+        .transpose()?;
     let (replaced, replaced_rx) = oneshot::channel();
     let previous = holder.replace(Holder {
         client_id,
@@ -358,7 +392,15 @@ fn claim(
                 .close(CLOSE_REPLACED.into(), b"character taken over by a new join");
         }
     }
-    slot.uplink.offer(Uplink::Restart);
+    match rebuild {
+        Some((link, request)) => {
+            *lock(&slot.link) = link;
+            shared.remote.send(request);
+        }
+        None => {
+            lock(&slot.link).uplink.offer(Uplink::Restart);
+        }
+    }
     lock(&slot.stats).joins += 1;
     Ok(replaced_rx)
 }
@@ -558,11 +600,12 @@ async fn receive_samples(
         if age.is_finite() && stats.ages_s.len() < MAX_AGES_KEPT {
             stats.ages_s.push(age);
         }
-        let Some(sample) = to_sample(slot, &sample) else {
+        let link = lock(&slot.link);
+        let Some(sample) = to_sample(&link, &sample) else {
             stats.wrong_joint_count += 1;
             continue;
         };
-        if !slot.uplink.offer(Uplink::Sample(sample)) {
+        if !link.uplink.offer(Uplink::Sample(sample)) {
             stats.queue_full += 1;
         }
     }
@@ -570,11 +613,11 @@ async fn receive_samples(
 
 /// The datagram's pose on the character's skeleton (other joints' translations from its
 /// offsets); `None` when the joint count differs.
-fn to_sample(slot: &Slot, datagram: &SampleDatagram) -> Option<Sample> {
-    if datagram.rotations.len() != slot.rest.rotations.len() {
+fn to_sample(link: &Link, datagram: &SampleDatagram) -> Option<Sample> {
+    if datagram.rotations.len() != link.rest.rotations.len() {
         return None;
     }
-    let mut pose = slot.rest.clone();
+    let mut pose = link.rest.clone();
     pose.translations[0] = datagram.root_translation;
     pose.rotations.copy_from_slice(&datagram.rotations);
     Some(Sample {

@@ -9,6 +9,7 @@ use kdcap_scene::{CommandList, Report, RunObserver, World, run_world_observed};
 
 use crate::datagram::{MAX_OBJECTS_PER_DATAGRAM, ObjectsDatagram, SegmentPose, StateDatagram};
 use crate::report::StepHash;
+use crate::server::remote::Rebuilds;
 use crate::server::session::{Shared, lock};
 
 /// The most the simulation catches up after falling behind the wall clock, seconds; beyond
@@ -29,9 +30,15 @@ pub(crate) struct SimOutcome {
 
 /// Runs `world` in real time for `seconds` of simulated time through the scene's runner,
 /// sending the state every few steps.
-pub(crate) fn run_simulation(mut world: World, shared: &Arc<Shared>, seconds: f64) -> SimOutcome {
+pub(crate) fn run_simulation(
+    mut world: World,
+    rebuilds: Rebuilds,
+    shared: &Arc<Shared>,
+    seconds: f64,
+) -> SimOutcome {
     let mut pacer = RealTime {
         shared,
+        rebuilds,
         every: u64::from(shared.state_every_steps.max(1)),
         dt_s: world.dt_s(),
         start: Instant::now(),
@@ -53,6 +60,8 @@ pub(crate) fn run_simulation(mut world: World, shared: &Arc<Shared>, seconds: f6
 /// Paces the runner on the wall clock and broadcasts the state.
 struct RealTime<'a> {
     shared: &'a Shared,
+    /// Characters to rebuild on joining clients' skeletons.
+    rebuilds: Rebuilds,
     every: u64,
     dt_s: f64,
     start: Instant,
@@ -63,6 +72,10 @@ struct RealTime<'a> {
 }
 
 impl RunObserver for RealTime<'_> {
+    fn between_steps(&mut self, world: &mut World) {
+        self.rebuilds.apply(world, &self.shared.remote);
+    }
+
     fn stepped(&mut self, world: &World) {
         self.steps += 1;
         if self.steps.is_multiple_of(self.every) {

@@ -111,6 +111,7 @@ pub async fn raw_join(server: &RunningServer, character: &str) -> RawClient {
     let join = ControlMessage::Join {
         token: server.token.clone(),
         character: character.into(),
+        skeleton: None,
     };
     send.write_all(&join.encode().unwrap()).await.unwrap();
     let mut prefix = [0; 4];
