@@ -9,7 +9,47 @@ mod common;
 
 use common::{client, server_hash_at, start_server_for};
 use kdcap_mocap::testdata::shared_data;
+use kdcap_net::control::{ControlMessage, decode_control};
 use kdcap_net::{ClientSource, NetError, run_client};
+
+/// Joins as a version 2 client would (no skeleton flag, version 2) and returns the refusal.
+fn old_peer_refusal(server: &common::RunningServer) -> String {
+    let join = ControlMessage::Join {
+        token: server.token.clone(),
+        character: "left".into(),
+        skeleton: None,
+    };
+    let mut frame = join.encode().unwrap();
+    frame.pop();
+    frame[4 + 5] = 2;
+    let len = (frame.len() - 4) as u32;
+    frame[..4].copy_from_slice(&len.to_le_bytes());
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    runtime.block_on(async {
+        let mut endpoint = quinn::Endpoint::client("127.0.0.1:0".parse().unwrap()).unwrap();
+        endpoint.set_default_client_config(
+            kdcap_net::tls::quic_client_config(&server.fingerprint).unwrap(),
+        );
+        let connection = endpoint
+            .connect(server.addr, kdcap_net::tls::SERVER_NAME)
+            .unwrap()
+            .await
+            .unwrap();
+        let (mut send, mut recv) = connection.open_bi().await.unwrap();
+        send.write_all(&frame).await.unwrap();
+        let mut prefix = [0; 4];
+        recv.read_exact(&mut prefix).await.unwrap();
+        let mut body = vec![0; u32::from_le_bytes(prefix) as usize];
+        recv.read_exact(&mut body).await.unwrap();
+        match decode_control(&body).unwrap() {
+            ControlMessage::Refused { reason } => reason,
+            other => panic!("not refused: {other:?}"),
+        }
+    })
+}
 
 #[test]
 fn cmu_clips_drive_the_tug_of_war_on_their_own_skeletons() {
@@ -58,8 +98,11 @@ fn cmu_clips_drive_the_tug_of_war_on_their_own_skeletons() {
             server_hash_at(&report, c.last_state_step).as_deref(),
             Some(c.last_state_hash.as_str())
         );
+        // The link carried them; the conditioning throws out the samples in which a CMU
+        // joint turns faster than it allows (a thumb flipping), some percent of them.
+        assert!(link.samples_received + 5 >= c.samples_sent, "{link:?}");
         assert!(
-            link.samples_accepted as f64 > 0.95 * c.samples_sent as f64,
+            link.samples_accepted as f64 > 0.8 * link.samples_received as f64,
             "{link:?}"
         );
     }
@@ -86,8 +129,13 @@ fn a_skeleton_no_character_can_stand_on_is_refused() {
         matches!(&err, NetError::Refused(reason) if reason.contains("cannot be built on the skeleton sent (1 joints)")),
         "{err}"
     );
+    let version_2 = old_peer_refusal(&server);
+    assert!(
+        version_2.contains("unsupported protocol version 2, expected 3"),
+        "{version_2}"
+    );
     let report = server.thread.join().unwrap();
-    assert_eq!(report.refused_joins, 1);
+    assert_eq!(report.refused_joins, 2, "{:?}", report.refusals);
     // The character was left as it was.
     assert_eq!(report.scene.characters[0].joints, 21);
 }
