@@ -95,7 +95,7 @@ fn cmu_clips_drive_the_tug_of_war_on_their_own_skeletons() {
             "{c:?}"
         );
         assert_eq!(
-            server_hash_at(&report, c.last_state_step).as_deref(),
+            server_hash_at(&report, c.last_state_step),
             Some(c.last_state_hash.as_str())
         );
         // The link carried them; the conditioning throws out the samples in which a CMU

@@ -113,7 +113,7 @@ fn a_source_without_a_pose_yet_changes_nothing() {
 struct Silent(Skeleton);
 
 impl LiveSource for Silent {
-    fn name(&self) -> &str {
+    fn name(&self) -> &'static str {
         "silent"
     }
 
