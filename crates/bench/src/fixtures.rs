@@ -3,12 +3,12 @@
 
 use glam::Vec3;
 use kdcap_kd::{ClassMultipliers, Gains, KdController, StepOutcome};
-use kdcap_mocap::{Pose, SampleBuffer};
+use kdcap_mocap::Pose;
 use kdcap_physics::{
     BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PhysicsWorld,
     TargetVelocities, Targets, WorldSettings,
 };
-use kdcap_scene::{ModifiedSource, RootModifiers, RunOptions, Scene, World, open_source};
+use kdcap_scene::{RunOptions, Scene, World};
 
 use crate::BenchError;
 
@@ -126,41 +126,21 @@ pub struct SceneFixture {
 }
 
 impl SceneFixture {
-    /// Builds `scene` with `characters` copies of its first character and settles it for half
-    /// a second (the first step moves every copy to its place).
+    /// Builds `scene` with `characters` copies of its first character, each placed beside the
+    /// last by its root offset, and settles it for half a second.
     pub fn new(scene: &Scene, characters: usize) -> Result<Self, BenchError> {
         let template = scene.characters.first().ok_or(BenchError::EmptyScene)?;
-        let source = scene
-            .resolved_source(0)
-            .unwrap_or_else(|| template.source.clone());
         let mut scene = scene.clone();
         scene.characters = (0..characters.max(1))
             .map(|i| {
                 let mut c = template.clone();
                 c.name = format!("{}{i}", template.name);
+                c.root.offset_m += Vec3::X * CHARACTER_SPACING_M * i as f32;
                 c
             })
             .collect();
-        let mut world = World::from_scene(&scene, &RunOptions::default())
+        let world = World::from_scene(&scene, &RunOptions::default())
             .map_err(|e| BenchError::Build(e.to_string()))?;
-        for (i, c) in world.characters.iter_mut().enumerate().skip(1) {
-            let opened = open_source(&source, template.unit_scale)
-                .map_err(|e| BenchError::Build(e.to_string()))?;
-            let beside = RootModifiers {
-                offset_m: Vec3::X * CHARACTER_SPACING_M * i as f32,
-                ..RootModifiers::default()
-            };
-            let mut source = opened.source;
-            // The world consumed the first sample of the replaced source; do the same, so the
-            // next sample is a frame later and its offset reads as a jump: the copy is moved
-            // to its place at once instead of being pulled there.
-            source.poll(0.0, &mut SampleBuffer::new());
-            c.replace_source(Box::new(ModifiedSource::new(
-                source,
-                beside,
-                opened.metres_per_unit,
-            )));
-        }
         let mut fixture = Self {
             nan_met: Vec::with_capacity(characters),
             world,
