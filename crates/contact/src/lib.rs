@@ -1,4 +1,4 @@
-//! Contacts of kdcap (SPEC §5): what each segment touches, balance, and grasping.
+//! Contacts of kdcap: what each segment touches, balance, and grasping.
 //!
 //! Layer: on `kdcap-physics` (the character on rapier); below `kdcap-kd` and `kdcap-scene`,
 //! which use it. It must not depend on the controller, scenes, networking, rendering or UI.

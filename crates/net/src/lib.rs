@@ -1,5 +1,6 @@
 //! Networked actors for kdcap: remote performers stream their samples to one server, which
-//! owns the single simulation and sends the consistent state back (SPEC §8).
+//! owns the single simulation and sends the consistent state back (the paper's tug of war
+//! across a continent).
 //!
 //! Layer 4: above `kdcap-scene` (the [`World`](kdcap_scene::World) the server steps) and
 //! `kdcap-mocap` (live sources, conditioning); it must not depend on rendering or UI. Tokio

@@ -1,4 +1,4 @@
-//! PD servo primitives (SPEC §2): the Cartesian servo force on a body and the joint servo
+//! PD servo primitives: the Cartesian servo force on a body and the joint servo
 //! torque, each in `explicit` form and in the `stable` (implicit) form of Tan, Liu & Turk
 //! (2011), "Stable Proportional-Derivative Controllers", IEEE CG&A 31(4).
 
@@ -50,7 +50,7 @@ impl PdGains {
 ///
 /// The stable form is the PD law applied to the state at the end of a semi-implicit Euler step
 /// (`v' = v + h·a`, `x' = x + h·v'`): `a = kp·(e + h·ė − h²·a) + dp·(ė − h·a)`, solved for `a`.
-/// With absolute damping it is SPEC §2's `(kp·(p̂ − p − h·ṗ) − dp·ṗ)/(1 + h·dp + h²·kp)`.
+/// With absolute damping that is `(kp·(p̂ − p − h·ṗ) − dp·ṗ)/(1 + h·dp + h²·kp)`.
 pub fn servo_acceleration(
     form: ServoForm,
     gains: PdGains,

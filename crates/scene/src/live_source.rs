@@ -104,11 +104,15 @@ pub(crate) fn open_udp(
 /// The humanoid skeleton a `Vmc` source drives, with a pose to start from: the stand-in's
 /// default performance on Unity's humanoid bone names (as VMC sends them), in metres, at
 /// 120 Hz. Its first frame is the pose a character holds until the stream begins.
-pub fn vmc_humanoid_clip() -> Result<kdcap_mocap::Clip, String> {
+pub fn vmc_humanoid_clip() -> Result<kdcap_mocap::Clip, SceneError> {
+    let built_in = |reason: String| SceneError::Source {
+        path: "the built-in humanoid skeleton (standin:default on Unity bone names)".into(),
+        reason,
+    };
     kdcap_performer::Performance::builtin("default", kdcap_performer::DEFAULT_HEIGHT_M)
-        .map_err(|e| e.to_string())?
+        .map_err(|e| built_in(e.to_string()))?
         .clip_on(Convention::Unity, kdcap_performer::DEFAULT_RATE_HZ)
-        .map_err(|e| e.to_string())
+        .map_err(|e| built_in(e.to_string()))
 }
 
 /// Opens a VMC receiver on `port` (address and senders from `access`) for the humanoid
@@ -118,7 +122,7 @@ pub(crate) fn open_vmc(port: u16, access: &ReceiverAccess) -> Result<OpenedSourc
         path: format!("Vmc(port: {port})").into(),
         reason,
     };
-    let clip = vmc_humanoid_clip().map_err(source_error)?;
+    let clip = vmc_humanoid_clip()?;
     let start = clip.pose(0);
     let addr = access.socket_addr(port);
     let receiver = VmcReceiver::bind(addr, clip.skeleton().clone(), VmcConfig::default())
