@@ -1,6 +1,8 @@
 //! Fuzzes the command-file parser: any bytes either fail with an error that names the file, or
-//! give a command list whose times and values passed validation and that reads back the same
-//! after writing it out as RON.
+//! give a command list whose times passed validation and that writes out as RON, reads back and
+//! writes out to the same text. (Object values are checked against the world the commands
+//! apply to, before the run: a NaN box size parses here and is refused there. Text is compared,
+//! not values, because NaN equals nothing.)
 #![no_main]
 
 use std::path::Path;
@@ -28,7 +30,8 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
             let written = ron::to_string(&list.commands).expect("parsed commands serialise");
             let again =
                 CommandList::parse(&written, origin).unwrap_or_else(|e| panic!("{written}\n{e}"));
-            assert_eq!(again.commands, list.commands, "{written}");
+            let rewritten = ron::to_string(&again.commands).expect("parsed commands serialise");
+            assert_eq!(rewritten, written);
         }
     }
 });
