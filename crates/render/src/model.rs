@@ -61,11 +61,7 @@ impl Model {
     /// Loads the `.gltf` (with external or embedded buffers) or `.glb` file at `path`.
     pub fn load_gltf(path: impl AsRef<Path>) -> Result<Self, RenderError> {
         let path = path.as_ref();
-        let (document, buffers, images) =
-            gltf::import(path).map_err(|source| RenderError::Gltf {
-                path: path.to_owned(),
-                source,
-            })?;
+        let (document, buffers, images) = import_gltf(path)?;
         let unsupported = |feature: String| RenderError::GltfUnsupported {
             path: path.to_owned(),
             feature,
@@ -216,6 +212,23 @@ pub(crate) fn to_rgba(data: &gltf::image::Data) -> Option<RgbaImage> {
         _ => return None,
     };
     RgbaImage::from_raw(data.width, data.height, pixels)
+}
+
+/// The document, buffers and images of the glTF or GLB file at `path`; the error names it.
+pub(crate) fn import_gltf(
+    path: &Path,
+) -> Result<
+    (
+        gltf::Document,
+        Vec<gltf::buffer::Data>,
+        Vec<gltf::image::Data>,
+    ),
+    RenderError,
+> {
+    gltf::import(path).map_err(|source| RenderError::Gltf {
+        path: path.to_owned(),
+        source,
+    })
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use glam::{Mat4, Vec3};
 
 use crate::error::RenderError;
+use crate::model::import_gltf;
 use crate::skin::{SkinnedMesh, SkinnedVertex};
 
 /// One joint of a glTF skin.
@@ -38,11 +39,7 @@ impl SkinnedModel {
     /// bind matrix, weights that are all zero).
     pub fn load_gltf(path: impl AsRef<Path>) -> Result<Self, RenderError> {
         let path = path.as_ref();
-        let (document, buffers, images) =
-            gltf::import(path).map_err(|source| RenderError::Gltf {
-                path: path.to_owned(),
-                source,
-            })?;
+        let (document, buffers, images) = import_gltf(path)?;
         let unsupported = |feature: String| RenderError::GltfUnsupported {
             path: path.to_owned(),
             feature,
