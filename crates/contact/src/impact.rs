@@ -58,7 +58,7 @@ pub struct ImpactSoftener {
     pub settings: ImpactSettings,
     character: usize,
     /// Per segment, the segments its impact softens (itself, its limb's segments outboard
-    /// and inboard up to the trunk; for a trunk segment, the whole trunk and the thighs).
+    /// and inboard up to the trunk; for a trunk segment, the whole trunk, thighs and shins).
     chains: Vec<Vec<usize>>,
     /// Per segment, how far it is softened: 0 none, 1 down to the factor.
     phase: Vec<f32>,
@@ -77,11 +77,10 @@ fn is_trunk(kind: kdcap_physics::SegmentKind) -> bool {
     kind.side().is_none()
 }
 
-fn is_thigh(kind: kdcap_physics::SegmentKind) -> bool {
-    matches!(
-        kind,
-        kdcap_physics::SegmentKind::LeftThigh | kdcap_physics::SegmentKind::RightThigh
-    )
+/// A thigh or a shin: the leg above the foot.
+fn is_upper_leg_or_shin(kind: kdcap_physics::SegmentKind) -> bool {
+    use kdcap_physics::SegmentKind::{LeftShin, LeftThigh, RightShin, RightThigh};
+    matches!(kind, LeftThigh | RightThigh | LeftShin | RightShin)
 }
 
 impl ImpactSoftener {
@@ -114,14 +113,19 @@ impl ImpactSoftener {
                     a = spec.segments[i].parent;
                 }
             }
-            // A strike on the trunk sways the whole trunk over the legs: the trunk and the
-            // thighs give (the hips), the shins and feet keep the stance.
+            // A strike on the trunk sways the whole body over its feet: the trunk, thighs and
+            // shins give (hips, knees, ankles), the feet keep the stance. The flat soles hold
+            // the ankles against the floor, so with the shins held the body could bend only at
+            // the hips (a 200 N, 0.1 s push on the chest gave 4.7 cm; the rounded capsule feet
+            // rolled under the shins and gave 5.6 cm).
             if is_trunk(seg.kind) {
                 chain.extend(
                     spec.segments
                         .iter()
                         .enumerate()
-                        .filter(|(i, o)| *i != s && (is_trunk(o.kind) || is_thigh(o.kind)))
+                        .filter(|(i, o)| {
+                            *i != s && (is_trunk(o.kind) || is_upper_leg_or_shin(o.kind))
+                        })
                         .map(|(i, _)| i),
                 );
             }

@@ -137,7 +137,7 @@ fn softened_arm_gives_way_more_to_a_ball_and_recovers_in_time() {
 }
 
 #[test]
-fn chains_soften_the_limb_or_the_trunk_and_hips() {
+fn chains_soften_the_limb_or_the_body_above_the_feet() {
     let rig = Rig::standing();
     let softener = ImpactSoftener::new(rig.character.spec(), 0, ImpactSettings::default());
     let mut chain = softener
@@ -161,13 +161,19 @@ fn chains_soften_the_limb_or_the_trunk_and_hips() {
         .enumerate()
         .filter(|(_, s)| {
             s.kind.side().is_none()
-                || matches!(s.kind, SegmentKind::LeftThigh | SegmentKind::RightThigh)
+                || matches!(
+                    s.kind,
+                    SegmentKind::LeftThigh
+                        | SegmentKind::RightThigh
+                        | SegmentKind::LeftShin
+                        | SegmentKind::RightShin
+                )
         })
         .map(|(i, _)| i)
         .collect();
     expected.sort_unstable();
     assert_eq!(
         trunk, expected,
-        "a trunk strike sways the trunk and the hips"
+        "a trunk strike sways the body over its feet"
     );
 }

@@ -21,6 +21,7 @@
 //! ```
 
 mod access;
+mod bridge;
 pub mod bvh;
 mod clip;
 mod clock;
@@ -33,6 +34,7 @@ mod net;
 pub mod osc;
 mod playback;
 mod pose;
+pub mod reference_frames;
 mod sampling;
 mod skeleton;
 mod source;
@@ -42,6 +44,7 @@ pub mod units;
 pub mod vmc;
 
 pub use access::{AccessError, AllowedSenders, ReceiverAccess};
+pub use bridge::Bridge;
 pub use bvh::{BvhError, BvhFileError, parse_bvh, read_bvh_file, to_bvh_string, write_bvh_file};
 pub use clip::{Clip, ClipError};
 pub use clock::monotonic_now_s;

@@ -6,7 +6,7 @@ use std::str::FromStr;
 use kdcap_mocap::udp::{UdpReceiver, packet::skeleton_id};
 use kdcap_mocap::vmc::{VmcConfig, VmcReceiver};
 use kdcap_mocap::{ClockSync, LiveSource, ReceiverAccess, Skeleton};
-use kdcap_scene::{SourceSpec, open_source};
+use kdcap_scene::{SourceOverride, SourceSpec, open_source};
 
 use crate::NetError;
 
@@ -65,12 +65,47 @@ impl ClientSource {
         matches!(self, Self::Udp(_) | Self::Vmc(_))
     }
 
-    /// Opens the source for a character on `skeleton` (with id `id`): a clip or script must
-    /// be on the same skeleton; receivers take it as theirs, bound and filtered by `access`.
+    /// The source in place of a scene character's in a local run (`kdcap run --source`): a
+    /// clip or script as the scene would name it, `vmc:PORT` on the humanoid skeleton,
+    /// `udp:PORT` on the skeleton of the character's scene source.
+    pub fn scene_override(&self) -> SourceOverride {
+        match self {
+            Self::Clip(path) => SourceOverride::Spec(SourceSpec::Clip(path.clone())),
+            Self::Standin(path) => SourceOverride::Spec(Self::standin_spec(path)),
+            Self::Udp(port) => SourceOverride::UdpOnSceneSkeleton(*port),
+            Self::Vmc(port) => SourceOverride::Spec(SourceSpec::Vmc { port: *port }),
+        }
+    }
+
+    /// `standin:NAME|FILE`: a built-in script by name unless a file of that name exists.
+    fn standin_spec(path: &std::path::Path) -> SourceSpec {
+        let name = path.to_string_lossy();
+        let builtin = kdcap_performer::builtin_script(&name).is_some();
+        if builtin && !path.exists() {
+            SourceSpec::StandIn(name.into_owned())
+        } else {
+            SourceSpec::Performance(path.to_owned())
+        }
+    }
+
+    /// Opens a clip or script (`None` for a receiver): what the client plays, on its own
+    /// skeleton, which the join sends the server.
+    pub(crate) fn open_playback(&self) -> Result<Option<Box<dyn LiveSource>>, NetError> {
+        let spec = match self {
+            Self::Clip(path) => SourceSpec::Clip(path.clone()),
+            Self::Standin(path) => Self::standin_spec(path),
+            Self::Udp(_) | Self::Vmc(_) => return Ok(None),
+        };
+        Ok(Some(open_source(&spec, None)?.source))
+    }
+
+    /// The source to stream for a character on `skeleton` (the welcome's): the `playback`
+    /// opened before the join, which must be on that skeleton (the server built the character
+    /// on it), or a receiver taking it as its own, bound and filtered by `access`.
     pub(crate) fn open(
         &self,
+        playback: Option<Box<dyn LiveSource>>,
         skeleton: &Skeleton,
-        id: u32,
         start_s: f64,
         access: &ReceiverAccess,
     ) -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
@@ -78,30 +113,19 @@ impl ClientSource {
             what: format!("binding UDP {}", access.socket_addr(port)),
             source: e,
         };
-        let playback = |spec: SourceSpec| -> Result<(Box<dyn LiveSource>, SourceClock), NetError> {
-            let opened = open_source(&spec, None)?;
-            let found = skeleton_id(opened.source.skeleton());
-            if found != id {
+        if let Some(source) = playback {
+            if source.skeleton() != skeleton {
+                let (found, id) = (skeleton_id(source.skeleton()), skeleton_id(skeleton));
                 return Err(NetError::Source(format!(
                     "{} is on another skeleton ({} joints, id {found:08x}) than the character ({} joints, id {id:08x})",
-                    opened.source.name(),
-                    opened.source.skeleton().joint_count(),
+                    source.name(),
+                    source.skeleton().joint_count(),
                     skeleton.joint_count()
                 )));
             }
-            Ok((opened.source, SourceClock::SinceStart(start_s)))
-        };
+            return Ok((source, SourceClock::SinceStart(start_s)));
+        }
         match self {
-            Self::Clip(path) => playback(SourceSpec::Clip(path.clone())),
-            Self::Standin(path) => {
-                let name = path.to_string_lossy();
-                let builtin = kdcap_performer::builtin_script(&name).is_some();
-                playback(if builtin && !path.exists() {
-                    SourceSpec::StandIn(name.into_owned())
-                } else {
-                    SourceSpec::Performance(path.clone())
-                })
-            }
             Self::Udp(port) => {
                 let receiver = UdpReceiver::bind(
                     access.socket_addr(*port),
@@ -122,6 +146,9 @@ impl ClientSource {
                 .allowing(access.senders().clone());
                 Ok((Box::new(receiver), SourceClock::Monotonic))
             }
+            Self::Clip(_) | Self::Standin(_) => Err(NetError::Source(format!(
+                "{self:?}: a clip or script is opened before the join"
+            ))),
         }
     }
 }
@@ -159,7 +186,7 @@ mod tests {
         let skeleton = Skeleton { joints: vec![] };
         for source in [ClientSource::Udp(0), ClientSource::Vmc(0)] {
             let (opened, _) = source
-                .open(&skeleton, 0, 0.0, &ReceiverAccess::default())
+                .open(None, &skeleton, 0.0, &ReceiverAccess::default())
                 .unwrap();
             let port: u16 = opened.name()[4..].parse().unwrap();
             // Bound to 127.0.0.1 only: the port is still free on another loopback address.

@@ -61,17 +61,13 @@ impl Model {
     /// Loads the `.gltf` (with external or embedded buffers) or `.glb` file at `path`.
     pub fn load_gltf(path: impl AsRef<Path>) -> Result<Self, RenderError> {
         let path = path.as_ref();
-        let (document, buffers, images) =
-            gltf::import(path).map_err(|source| RenderError::Gltf {
-                path: path.to_owned(),
-                source,
-            })?;
+        let (document, buffers, images) = import_gltf(path)?;
         let unsupported = |feature: String| RenderError::GltfUnsupported {
             path: path.to_owned(),
             feature,
         };
         if document.animations().len() > 0 || document.skins().len() > 0 {
-            tracing::warn!(path = %path.display(), "glTF animations and skins are ignored: drawing the static pose");
+            tracing::warn!(path = %path.display(), "glTF animations and skins are ignored: drawing the static pose (a skinned mesh loads with SkinnedModel::load_gltf)");
         }
         let scene = document
             .default_scene()
@@ -198,7 +194,7 @@ fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     normals.iter().map(|n| n.normalize_or(Vec3::Y)).collect()
 }
 
-fn to_rgba(data: &gltf::image::Data) -> Option<RgbaImage> {
+pub(crate) fn to_rgba(data: &gltf::image::Data) -> Option<RgbaImage> {
     use gltf::image::Format;
     let pixels: Vec<u8> = match data.format {
         Format::R8G8B8A8 => data.pixels.clone(),
@@ -216,6 +212,23 @@ fn to_rgba(data: &gltf::image::Data) -> Option<RgbaImage> {
         _ => return None,
     };
     RgbaImage::from_raw(data.width, data.height, pixels)
+}
+
+/// The document, buffers and images of the glTF or GLB file at `path`; the error names it.
+pub(crate) fn import_gltf(
+    path: &Path,
+) -> Result<
+    (
+        gltf::Document,
+        Vec<gltf::buffer::Data>,
+        Vec<gltf::image::Data>,
+    ),
+    RenderError,
+> {
+    gltf::import(path).map_err(|source| RenderError::Gltf {
+        path: path.to_owned(),
+        source,
+    })
 }
 
 #[cfg(test)]

@@ -97,6 +97,22 @@ pub enum SourceSpec {
         /// The BVH file whose skeleton the stream is on, relative to the scene folder.
         skeleton: PathBuf,
     },
+    /// A live VMC (OSC) stream received on `port`: Unity humanoid bone names mapped onto the
+    /// humanoid skeleton (the stand-in's, on Unity's names), positions in metres. For
+    /// real-time runs; the character holds the stand-in's first pose until the first good
+    /// sample arrives.
+    Vmc {
+        /// The UDP port.
+        port: u16,
+    },
+}
+
+impl SourceSpec {
+    /// Whether the source is a live stream from another program (`Udp`, `Vmc`): a run with
+    /// one follows the wall clock.
+    pub fn is_live(&self) -> bool {
+        matches!(self, Self::Udp { .. } | Self::Vmc { .. })
+    }
 }
 
 impl SourceSpec {
@@ -107,6 +123,7 @@ impl SourceSpec {
             Self::Performance(p) => Self::Performance(base.join(p)),
             Self::Clip(p) => Self::Clip(base.join(p)),
             Self::StandIn(name) => Self::StandIn(name.clone()),
+            Self::Vmc { port } => Self::Vmc { port: *port },
             Self::Udp { port, skeleton } => Self::Udp {
                 port: *port,
                 skeleton: base.join(skeleton),
@@ -171,6 +188,10 @@ pub struct CharacterSpec {
     /// `--clip` replaces the source).
     #[serde(default, skip_serializing_if = "RootModifiers::is_identity")]
     pub root: RootModifiers,
+    /// A skinned glTF/GLB to draw the character with, relative to the scene file's folder;
+    /// its joints are mapped onto the segments by name (default: the generated mannequin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<PathBuf>,
     /// Contact-driven blending, support-aware multipliers and honest support on or off (see
     /// [`crate::reactions`]).
     #[serde(default, skip_serializing_if = "crate::Reactions::is_default")]
@@ -273,7 +294,7 @@ impl Scene {
             limits::CHARACTER_SCALE
                 .check(c.scale)
                 .map_err(|reason| (at("scale"), reason))?;
-            if let SourceSpec::Udp { port, .. } = c.source {
+            if let SourceSpec::Udp { port, .. } | SourceSpec::Vmc { port } = c.source {
                 limits::check_port(port).map_err(|reason| (at("source.port"), reason))?;
             }
             if let Some(u) = c.unit_scale

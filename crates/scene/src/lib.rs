@@ -31,6 +31,7 @@ mod fall;
 mod faults;
 mod file;
 mod file_limits;
+mod grounding;
 mod let_go;
 pub mod limits;
 mod live_source;
@@ -38,6 +39,7 @@ pub mod objects;
 pub mod paths;
 pub mod push;
 pub mod reactions;
+mod rebuild;
 mod report;
 mod root_modifiers;
 mod runner;
@@ -56,18 +58,21 @@ pub use error::SceneError;
 pub use faults::{FaultInjector, FaultPlan, InjectedFaults, inject_faults};
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
+pub use let_go::LET_GO_AFTER_S;
+pub use live_source::vmc_humanoid_clip;
 pub use objects::{ObjectCommand, ObjectReport, ObjectSpec, SceneObject, SceneObjects};
 pub use paths::PathRule;
 pub use reactions::Reactions;
+pub use rebuild::Rebuilt;
 pub use report::{CharacterReport, Report, median};
 pub use root_modifiers::{ModifiedSource, RootModifiers};
 pub use runner::{
-    RunObserver, StepTimes, prepare_headless, run_headless, run_headless_keeping_world,
-    run_headless_with_commands, run_world, run_world_observed, run_world_with_commands,
-    world_report,
+    RunObserver, StepTimes, WallClockPaced, prepare_headless, run_headless,
+    run_headless_keeping_world, run_headless_with_commands, run_world, run_world_observed,
+    run_world_paced, run_world_with_commands, world_report,
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source, open_source_with};
 pub use target_frame::TargetFrame;
 pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
-pub use world::{RunOptions, World, open_scene_sources};
+pub use world::{RunOptions, SourceOverride, World, open_scene_sources};

@@ -2,7 +2,7 @@
 
 use kdcap_mocap::{
     ClipPlayback, Conditioned, ConditioningConfig, LiveSource, ReceiverAccess, UnitScale,
-    read_bvh_file,
+    read_bvh_file, reference_frames::without_leading_reference_frames,
 };
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance, Performer};
 
@@ -17,11 +17,14 @@ pub struct OpenedSource {
     pub metres_per_unit: f32,
     /// Length of the clip or script, seconds.
     pub duration_s: f64,
+    /// T- or A-pose reference frames dropped from the start of a clip (they never reach the
+    /// character, at any loop).
+    pub reference_frames_skipped: usize,
 }
 
 /// How a scene's file sources are conditioned: every check that counts rejected samples, but
 /// no filter (the targets stay the performance as recorded) and no angular-speed limit (a
-/// loop's wrap is a real jump, which the world answers by re-placing the character).
+/// loop's wrap is a real jump, which the character bridges).
 pub(crate) fn file_source_conditioning() -> ConditioningConfig {
     ConditioningConfig {
         max_angular_speed_rad_per_s: f32::INFINITY,
@@ -31,13 +34,13 @@ pub(crate) fn file_source_conditioning() -> ConditioningConfig {
 }
 
 /// Opens `spec` (paths already resolved): file sources conditioned with every counting check
-/// but no filter and no angular-speed limit, a `Udp` stream with the live defaults on
-/// loopback; `unit_scale` overrides a clip's detected scale.
+/// but no filter and no angular-speed limit, a `Udp` or `Vmc` stream with the live defaults
+/// on loopback; `unit_scale` overrides a clip's detected scale.
 pub fn open_source(spec: &SourceSpec, unit_scale: Option<f32>) -> Result<OpenedSource, SceneError> {
     open_source_with(spec, unit_scale, &ReceiverAccess::default())
 }
 
-/// [`open_source`] with a `Udp` stream bound and filtered by `receivers`.
+/// [`open_source`] with a `Udp` or `Vmc` stream bound and filtered by `receivers`.
 pub fn open_source_with(
     spec: &SourceSpec,
     unit_scale: Option<f32>,
@@ -59,11 +62,17 @@ pub fn open_source_with(
         SourceSpec::Udp { port, skeleton } => {
             crate::live_source::open_udp(*port, skeleton, unit_scale, receivers)
         }
+        SourceSpec::Vmc { port } => crate::live_source::open_vmc(*port, receivers),
         SourceSpec::Clip(path) => {
             let clip = read_bvh_file(path).map_err(|e| SceneError::Source {
                 path: path.clone(),
                 reason: e.to_string(),
             })?;
+            let (clip, reference_frames_skipped) =
+                without_leading_reference_frames(clip).map_err(|e| SceneError::Source {
+                    path: path.clone(),
+                    reason: e.to_string(),
+                })?;
             let metres_per_unit = unit_scale
                 .unwrap_or_else(|| UnitScale::detect(clip.skeleton()).metres_per_unit as f32);
             let name = file_name(path);
@@ -76,6 +85,7 @@ pub fn open_source_with(
                 )),
                 metres_per_unit,
                 duration_s,
+                reference_frames_skipped,
             })
         }
     }
@@ -88,6 +98,7 @@ fn spec_path(spec: &SourceSpec) -> std::path::PathBuf {
         | SourceSpec::Clip(path)
         | SourceSpec::Udp { skeleton: path, .. } => path.clone(),
         SourceSpec::StandIn(name) => format!("StandIn(\"{name}\")").into(),
+        SourceSpec::Vmc { port } => format!("Vmc(port: {port})").into(),
     }
 }
 
@@ -117,5 +128,6 @@ fn performer_source(
         )),
         metres_per_unit: unit_scale.unwrap_or(1.0),
         duration_s,
+        reference_frames_skipped: 0,
     })
 }

@@ -84,7 +84,7 @@ impl crate::World {
                     else {
                         continue;
                     };
-                    c.frame_offset_m() + (sim.com_m - *target).with_y(0.0)
+                    c.applied_frame_offset_m() + (sim.com_m - *target).with_y(0.0)
                 }
                 TargetFrame::Object(name) => {
                     let Some((position, _)) = self.objects.get(name).map(|o| o.pose(&self.physics))

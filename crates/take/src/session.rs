@@ -5,16 +5,16 @@ use std::path::{Path, PathBuf};
 
 use kdcap_scene::{
     CommandList, OpenedSource, Report, RunOptions, Scene, World, open_scene_sources,
-    run_world_observed,
+    run_world_paced,
 };
 
-use crate::TakeError;
 use crate::integrity::{
     Extent, Integrity, MAX_COMMANDS_BYTES, MAX_RON_BYTES, read_limited, read_vouched,
 };
 use crate::manifest::{RecordedCommand, TakeManifest, parse_ron};
 use crate::recorder::{TakeRecorder, TakeSetup, TakeSummary};
 use crate::samples::{RecordedSource, SamplesFile};
+use crate::{BvhUnits, TakeError, Timecode};
 
 /// A finished run, with or without a take.
 #[derive(Debug)]
@@ -26,6 +26,9 @@ pub struct RunOutcome {
     /// The take written, or the error that stopped its recording (the run itself went on);
     /// `None` without recording.
     pub take: Option<Result<TakeSummary, TakeError>>,
+    /// A replay's: the start timecode of the take replayed (`None` for a take recorded before
+    /// takes carried one, or killed before its rate was known); a recording's: its own.
+    pub start_timecode: Option<Timecode>,
 }
 
 /// What a replay changes.
@@ -39,6 +42,8 @@ pub struct ReplayChanges {
     pub record: Option<PathBuf>,
     /// Whether the take's files must match their SHA-256 (`kdcap replay --force` trusts them).
     pub integrity: Integrity,
+    /// The length unit of the new take's BVH files, in place of the take's.
+    pub bvh_units: Option<BvhUnits>,
 }
 
 /// A take folder read back.
@@ -106,7 +111,27 @@ pub fn run_scene(
     record: Option<&Path>,
     on_error: impl FnMut(&TakeError) + Send + 'static,
 ) -> Result<RunOutcome, TakeError> {
-    let setup = TakeSetup::for_run(scene_file, options, 0.0, &[])?;
+    run_scene_with_units(
+        scene_file,
+        options,
+        commands,
+        record,
+        BvhUnits::Source,
+        on_error,
+    )
+}
+
+/// [`run_scene`], the take's BVH files in `bvh_units`.
+pub fn run_scene_with_units(
+    scene_file: &Path,
+    options: &RunOptions,
+    commands: &CommandList,
+    record: Option<&Path>,
+    bvh_units: BvhUnits,
+    on_error: impl FnMut(&TakeError) + Send + 'static,
+) -> Result<RunOutcome, TakeError> {
+    let mut setup = TakeSetup::for_run(scene_file, options, 0.0, &[])?;
+    setup.bvh_units = bvh_units;
     let scene = Scene::parse_with(
         &setup.scene_text,
         scene_file,
@@ -114,10 +139,11 @@ pub fn run_scene(
         options.path_rule,
     )?;
     let sources = open_scene_sources(&scene, options)?;
+    let live = options.has_live_source(&scene);
     run_with_sources(
         &scene,
         setup,
-        options.seconds,
+        (options.seconds, live),
         sources,
         commands,
         record,
@@ -158,6 +184,8 @@ pub fn replay_take(
         .map(|file| OpenedSource {
             metres_per_unit: file.header.metres_per_unit,
             duration_s: file.header.duration_s,
+            // The recorded samples start after any reference frames the recording skipped.
+            reference_frames_skipped: 0,
             source: Box::new(RecordedSource::new(file)),
         })
         .collect();
@@ -172,12 +200,15 @@ pub fn replay_take(
         options: options.clone(),
         seconds: 0.0,
         sources: Vec::new(),
+        start_timecode: manifest.start_timecode,
+        bvh_units: changes.bvh_units.unwrap_or(manifest.bvh_units),
     };
     let run_options = options.to_run(manifest.seconds);
     run_with_sources(
         &scene,
         setup,
-        run_options.seconds,
+        // A replay's sources are its recorded samples: nothing live, as fast as it goes.
+        (run_options.seconds, false),
         sources,
         &commands,
         changes.record.as_deref(),
@@ -195,10 +226,12 @@ fn utf8(bytes: Vec<u8>, path: &Path) -> Result<String, TakeError> {
     })
 }
 
+/// Runs `scene` on `sources` for `seconds` (default: the longest source), paced to the wall
+/// clock when `live`; recorded into `record`.
 fn run_with_sources(
     scene: &Scene,
     mut setup: TakeSetup,
-    seconds: Option<f64>,
+    (seconds, live): (Option<f64>, bool),
     sources: Vec<OpenedSource>,
     commands: &CommandList,
     record: Option<&Path>,
@@ -215,20 +248,23 @@ fn run_with_sources(
     let seconds = seconds.unwrap_or_else(|| world.longest_source_s());
     setup.seconds = seconds;
     let Some(dir) = record else {
-        let report = run_world_observed(&mut world, seconds, commands, &mut ());
+        let report = run_world_paced(&mut world, seconds, commands, &mut (), live);
         return Ok(RunOutcome {
             world,
             report,
             take: None,
+            start_timecode: setup.start_timecode,
         });
     };
     let mut recorder = TakeRecorder::create(dir, &setup, &world)?;
     recorder.set_error_handler(on_error);
-    let report = run_world_observed(&mut world, seconds, commands, &mut recorder);
+    let report = run_world_paced(&mut world, seconds, commands, &mut recorder, live);
+    let start_timecode = recorder.start_timecode();
     let take = recorder.finish(&report);
     Ok(RunOutcome {
         world,
         report,
         take: Some(take),
+        start_timecode,
     })
 }

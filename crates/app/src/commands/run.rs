@@ -5,13 +5,14 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use indicatif::ProgressBar;
-use kdcap::sim::{Snapshot, fill_world_view};
+use kdcap::sim::{SkinSet, Snapshot, fill_world_view};
 use kdcap::ui::gui_args::GuiArgs;
 use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
+use kdcap_net::ClientSource;
 use kdcap_scene::{
     CommandList, PathRule, Report, RunObserver, RunOptions, Scene, SceneError, World,
-    prepare_headless, run_world_observed,
+    prepare_headless, run_world_paced,
 };
 
 use super::default_scene::SceneSource;
@@ -25,9 +26,17 @@ pub struct RunArgs {
     /// The scene file (RON), e.g. scenes/giant.ron [default: the default scene, found next to
     /// the binary, in its install prefix or here, else the built-in copy].
     pub scene: Option<PathBuf>,
-    /// A BVH clip that replaces the source of the next character in scene order (repeatable).
+    /// A BVH clip that replaces the source of the next character in scene order (repeatable;
+    /// shorthand for `--source clip:PATH`, after the `--source`s).
     #[arg(long = "clip", value_name = "PATH")]
     pub clips: Vec<PathBuf>,
+    /// A source that replaces the source of the next character in scene order (repeatable),
+    /// as `kdcap join` takes it: clip:FILE (BVH), standin:NAME|FILE (stand-in performer),
+    /// udp:PORT (kdcap pose packets, on the skeleton of the character's scene source),
+    /// vmc:PORT (VMC/OSC, on the humanoid skeleton). A run with udp: or vmc: follows the wall
+    /// clock, headless too.
+    #[arg(long = "source", value_name = "SOURCE", value_parser = parse_source)]
+    pub sources: Vec<ClientSource>,
     /// Simulated seconds (default: one pass through the longest source).
     #[arg(long, value_name = "S", value_parser = super::number_args::parse_positive, allow_negative_numbers = true)]
     pub seconds: Option<f64>,
@@ -66,6 +75,10 @@ pub struct RunArgs {
     /// see `kdcap replay`); headless only.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+    /// The length unit of the take's BVH files: `source` (the input skeleton's, default) or
+    /// `cm` (centimetres, for MotionBuilder).
+    #[arg(long, value_enum, requires = "record")]
+    pub bvh_units: Option<super::take::BvhUnitsArg>,
     /// Size of the headless `--screenshot` of the final frame, `WIDTHxHEIGHT` [default: 1280x720].
     #[arg(long, value_name = "WxH", value_parser = screenshot::parse_size, requires = "screenshot")]
     pub size: Option<(u32, u32)>,
@@ -79,6 +92,10 @@ pub struct RunArgs {
 
 /// The headless `--screenshot`'s size without `--size`.
 const DEFAULT_SHOT_SIZE: (u32, u32) = (1280, 720);
+
+fn parse_source(text: &str) -> Result<ClientSource, String> {
+    text.parse()
+}
 
 fn parse_preset(s: &str) -> Result<GainPreset, String> {
     s.parse().map_err(|e: kdcap_kd::KdError| e.to_string())
@@ -110,6 +127,11 @@ impl RunArgs {
         }
         let options = RunOptions {
             clips: self.clips.clone(),
+            sources: self
+                .sources
+                .iter()
+                .map(ClientSource::scene_override)
+                .collect(),
             seconds: self.seconds,
             preset: self.preset,
             set: self.set.clone(),
@@ -177,7 +199,8 @@ pub fn run(
                 "--record copies the scene file into the take: name one (e.g. scenes/default.ron)",
             ));
         };
-        super::take::run_recorded(scene_file, &options, &commands, dir)?
+        let units = args.bvh_units.map(Into::into).unwrap_or_default();
+        super::take::run_recorded(scene_file, &options, &commands, dir, units)?
     } else {
         let (world, report) = run_with_progress(&scene, &options, &commands).bad_input()?;
         (world, report, None)
@@ -185,6 +208,7 @@ pub fn run(
     if let Some(path) = &args.gui.screenshot {
         let mut snap = Snapshot::default();
         fill_world_view(&world, &mut snap);
+        SkinSet::for_world(&world).fill(&mut snap);
         let (width, height) = args.size.unwrap_or(DEFAULT_SHOT_SIZE);
         let camera = screenshot::camera_for(&snap, args.camera.unwrap_or_default());
         screenshot::write_png(&snap, &camera, width, height, path)?;
@@ -210,7 +234,9 @@ impl RunObserver for StepProgress {
 }
 
 /// Runs `scene` headless with `commands` (as `kdcap_scene::run_headless_keeping_world` does),
-/// a progress bar on a terminal's stderr following the steps.
+/// a progress bar on a terminal's stderr following the steps. A run with a live source (a
+/// `Udp`/`Vmc` scene source, `--source udp:`/`vmc:`) follows the wall clock: its receivers
+/// stamp samples on arrival, so the simulation may not run ahead of real time.
 fn run_with_progress(
     scene: &Scene,
     options: &RunOptions,
@@ -227,8 +253,12 @@ fn run_with_progress(
         commands = commands.commands.len(),
         "headless run"
     );
+    let live = options.has_live_source(scene);
+    if live {
+        tracing::info!("a live source: the run follows the wall clock");
+    }
     let mut progress = StepProgress(progress::bar("simulating", steps, "steps"));
-    let report = run_world_observed(&mut world, seconds, commands, &mut progress);
+    let report = run_world_paced(&mut world, seconds, commands, &mut progress, live);
     progress.0.finish_and_clear();
     tracing::debug!(
         wall_s = report.wall_seconds,

@@ -4,10 +4,12 @@
 mod command;
 mod latency;
 mod pacer;
+mod plot_history;
 pub mod priority;
 mod push_view;
 mod remote_view;
 mod scene_world;
+mod skins;
 mod snapshot;
 mod take_session;
 mod thread;
@@ -17,8 +19,10 @@ mod world_view;
 pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
+pub use plot_history::{PlotHistory, SAMPLE_S, SharedPlots};
 pub use remote_view::RemoteView;
 pub use scene_world::SceneSim;
+pub use skins::{CharacterSkin, SkinSet};
 pub use snapshot::{
     BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
     PushView, SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,

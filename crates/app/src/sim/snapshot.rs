@@ -15,6 +15,7 @@ use kdcap_scene::SampleRejections;
 use kdcap_scene::objects::Controls;
 
 use super::command::GraspKind;
+use super::skins::CharacterSkin;
 
 /// One rigid body of a character, as drawn.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,12 +26,18 @@ pub struct BodyView {
     pub class: LimbClass,
     /// Centre of mass in the world, metres.
     pub position: Vec3,
+    /// The body frame's origin (the segment's joint with its parent) in the world, metres.
+    pub origin: Vec3,
     /// Orientation in the world.
     pub rotation: Quat,
     /// The capsule's segment (bone) end points in the world, metres.
     pub bone: [Vec3; 2],
     /// Capsule radius, metres.
     pub radius: f32,
+    /// The collision box of a foot, toe or chest, centred on `position`: half extents
+    /// (metres) and its rotation in the body frame (`rotation` turns that into the world);
+    /// `None` for a capsule.
+    pub box_shape: Option<(Vec3, Quat)>,
     /// The kinematic servo multiplier the simulation uses for this body now.
     pub multiplier: f32,
     /// Force the controller applied to this body in the last step, newtons.
@@ -168,6 +175,8 @@ pub struct CharacterView {
     pub pushes: Vec<PushView>,
     /// Its reactions (impact blending, support-aware multipliers, honest support).
     pub reactions: kdcap_scene::Reactions,
+    /// The skinned mesh the views draw it with (`None`: capsules only).
+    pub skin: Option<Arc<CharacterSkin>>,
 }
 
 /// A push acting on a segment: where and how hard.
