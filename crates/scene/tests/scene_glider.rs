@@ -1,5 +1,6 @@
-//! scenes/glider.ron: the thrust board stays in the air under its rider and turns with the
-//! rider's facing.
+//! scenes/glider.ron: the thrust board stays in the air under its rider, turns with the
+//! rider's facing and, over the whole performance, flies the slalom: its gates in order, low,
+//! the rider on board.
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
@@ -23,7 +24,7 @@ fn the_board_flies_under_its_rider_and_follows_the_turn() {
     let dt = world.dt_s();
     let (mut airborne_s, mut farthest_m) = (0.0, 0.0_f32);
     let (mut before_turn, mut after_turn) = (None, None);
-    for _ in 0..(20.0 / dt).round() as usize {
+    for _ in 0..(world.longest_source_s() / dt).round() as usize {
         world.step();
         let (board, _) = world.objects.get("glider").unwrap().pose(&world.physics);
         // Airborne: well clear of the ground (the board is 6 cm thick).
@@ -54,17 +55,21 @@ fn the_board_flies_under_its_rider_and_follows_the_turn() {
         "the board left its rider ({farthest_m} m)"
     );
     assert!(after - before >= 45.0, "heading {before}° → {after}°");
-    let gate = |name: &str| {
-        report
-            .objects
-            .iter()
-            .find(|o| o.name == name)
-            .and_then(|o| o.gate.clone())
-            .unwrap()
-    };
-    assert!(gate("gate_1").passed, "the board starts inside gate_1");
+    let passed: Vec<(String, f64)> = report
+        .objects
+        .iter()
+        .filter_map(|o| Some((o.name.clone(), o.gate.as_ref()?.passed_at_s?)))
+        .collect();
+    assert!(passed.len() >= 3, "gates passed: {passed:?}");
     assert!(
-        !gate("gate_2").passed,
-        "the stand-in turns in place: no gate ahead is passed"
+        passed.windows(2).all(|w| w[0].1 < w[1].1),
+        "gates out of order: {passed:?}"
     );
+    assert!(
+        passed.iter().all(|(_, at)| *at > 1.0),
+        "the board starts in a gate: {passed:?}"
+    );
+    let board = report.objects.iter().find(|o| o.name == "glider").unwrap();
+    assert!(board.max_height_m <= 5.0, "{board:?}");
+    assert!(!report.characters[0].fell, "the rider fell");
 }
