@@ -7,6 +7,7 @@ use kdcap_physics::{
     outboard_inertia_into,
 };
 
+use crate::stability::{ServoMargin, servo_margins};
 use crate::{
     ClassMultipliers, DEFAULT_RAMP_S, DampingMode, Gains, LimbClass, Multipliers, ServoMode,
     TemporalBlend,
@@ -134,6 +135,51 @@ impl KdController {
         self.loads[j].max(self.loads[parent]) as f32
     }
 
+    /// Reads the masses and the outboard inertia of every joint from `world` as it stands,
+    /// and the load ratios from them (what [`Self::apply`] does first for the joint servos;
+    /// before a run, for the stability advisor).
+    pub fn refresh_loads(&mut self, world: &PhysicsWorld, character: &Character) {
+        character.body_masses(world, &mut self.masses);
+        self.joint_points.clear();
+        self.joint_points.extend(
+            character
+                .bodies()
+                .iter()
+                .map(|h| world.rapier.bodies[*h].translation().as_dvec3()),
+        );
+        outboard_inertia_into(
+            &self.masses,
+            &self.parents,
+            &self.joint_points,
+            &mut self.inertia_scratch,
+            &mut self.outboard,
+        );
+        self.update_loads();
+    }
+
+    /// Every joint's load ratio as of the last step or [`Self::refresh_loads`] (index 0, the
+    /// root, has no joint: 1): how many times the nominal joint gains the lighter of its two
+    /// bodies feels. Empty before either.
+    pub fn joint_ratios(&self) -> Vec<f32> {
+        (0..self.loads.len())
+            .map(|j| if j == 0 { 1.0 } else { self.joint_ratio(j) })
+            .collect()
+    }
+
+    /// Every servo's stability margin at the current gains, multipliers, servo mode and the
+    /// load ratios of the last step or [`Self::refresh_loads`], for a physics step of `h`
+    /// seconds (see [`crate::stability`]).
+    pub fn stability(&self, h: f32) -> Vec<ServoMargin> {
+        servo_margins(
+            &self.gains,
+            &self.multipliers,
+            &self.joint_ratios(),
+            self.parents.len(),
+            self.servo,
+            h,
+        )
+    }
+
     /// The outboard inertia of each joint as of the last step (world, about the joint, kg·m²).
     pub fn outboard_inertia(&self) -> &[DMat3] {
         &self.outboard
@@ -177,22 +223,7 @@ impl KdController {
         }
 
         // u_D: joint servo scaled by the outboard inertia on every non-root joint.
-        character.body_masses(world, &mut self.masses);
-        self.joint_points.clear();
-        self.joint_points.extend(
-            character
-                .bodies()
-                .iter()
-                .map(|h| world.rapier.bodies[*h].translation().as_dvec3()),
-        );
-        outboard_inertia_into(
-            &self.masses,
-            &self.parents,
-            &self.joint_points,
-            &mut self.inertia_scratch,
-            &mut self.outboard,
-        );
-        self.update_loads();
+        self.refresh_loads(world, character);
         let (kq, dq) = (self.gains.kq, self.gains.dq);
         let h = world.dt_s();
         if kq != 0.0 || dq != 0.0 {

@@ -9,7 +9,8 @@
 //! [`Multipliers`], the paper's eq. 1) and joint torques `u_D` on every non-root joint (scaled
 //! by the outboard inertia, eq. 2). [`Gains`] hold kp/dp/kq/dq ([`GainPreset`] has the paper's
 //! table); [`TemporalBlend`] ramps the kinematic forces on and off without a step;
-//! [`TrackingMetrics`] measures how closely the character follows.
+//! [`TrackingMetrics`] measures how closely the character follows; [`stability`] says how far
+//! each servo is from diverging or going dead.
 //!
 //! ```
 //! use kdcap_kd::{Gains, GainPreset};
@@ -26,6 +27,7 @@ mod gains;
 mod metrics;
 mod modes;
 mod multipliers;
+pub mod stability;
 
 pub use blend::{DEFAULT_RAMP_S, Ramp, TemporalBlend};
 pub use controller::{KdController, StepOutcome, limb_class};

@@ -6,7 +6,8 @@
 //!
 //! Scene objects ([`objects`]: boxes, spheres, capsules, glTF meshes; ropes, hinges, buoyancy,
 //! a wind-up drive, thrust, a car, slalom gates) live in [`World::objects`], are stepped with
-//! the characters and are changed by [`Command::Object`].
+//! the characters and are changed by [`Command::Object`]. [`tune`] searches a character's gains
+//! for a goal stated as measured quantities.
 //!
 //! ```
 //! use std::path::Path;
@@ -43,6 +44,7 @@ mod runner;
 mod scripted;
 mod source_health;
 mod sources;
+pub mod tune;
 mod watchdog;
 mod world;
 
