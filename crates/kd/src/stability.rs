@@ -57,12 +57,20 @@ pub enum StabilityLimit {
 }
 
 impl StabilityLimit {
-    /// The limit as written in a warning.
-    pub fn describe(self) -> String {
+    /// The limited quantity, as written in a warning.
+    pub fn quantity(self) -> &'static str {
         match self {
-            Self::ExplicitDamping => "explicit limit h·d < 2".to_owned(),
-            Self::ExplicitStiffness => "explicit limit h²·k + 2·h·d < 4".to_owned(),
-            Self::Dead => format!("stable-form time constant < {DEAD_TIME_CONSTANT_S} s"),
+            Self::ExplicitDamping => "h·d",
+            Self::ExplicitStiffness => "h²·k + 2·h·d",
+            Self::Dead => "the error's time constant (s)",
+        }
+    }
+
+    /// Which form's limit it is.
+    pub fn form(self) -> &'static str {
+        match self {
+            Self::ExplicitDamping | Self::ExplicitStiffness => "explicit",
+            Self::Dead => "stable",
         }
     }
 }
@@ -107,13 +115,19 @@ impl fmt::Display for ServoMargin {
             StabilityLimit::ExplicitDamping | StabilityLimit::ExplicitStiffness => "diverges",
             StabilityLimit::Dead => "goes dead",
         };
-        let state = if self.violated() { what } else { "within" };
+        let state = if self.violated() {
+            what
+        } else {
+            "within its limit"
+        };
         write!(
             f,
-            "{} servo {state}: {} = {:.3} (k {:.0} s⁻², d {:.1} s⁻¹",
+            "{} servo {state}: {} = {:.3}, {} limit < {} (k {:.0} s⁻², d {:.1} s⁻¹",
             self.servo.name(),
-            self.limit.describe(),
+            self.limit.quantity(),
             self.value,
+            self.limit.form(),
+            self.bound,
             self.stiffness_per_s2,
             self.damping_per_s,
         )?;

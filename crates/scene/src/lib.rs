@@ -22,6 +22,7 @@
 //! # Ok::<(), kdcap_scene::SceneError>(())
 //! ```
 
+mod advice;
 mod binned_median;
 mod commands;
 mod contact;
@@ -48,6 +49,7 @@ pub mod tune;
 mod watchdog;
 mod world;
 
+pub use advice::{character_stability_warnings, stability_warnings};
 pub use commands::{Command, CommandList, TimedCommand};
 pub use contact::CharacterContacts;
 pub use controller_commands::{MAX_TIME_OFFSET_S, limb_class_named};

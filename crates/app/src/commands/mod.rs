@@ -22,6 +22,7 @@ mod report_out;
 mod run;
 mod soak;
 mod take;
+mod tune;
 
 use clap::Subcommand;
 use kdcap::ui::gui_args::GuiArgs;
@@ -42,6 +43,9 @@ pub enum Command {
     /// Cycle every scene and gain preset with faults injected; check for panics, NaN and
     /// memory growth.
     Soak(soak::SoakArgs),
+    /// Search a character's gains for a goal (tracking, push compliance and recovery, feet,
+    /// no fall, stability) by headless runs; writes a gain set the GUI loads.
+    Tune(tune::TuneArgs),
     /// Host a networked session: the one simulation, remote actors drive its characters.
     Serve(net_serve::ServeArgs),
     /// Play a character of a `kdcap serve` session, streaming a local performance.
@@ -56,6 +60,7 @@ pub fn run(command: Option<Command>, gui: &GuiArgs) -> anyhow::Result<()> {
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Replay(args)) => take::replay(&args),
         Some(Command::Soak(args)) => soak::run(&args),
+        Some(Command::Tune(args)) => tune::run(&args),
         Some(Command::Serve(args)) => net_serve::run(&args),
         Some(Command::Join(args)) => net_join::run(&args),
         Some(Command::Run(args)) => {

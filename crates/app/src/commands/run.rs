@@ -93,7 +93,7 @@ pub struct RunArgs {
 /// The headless `--screenshot`'s size without `--size`.
 const DEFAULT_SHOT_SIZE: (u32, u32) = (1280, 720);
 
-fn parse_source(text: &str) -> Result<ClientSource, String> {
+pub(super) fn parse_source(text: &str) -> Result<ClientSource, String> {
     text.parse()
 }
 
@@ -253,6 +253,7 @@ fn run_with_progress(
         commands = commands.commands.len(),
         "headless run"
     );
+    warn_unstable_servos(&mut world);
     let live = options.has_live_source(scene);
     if live {
         tracing::info!("a live source: the run follows the wall clock");
@@ -266,6 +267,26 @@ fn run_with_progress(
         "headless run done"
     );
     Ok((world, report))
+}
+
+/// Prints, before the run, every servo the stability advisor finds past its limit at the
+/// world's gains, multipliers, masses and step: the run may diverge or a limb not follow.
+#[expect(
+    clippy::print_stderr,
+    reason = "warnings before the run, away from the report on stdout"
+)]
+fn warn_unstable_servos(world: &mut World) {
+    let warnings = kdcap_scene::stability_warnings(world);
+    if let Some(first) = warnings.first() {
+        eprintln!(
+            "warning: {} servos past their stability limit at dt {:.6} s (the first: {first})",
+            warnings.len(),
+            world.dt_s()
+        );
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
+    }
 }
 
 /// The one-line summary of a headless run for stderr.

@@ -2,7 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use kdcap_kd::Gains;
+use kdcap_kd::{ClassMultipliers, Gains, limb_class};
+use kdcap_physics::SegmentKind;
 use serde::{Deserialize, Serialize};
 
 use crate::sim::CharacterView;
@@ -60,6 +61,18 @@ impl GainSet {
                 .bodies
                 .iter()
                 .map(|b| (b.name.clone(), b.multiplier))
+                .collect(),
+        }
+    }
+
+    /// The gain set of `gains` with every segment's multiplier from its limb class in
+    /// `multipliers` (every segment kind named: a character lacking some ignores them on load).
+    pub fn from_classes(gains: Gains, multipliers: &ClassMultipliers) -> Self {
+        Self {
+            gains,
+            multipliers: SegmentKind::ALL
+                .into_iter()
+                .map(|k| (k.name().to_owned(), multipliers.of(limb_class(k))))
                 .collect(),
         }
     }
@@ -137,5 +150,18 @@ mod tests {
 
         let missing = GainSet::load(&dir.path().join("none.ron")).unwrap_err();
         assert!(matches!(missing, GainFileError::Io { .. }));
+
+        let classes = GainSet::from_classes(Gains::default(), &ClassMultipliers::default());
+        let of = |name: &str| {
+            classes
+                .multipliers
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|m| m.1)
+        };
+        assert_eq!(
+            (of("left_toe"), of("right_shin"), of("chest")),
+            (Some(125.0), Some(25.0), Some(1.0))
+        );
     }
 }

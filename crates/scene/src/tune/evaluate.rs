@@ -215,18 +215,7 @@ impl<'a> Evaluator<'a> {
         let unstable = if pushed {
             Vec::new()
         } else {
-            let c = &mut world.characters[ci];
-            c.controller.refresh_loads(&world.physics, &c.character);
-            let names: Vec<&str> = c
-                .character
-                .spec()
-                .segments
-                .iter()
-                .map(|s| s.kind.name())
-                .collect();
-            kdcap_kd::stability::violations(&c.controller.stability(dt as f32))
-                .map(|m| format!("{}: {m}", names.get(m.segment).copied().unwrap_or("?")))
-                .collect()
+            crate::character_stability_warnings(&mut world.characters[ci], &world.physics, dt)
         };
         let mut probe = Probe {
             character: ci,
@@ -346,8 +335,8 @@ impl<'a> Evaluator<'a> {
             let min_deviation = f64::from(push.min_deviation_m);
             if largest < min_deviation {
                 violations.push(format!(
-                    "the push moved the {} {largest:.3} m, less than {min_deviation} m",
-                    push.segment
+                    "the push moved the {} {largest:.3} m, less than {} m",
+                    push.segment, push.min_deviation_m
                 ));
                 shortfall += (min_deviation - largest) / min_deviation.max(1e-3);
             }

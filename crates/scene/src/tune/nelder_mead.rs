@@ -175,7 +175,6 @@ mod tests {
             .collect()
     }
 
-
     fn best(history: &[(Vec<f64>, f64)]) -> (Vec<f64>, f64) {
         history
             .iter()
