@@ -149,6 +149,33 @@ fn dragging_the_kp_slider_changes_kp_in_the_simulation() {
 }
 
 #[test]
+fn a_gain_change_that_would_diverge_is_held_until_applied_anyway() {
+    // The explicit servo at the balloon's gains (no Cartesian servo, soft joints) is within
+    // every limit at 1/480 s; the default preset's feet would diverge.
+    let mut world = default_world();
+    let controller = &mut world.characters[0].controller;
+    controller.servo = kdcap_kd::ServoMode::Explicit;
+    controller.gains = kdcap_kd::GainPreset::Balloon.gains();
+    let mut harness = harness_on(world);
+    wait_for(&harness.state().sim, |s| s.stats.steps > 0);
+    harness.run();
+    harness.get_by_label_contains("every servo within its limit");
+    harness.get_by_label("default").click();
+    harness.run();
+    harness.get_by_label_contains("would put 4 servos past their stability limit");
+    harness.get_by_label_contains("left_foot: Cartesian servo diverges");
+    let balloon = kdcap_kd::GainPreset::Balloon.gains();
+    assert_eq!(harness.state().sim.latest().characters[0].gains, balloon);
+    harness.get_by_label("Apply anyway").click();
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| s.characters[0].gains != balloon);
+    assert_eq!(
+        snap.characters[0].gains,
+        kdcap_kd::GainPreset::Default.gains()
+    );
+}
+
+#[test]
 fn editing_a_multiplier_changes_that_segments_multiplier_in_the_simulation() {
     let mut harness = harness();
     harness.run();

@@ -7,7 +7,7 @@ use kdcap_physics::{
     outboard_inertia_into,
 };
 
-use crate::stability::{ServoMargin, servo_margins};
+use crate::stability::{ServoMargin, StabilityInputs};
 use crate::{
     ClassMultipliers, DEFAULT_RAMP_S, DampingMode, Gains, LimbClass, Multipliers, ServoMode,
     TemporalBlend,
@@ -160,24 +160,28 @@ impl KdController {
     /// Every joint's load ratio as of the last step or [`Self::refresh_loads`] (index 0, the
     /// root, has no joint: 1): how many times the nominal joint gains the lighter of its two
     /// bodies feels. Empty before either.
-    pub fn joint_ratios(&self) -> Vec<f32> {
-        (0..self.loads.len())
-            .map(|j| if j == 0 { 1.0 } else { self.joint_ratio(j) })
-            .collect()
+    pub fn joint_ratios(&self) -> impl Iterator<Item = f32> + '_ {
+        (0..self.loads.len()).map(|j| if j == 0 { 1.0 } else { self.joint_ratio(j) })
     }
 
-    /// Every servo's stability margin at the current gains, multipliers, servo mode and the
-    /// load ratios of the last step or [`Self::refresh_loads`], for a physics step of `h`
-    /// seconds (see [`crate::stability`]).
-    pub fn stability(&self, h: f32) -> Vec<ServoMargin> {
-        servo_margins(
-            &self.gains,
+    /// Fills `out` with what the stability advisor needs besides the gains (multipliers, the
+    /// load ratios of the last step or [`Self::refresh_loads`], the servo form) for a physics
+    /// step of `h` seconds.
+    pub fn stability_inputs_into(&self, h: f32, out: &mut StabilityInputs) {
+        out.fill(
             &self.multipliers,
-            &self.joint_ratios(),
             self.parents.len(),
+            self.joint_ratios(),
             self.servo,
             h,
-        )
+        );
+    }
+
+    /// Every servo's stability margin at the current gains (see [`crate::stability`]).
+    pub fn stability(&self, h: f32) -> Vec<ServoMargin> {
+        let mut inputs = StabilityInputs::default();
+        self.stability_inputs_into(h, &mut inputs);
+        inputs.margins(&self.gains)
     }
 
     /// The outboard inertia of each joint as of the last step (world, about the joint, kg·m²).

@@ -122,7 +122,7 @@ impl fmt::Display for ServoMargin {
         };
         write!(
             f,
-            "{} servo {state}: {} = {:.3}, {} limit < {} (k {:.0} s⁻², d {:.1} s⁻¹",
+            "{} servo {state}: {} = {:.3}, {} limit < {} (k {:.0} 1/s², d {:.1} 1/s",
             self.servo.name(),
             self.limit.quantity(),
             self.value,
@@ -214,42 +214,82 @@ fn slow_time_constant(k: f32, d: f32) -> f32 {
     }
 }
 
-/// Every servo's margin for a character: the Cartesian servo of each body (`gains.kp`,
-/// `gains.dp` times `multipliers`) and the joint servo of each non-root body (`gains.kq`,
-/// `gains.dq`, seen through `joint_ratios[j]`; missing ratios count as 1), stepped at `h`
-/// seconds in `mode`. Off servos are left out.
-pub fn servo_margins(
-    gains: &Gains,
-    multipliers: &Multipliers,
-    joint_ratios: &[f32],
-    body_count: usize,
-    mode: ServoMode,
-    h: f32,
-) -> Vec<ServoMargin> {
-    let mut out = Vec::with_capacity(2 * body_count);
-    for s in 0..body_count {
-        let (fk, fd) = multipliers.factors(s);
-        out.extend(servo_margin(
-            s,
-            ServoKind::Cartesian,
-            mode,
-            (gains.kp * fk, gains.dp * fd),
-            1.0,
-            h,
-        ));
-        if s > 0 {
-            let ratio = joint_ratios.get(s).copied().unwrap_or(1.0).max(1.0);
+/// What the advisor needs of a character besides its gains: each body's multiplier factors
+/// on kp and dp, each joint's load ratio, the servo form and the step. The GUI keeps one per
+/// character to judge a gain change before it is made.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StabilityInputs {
+    /// `(on kp, on dp)` per body ([`Multipliers::factors`]).
+    pub factors: Vec<(f32, f32)>,
+    /// Load ratio per body's joint with its parent (index 0, the root: 1; missing: 1).
+    pub joint_ratios: Vec<f32>,
+    /// The servo form.
+    pub mode: ServoMode,
+    /// The physics step, seconds.
+    pub dt_s: f32,
+}
+
+impl StabilityInputs {
+    /// Inputs for `multipliers` over `body_count` bodies, `joint_ratios`, `mode` and `dt_s`.
+    pub fn new(
+        multipliers: &Multipliers,
+        body_count: usize,
+        joint_ratios: impl IntoIterator<Item = f32>,
+        mode: ServoMode,
+        dt_s: f32,
+    ) -> Self {
+        let mut out = Self::default();
+        out.fill(multipliers, body_count, joint_ratios, mode, dt_s);
+        out
+    }
+
+    /// [`Self::new`] into `self`, reusing its memory.
+    pub fn fill(
+        &mut self,
+        multipliers: &Multipliers,
+        body_count: usize,
+        joint_ratios: impl IntoIterator<Item = f32>,
+        mode: ServoMode,
+        dt_s: f32,
+    ) {
+        self.factors.clear();
+        self.factors
+            .extend((0..body_count).map(|s| multipliers.factors(s)));
+        self.joint_ratios.clear();
+        self.joint_ratios.extend(joint_ratios);
+        self.mode = mode;
+        self.dt_s = dt_s;
+    }
+
+    /// Every servo's margin at `gains`: the Cartesian servo of each body (kp, dp times its
+    /// factors) and the joint servo of each non-root body (kq, dq seen through its load
+    /// ratio). Off servos are left out.
+    pub fn margins(&self, gains: &Gains) -> Vec<ServoMargin> {
+        let (mode, h) = (self.mode, self.dt_s);
+        let mut out = Vec::with_capacity(2 * self.factors.len());
+        for (s, &(fk, fd)) in self.factors.iter().enumerate() {
             out.extend(servo_margin(
                 s,
-                ServoKind::Joint,
+                ServoKind::Cartesian,
                 mode,
-                (gains.kq * ratio, gains.dq * ratio),
-                ratio,
+                (gains.kp * fk, gains.dp * fd),
+                1.0,
                 h,
             ));
+            if s > 0 {
+                let ratio = self.joint_ratios.get(s).copied().unwrap_or(1.0).max(1.0);
+                out.extend(servo_margin(
+                    s,
+                    ServoKind::Joint,
+                    mode,
+                    (gains.kq * ratio, gains.dq * ratio),
+                    ratio,
+                    h,
+                ));
+            }
         }
+        out
     }
-    out
 }
 
 /// The servos of `margins` at or past their limit.
@@ -263,6 +303,18 @@ mod tests {
     use crate::{ClassMultipliers, GainPreset, LimbClass};
 
     const H: f32 = 1.0 / 480.0;
+
+    fn servo_margins(
+        gains: &Gains,
+        multipliers: &Multipliers,
+        ratios: &[f32],
+        body_count: usize,
+        mode: ServoMode,
+        h: f32,
+    ) -> Vec<ServoMargin> {
+        StabilityInputs::new(multipliers, body_count, ratios.iter().copied(), mode, h)
+            .margins(gains)
+    }
 
     fn leg() -> Multipliers {
         Multipliers::from_classes(

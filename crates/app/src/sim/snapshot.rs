@@ -10,6 +10,7 @@
 use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::{Quat, Vec3};
+use kdcap_kd::stability::StabilityInputs;
 use kdcap_kd::{DampingMode, Gains, LimbClass, ServoMode};
 use kdcap_scene::SampleRejections;
 use kdcap_scene::objects::Controls;
@@ -171,6 +172,9 @@ pub struct CharacterView {
     pub source_stale: bool,
     /// The skinned mesh the views draw it with (`None`: capsules only).
     pub skin: Option<Arc<CharacterSkin>>,
+    /// What the stability advisor needs to judge a gain change before it is made: the
+    /// multipliers, the joints' load ratios of the last step, the servo form and the step.
+    pub stability: StabilityInputs,
 }
 
 /// The performance source's transport, as the simulation runs it.

@@ -27,7 +27,7 @@ pub fn fill_world_view(world: &World, out: &mut Snapshot) {
         .resize_with(world.characters.len(), CharacterView::default);
     for (i, view) in out.characters.iter_mut().enumerate() {
         let c = &world.characters[i];
-        fill_character(c, view);
+        fill_character(c, world.dt_s(), view);
         fill_balance(c, view);
         fill_grasps(world, i, view);
     }
@@ -113,7 +113,7 @@ fn fill_objects(world: &World, out: &mut Vec<ObjectView>) {
     }
 }
 
-fn fill_character(c: &DrivenCharacter, view: &mut CharacterView) {
+fn fill_character(c: &DrivenCharacter, dt_s: f64, view: &mut CharacterView) {
     let spec = c.character.spec();
     let state = c.state();
     let targets = c.targets();
@@ -124,6 +124,7 @@ fn fill_character(c: &DrivenCharacter, view: &mut CharacterView) {
     view.kinematic_weight = controller.blend.kinematic();
     view.damping = controller.damping;
     view.servo = controller.servo;
+    controller.stability_inputs_into(dt_s as f32, &mut view.stability);
     view.bodies.clear();
     view.ghost_bones.clear();
     let mut squared_error = 0.0_f32;
