@@ -176,6 +176,55 @@ fn a_gain_change_that_would_diverge_is_held_until_applied_anyway() {
 }
 
 #[test]
+fn tune_runs_in_the_background_while_the_simulation_runs_and_its_result_applies() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
+    let scene = Scene::load(&path).unwrap();
+    let mut harness = harness();
+    let dir = tempfile::tempdir().unwrap();
+    let goal = dir.path().join("goal.ron");
+    std::fs::write(&goal, "(seconds: 0.5)").unwrap();
+    {
+        let tune = &mut harness.state_mut().panel.tune;
+        tune.context = Some(Arc::new(kdcap::ui::tune_section::TuneContext {
+            scene,
+            options: RunOptions::default(),
+        }));
+        goal.to_str().unwrap().clone_into(&mut tune.goal_file);
+        tune.budget = 3;
+    }
+    harness.run();
+    harness
+        .get_by_label("Tune (search the gains for a goal)")
+        .click();
+    harness.run();
+    let steps_before = harness.state().sim.latest().stats.steps;
+    harness.get_by_label("Tune").click();
+    harness.run();
+    let deadline = Instant::now() + Duration::from_mins(2);
+    while harness.query_by_label("Apply").is_none() {
+        assert!(Instant::now() < deadline, "the search never finished");
+        std::thread::sleep(Duration::from_millis(50));
+        harness.run();
+    }
+    let result = harness
+        .get_by_label_contains("Result (3 candidates")
+        .accesskit_node()
+        .value()
+        .unwrap_or_default();
+    assert!(
+        harness.state().sim.latest().stats.steps > steps_before,
+        "the live simulation stopped while tuning"
+    );
+    harness.get_by_label("Apply").click();
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| {
+        s.characters[0].gains != kdcap_kd::GainPreset::Default.gains()
+    });
+    let kp = format!("kp {:.1}", snap.characters[0].gains.kp);
+    assert!(result.contains(&kp), "{result} / {kp}");
+}
+
+#[test]
 fn editing_a_multiplier_changes_that_segments_multiplier_in_the_simulation() {
     let mut harness = harness();
     harness.run();

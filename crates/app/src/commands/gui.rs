@@ -7,6 +7,7 @@ use anyhow::Context as _;
 use kdcap::sim::{SceneSim, SimHandle, SimOptions, TakeConfig};
 use kdcap::ui::app::{GuiError, run_gui};
 use kdcap::ui::gui_args::GuiArgs;
+use kdcap::ui::tune_section::TuneContext;
 use kdcap_scene::{RunOptions, World};
 
 use super::default_scene::SceneSource;
@@ -17,10 +18,12 @@ use crate::failure::{InputResult as _, as_bad_input, bad_input};
 pub fn open(scene: &SceneSource, options: &RunOptions, gui: &GuiArgs) -> anyhow::Result<()> {
     let unattended = gui.unattended().map_err(bad_input)?;
     let scene_path = scene.path();
-    let world = scene
-        .load(options.path_rule)
-        .and_then(|loaded| World::from_scene(&loaded, options))
-        .bad_input()?;
+    let loaded = scene.load(options.path_rule).bad_input()?;
+    let world = World::from_scene(&loaded, options).bad_input()?;
+    let tune = TuneContext {
+        scene: loaded,
+        options: options.clone(),
+    };
     let name = scene_path
         .file_stem()
         .map_or_else(|| "scene".to_owned(), |s| s.to_string_lossy().into_owned());
@@ -32,7 +35,7 @@ pub fn open(scene: &SceneSource, options: &RunOptions, gui: &GuiArgs) -> anyhow:
     });
     let handle =
         SimHandle::spawn(sim, SimOptions::default()).context("starting the simulation thread")?;
-    run_gui(handle, &format!("kdcap — {name}"), unattended).map_err(|e| match e {
+    run_gui(handle, &format!("kdcap — {name}"), unattended, Some(tune)).map_err(|e| match e {
         GuiError::NoDisplay(_) => as_bad_input(e),
         e => anyhow::Error::new(e).context("the GUI failed"),
     })

@@ -94,7 +94,7 @@ fn run_with_view(config: &mut ClientConfig, gui: &GuiArgs) -> Result<ClientRepor
     let handle =
         SimHandle::spawn(view, SimOptions::default()).map_err(|e| gui_error(e.to_string()))?;
     let title = format!("kdcap — {} (remote)", welcome.character_name);
-    run_gui(handle, &title, unattended).map_err(|e| gui_error(e.to_string()))?;
+    run_gui(handle, &title, unattended, None).map_err(|e| gui_error(e.to_string()))?;
     client_result(client)
 }
 

@@ -11,6 +11,7 @@ use super::actor::{ActorCameraMode, ActorWindow, actor_viewport_id};
 use super::panel::OperatorPanel;
 use super::scene_view::ViewOptions;
 use super::shortcuts::{self, Shortcut};
+use super::tune_section::TuneContext;
 use super::viewport3d::SceneViewport;
 use crate::sim::{LatencyWindow, SimHandle, Snapshot};
 
@@ -77,6 +78,13 @@ impl KdcapApp {
             shown_capture: None,
             counted_capture: None,
         }
+    }
+
+    /// Lets the operator tune gains on `context` (the scene the GUI runs) in the background.
+    #[must_use]
+    pub fn with_tuning(mut self, context: TuneContext) -> Self {
+        self.panel.tune.context = Some(Arc::new(context));
+        self
     }
 
     /// The operator panel's state (tests read it).
@@ -298,8 +306,14 @@ pub enum GuiError {
 }
 
 /// Opens the GUI on `sim` and blocks until its window closes; an unattended run fails when a
-/// requested screenshot was not written.
-pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<(), GuiError> {
+/// requested screenshot was not written. `tune`, the scene the simulation runs, enables the
+/// Tune section.
+pub fn run_gui(
+    sim: SimHandle,
+    title: &str,
+    unattended: Unattended,
+    tune: Option<TuneContext>,
+) -> Result<(), GuiError> {
     if let Some(missing) = super::display::missing_display() {
         return Err(GuiError::NoDisplay(missing));
     }
@@ -323,6 +337,9 @@ pub fn run_gui(sim: SimHandle, title: &str, unattended: Unattended) -> Result<()
         options,
         Box::new(move |_cc| {
             let mut app = KdcapApp::new(sim, unattended);
+            if let Some(context) = tune {
+                app = app.with_tuning(context);
+            }
             app.shots = app_shots;
             Ok(Box::new(app))
         }),

@@ -153,7 +153,7 @@ impl GainsSection {
             ui.colored_label(warn, format!("{}: {m}", name(m)));
         }
         if past.len() > 6 {
-            ui.colored_label(warn, format!("… and {} more", past.len() - 6));
+            ui.colored_label(warn, format!("and {} more", past.len() - 6));
         }
         if held.is_some() {
             ui.horizontal(|ui| {

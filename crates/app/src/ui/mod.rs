@@ -17,4 +17,5 @@ pub mod screenshot;
 pub mod shortcuts;
 pub mod status;
 pub mod toolbar;
+pub mod tune_section;
 pub mod viewport3d;

@@ -6,6 +6,7 @@ use egui::{CollapsingHeader, Ui};
 use super::controls::{self, GraspChoice};
 use super::gains_section::GainsSection;
 use super::objects_panel::ObjectsPanel;
+use super::tune_section::TuneSection;
 
 use super::shortcuts::{self, Shortcut};
 use super::{body_map, status};
@@ -55,7 +56,7 @@ impl PanelTab {
 }
 
 /// The operator panel's own state (what the simulation does not hold).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct OperatorPanel {
     /// Character the controls act on.
     pub character: usize,
@@ -63,6 +64,8 @@ pub struct OperatorPanel {
     pub tab: PanelTab,
     /// Gain set file and the last save/load message.
     pub gains: GainsSection,
+    /// The background gain search and its result.
+    pub tune: TuneSection,
     /// Grasp choices, left hand then right hand.
     pub grasp: [GraspChoice; 2],
     /// The objects section (selection, add).
@@ -104,6 +107,9 @@ impl OperatorPanel {
                     CollapsingHeader::new("Gains")
                         .default_open(true)
                         .show(ui, |ui| self.gains.show(ui, index, character, &mut out));
+                    CollapsingHeader::new("Tune (search the gains for a goal)")
+                        .default_open(false)
+                        .show(ui, |ui| self.tune.show(ui, index, character, &mut out));
                     CollapsingHeader::new("Modes (kinematic forces, damping, servo)")
                         .default_open(true)
                         .show(ui, |ui| controls::modes(ui, index, character, &mut out));
