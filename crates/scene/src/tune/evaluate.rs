@@ -364,6 +364,15 @@ impl<'a> Evaluator<'a> {
                 shortfall += (feet - f64::from(max)) / f64::from(max).max(0.01);
             }
         }
+        if let Some(max) = goal.max_joint_rms_rad
+            && measures.joint_rms_rad > max
+        {
+            violations.push(format!(
+                "joint angle error {:.3} rad, more than {max} rad",
+                measures.joint_rms_rad
+            ));
+            shortfall += (measures.joint_rms_rad - max) / max;
+        }
         if measures.fell && !goal.allow_fall {
             violations.push("fell".to_owned());
             shortfall += 1.0;

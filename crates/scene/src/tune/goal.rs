@@ -24,6 +24,11 @@ pub struct Goal {
     /// The most either foot may be moved (horizontally) by the push, metres.
     #[serde(default)]
     pub max_feet_displacement_m: Option<f32>,
+    /// The most the joint angle error (RMS over joints and steps of the run without the push)
+    /// may be, radians: keeps a search for position tracking from stiffening the Cartesian
+    /// servo at the joints' expense.
+    #[serde(default)]
+    pub max_joint_rms_rad: Option<f64>,
     /// Whether the character may fall (default: no).
     #[serde(default)]
     pub allow_fall: bool,
@@ -208,6 +213,14 @@ impl Goal {
             return Err((
                 field("max_feet_displacement_m"),
                 format!("{feet} must be finite and ≥ 0"),
+            ));
+        }
+        if let Some(joint) = self.max_joint_rms_rad
+            && !(joint.is_finite() && joint > 0.0)
+        {
+            return Err((
+                field("max_joint_rms_rad"),
+                format!("{joint} must be finite and > 0"),
             ));
         }
         if let Some(push) = &self.push {
