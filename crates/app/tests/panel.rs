@@ -149,6 +149,82 @@ fn dragging_the_kp_slider_changes_kp_in_the_simulation() {
 }
 
 #[test]
+fn a_gain_change_that_would_diverge_is_held_until_applied_anyway() {
+    // The explicit servo at the balloon's gains (no Cartesian servo, soft joints) is within
+    // every limit at 1/480 s; the default preset's feet would diverge.
+    let mut world = default_world();
+    let controller = &mut world.characters[0].controller;
+    controller.servo = kdcap_kd::ServoMode::Explicit;
+    controller.gains = kdcap_kd::GainPreset::Balloon.gains();
+    let mut harness = harness_on(world);
+    wait_for(&harness.state().sim, |s| s.stats.steps > 0);
+    harness.run();
+    harness.get_by_label_contains("every servo within its limit");
+    harness.get_by_label("default").click();
+    harness.run();
+    harness.get_by_label_contains("would put 4 servos past their stability limit");
+    harness.get_by_label_contains("left_foot: Cartesian servo diverges");
+    let balloon = kdcap_kd::GainPreset::Balloon.gains();
+    assert_eq!(harness.state().sim.latest().characters[0].gains, balloon);
+    harness.get_by_label("Apply anyway").click();
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| s.characters[0].gains != balloon);
+    assert_eq!(
+        snap.characters[0].gains,
+        kdcap_kd::GainPreset::Default.gains()
+    );
+}
+
+#[test]
+fn tune_runs_in_the_background_while_the_simulation_runs_and_its_result_applies() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
+    let scene = Scene::load(&path).unwrap();
+    let mut harness = harness();
+    let dir = tempfile::tempdir().unwrap();
+    let goal = dir.path().join("goal.ron");
+    std::fs::write(&goal, "(seconds: 0.5)").unwrap();
+    {
+        let tune = &mut harness.state_mut().panel.tune;
+        tune.context = Some(Arc::new(kdcap::ui::tune_section::TuneContext {
+            scene,
+            options: RunOptions::default(),
+        }));
+        goal.to_str().unwrap().clone_into(&mut tune.goal_file);
+        tune.budget = 3;
+    }
+    harness.run();
+    harness
+        .get_by_label("Tune (search the gains for a goal)")
+        .click();
+    harness.run();
+    let steps_before = harness.state().sim.latest().stats.steps;
+    harness.get_by_label("Tune").click();
+    harness.run();
+    let deadline = Instant::now() + Duration::from_mins(2);
+    while harness.query_by_label("Apply").is_none() {
+        assert!(Instant::now() < deadline, "the search never finished");
+        std::thread::sleep(Duration::from_millis(50));
+        harness.run();
+    }
+    let result = harness
+        .get_by_label_contains("Result (3 candidates")
+        .accesskit_node()
+        .value()
+        .unwrap_or_default();
+    assert!(
+        harness.state().sim.latest().stats.steps > steps_before,
+        "the live simulation stopped while tuning"
+    );
+    harness.get_by_label("Apply").click();
+    harness.run();
+    let snap = wait_for(&harness.state().sim, |s| {
+        s.characters[0].gains != kdcap_kd::GainPreset::Default.gains()
+    });
+    let kp = format!("kp {:.1}", snap.characters[0].gains.kp);
+    assert!(result.contains(&kp), "{result} / {kp}");
+}
+
+#[test]
 fn editing_a_multiplier_changes_that_segments_multiplier_in_the_simulation() {
     let mut harness = harness();
     harness.run();

@@ -6,7 +6,8 @@
 //!
 //! Scene objects ([`objects`]: boxes, spheres, capsules, glTF meshes; ropes, hinges, buoyancy,
 //! a wind-up drive, thrust, a car, slalom gates) live in [`World::objects`], are stepped with
-//! the characters and are changed by [`Command::Object`].
+//! the characters and are changed by [`Command::Object`]. [`tune`] searches a character's gains
+//! for a goal stated as measured quantities.
 //!
 //! ```
 //! use std::path::Path;
@@ -21,6 +22,7 @@
 //! # Ok::<(), kdcap_scene::SceneError>(())
 //! ```
 
+mod advice;
 mod binned_median;
 mod commands;
 mod contact;
@@ -47,9 +49,11 @@ mod scripted;
 mod source_health;
 mod sources;
 pub mod target_frame;
+pub mod tune;
 mod watchdog;
 mod world;
 
+pub use advice::{character_stability_warnings, stability_warnings};
 pub use commands::{Command, CommandList, TimedCommand};
 pub use contact::CharacterContacts;
 pub use controller_commands::{MAX_TIME_OFFSET_S, limb_class_named};

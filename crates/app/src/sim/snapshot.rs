@@ -10,6 +10,7 @@
 use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::{Quat, Vec3};
+use kdcap_kd::stability::StabilityInputs;
 use kdcap_kd::{DampingMode, Gains, LimbClass, ServoMode};
 use kdcap_scene::SampleRejections;
 use kdcap_scene::objects::Controls;
@@ -177,6 +178,9 @@ pub struct CharacterView {
     pub reactions: kdcap_scene::Reactions,
     /// The skinned mesh the views draw it with (`None`: capsules only).
     pub skin: Option<Arc<CharacterSkin>>,
+    /// What the stability advisor needs to judge a gain change before it is made: the
+    /// multipliers, the joints' load ratios of the last step, the servo form and the step.
+    pub stability: StabilityInputs,
 }
 
 /// A push acting on a segment: where and how hard.
