@@ -121,6 +121,7 @@ impl TargetTrack {
         pose.clone_from(&sample.pose);
         self.bridge.apply(capture_s, &mut pose);
         self.set_from_pose(spec, &pose);
+        self.plant_feet(spec, interval);
         let restarted = sample.sequence < self.last_sequence;
         self.last_sequence = sample.sequence;
         let mut bridged = false;
@@ -152,6 +153,7 @@ impl TargetTrack {
                 pose.clone_from(&sample.pose);
                 self.bridge.apply(capture_s, &mut pose);
                 self.set_from_pose(spec, &pose);
+                self.plant_feet(spec, interval);
                 self.velocities
                     .set_from_difference(&self.previous, &self.latest, interval as f32);
                 bridged = true;
@@ -179,6 +181,13 @@ impl TargetTrack {
             {
                 *p += lift;
             }
+        }
+    }
+
+    /// Plants the still feet of the latest targets, `interval_s` after the previous ones.
+    fn plant_feet(&mut self, spec: &kdcap_physics::CharacterSpec, interval_s: f64) {
+        if let Some(g) = &mut self.grounding {
+            g.plant(spec, &mut self.latest, &self.previous, interval_s);
         }
     }
 
@@ -561,6 +570,11 @@ impl DrivenCharacter {
                 .as_ref()
                 .map_or(0.0, |g| f64::from(g.offset_m())),
             sole_height_median_m: self.sole_heights_m.median(),
+            feet_planted_fraction: self
+                .track
+                .grounding
+                .as_ref()
+                .map_or(0.0, Grounding::feet_planted_fraction),
             reference_frames_skipped: self.reference_frames_skipped,
         }
     }

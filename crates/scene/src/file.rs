@@ -187,6 +187,10 @@ pub struct CharacterSpec {
     /// `--clip` replaces the source).
     #[serde(default, skip_serializing_if = "RootModifiers::is_identity")]
     pub root: RootModifiers,
+    /// Whether a foot standing still at the floor has its target turned sole-flat on it
+    /// (default false; see the grounding in ARCHITECTURE.md).
+    #[serde(default)]
+    pub plant_feet: bool,
 }
 
 fn default_preset() -> String {

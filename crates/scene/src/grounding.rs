@@ -11,6 +11,8 @@
 use glam::{Quat, Vec3};
 use kdcap_physics::{CharacterSpec, SegmentKind, Targets};
 
+use crate::foot_planting::FootPlanting;
+
 /// How long a still foot's height counts towards the floor, seconds.
 pub const WINDOW_S: f64 = 2.0;
 /// A foot target slower than this stands still, m/s.
@@ -42,12 +44,21 @@ pub(crate) struct Grounding {
     last_time_s: f64,
     /// Foot and toe segments of each side.
     feet: [(Option<usize>, Option<usize>); 2],
+    /// Turns still feet at the floor sole-flat.
+    planting: FootPlanting,
 }
 
 impl Grounding {
     /// Starts from the first targets (before any offset): their lowest foot point is the
-    /// floor until still feet say otherwise. `explicit_m` is the scene's `root.offset_m.y`.
-    pub(crate) fn new(spec: &CharacterSpec, first: &Targets, time_s: f64, explicit_m: f32) -> Self {
+    /// floor until still feet say otherwise. `explicit_m` is the scene's `root.offset_m.y`,
+    /// `plant_feet` its `plant_feet`.
+    pub(crate) fn new(
+        spec: &CharacterSpec,
+        first: &Targets,
+        time_s: f64,
+        explicit_m: f32,
+        plant_feet: bool,
+    ) -> Self {
         let feet = [
             (SegmentKind::LeftFoot, SegmentKind::LeftToe),
             (SegmentKind::RightFoot, SegmentKind::RightToe),
@@ -60,6 +71,7 @@ impl Grounding {
             applied_m: 0.0,
             last_time_s: time_s,
             feet,
+            planting: FootPlanting::new(plant_feet),
         };
         let lowest = [0, 1]
             .map(|side| grounding.sole_y(spec, first, side))
@@ -81,6 +93,26 @@ impl Grounding {
     /// performance's own floor, negated.
     pub(crate) fn offset_m(&self) -> f32 {
         self.applied_m
+    }
+
+    /// The share of samples and feet with the foot planted (the report's
+    /// `feet_planted_fraction`).
+    pub(crate) fn feet_planted_fraction(&self) -> f64 {
+        self.planting.planted_fraction()
+    }
+
+    /// Plants the still feet of `latest` (raised by the applied offset, `dt_s` after
+    /// `previous`) on the floor: see [`FootPlanting`].
+    pub(crate) fn plant(
+        &mut self,
+        spec: &CharacterSpec,
+        latest: &mut Targets,
+        previous: &Targets,
+        dt_s: f64,
+    ) {
+        let floor_y_m = self.floor_m + self.applied_m;
+        self.planting
+            .plant(spec, &self.feet, latest, previous, dt_s as f32, floor_y_m);
     }
 
     /// The offset the estimate asks for.

@@ -31,6 +31,7 @@ mod fall;
 mod faults;
 mod file;
 mod file_limits;
+mod foot_planting;
 mod grounding;
 pub mod limits;
 mod live_source;

@@ -101,6 +101,10 @@ pub struct CharacterReport {
     /// Median over the steps of the simulated soles' lowest point above the ground, metres.
     #[serde(default)]
     pub sole_height_median_m: f64,
+    /// Share of the samples and feet with the foot planted: its target turned sole-flat on
+    /// the floor because it stood still there (0 with `plant_feet: false`).
+    #[serde(default)]
+    pub feet_planted_fraction: f64,
     /// T- or A-pose reference frames at the start of the clip that were skipped.
     #[serde(default)]
     pub reference_frames_skipped: u64,
@@ -171,6 +175,7 @@ mod tests {
                 joints: 0,
                 ground_offset_m: -0.05,
                 sole_height_median_m: 0.001,
+                feet_planted_fraction: 0.4,
                 reference_frames_skipped: 1,
             }],
             sim_seconds: 1.0,
@@ -226,6 +231,7 @@ mod tests {
                 "balance_margin_m_median",
                 "com_outside_fraction",
                 "discontinuities_bridged",
+                "feet_planted_fraction",
                 "fell",
                 "fell_at_s",
                 "grasps",

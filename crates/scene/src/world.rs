@@ -209,6 +209,7 @@ impl World {
                 &first_targets,
                 first.capture_time_s,
                 spec.root.offset_m.y,
+                spec.plant_feet,
             );
             let mut layout = first_targets.poses;
             for o in &mut layout.origins_m {

@@ -69,6 +69,33 @@ fn cmu_clips_stand_on_the_floor_in_the_default_scene() {
     }
 }
 
+#[test]
+fn planting_the_feet_of_a_cmu_clip_keeps_its_com_over_the_support_more_often() {
+    let Some(clip) = shared_data("mocap/cmu/131_01.bvh") else {
+        return;
+    };
+    let unplanted = scene("default.ron");
+    let mut planting = unplanted.clone();
+    planting.characters[0].plant_feet = true;
+    let planted = only(&run(&planting, &clip, 12.0)).clone();
+    let unplanted = only(&run(&unplanted, &clip, 12.0)).clone();
+    println!(
+        "planted {:.2}: support {:.4} m², COM outside {:.2}; unplanted: {:.4} m², {:.2}",
+        planted.feet_planted_fraction,
+        planted.support_area_m2_median,
+        planted.com_outside_fraction,
+        unplanted.support_area_m2_median,
+        unplanted.com_outside_fraction
+    );
+    assert_eq!(unplanted.feet_planted_fraction, 0.0);
+    // Planted about a third of the time (0.32 measured), the COM is over the support more
+    // often (outside 0.89 of the steps against 0.96).
+    assert!(planted.feet_planted_fraction > 0.2);
+    assert!(planted.com_outside_fraction < unplanted.com_outside_fraction - 0.03);
+    assert!(planted.tracking_rms_m <= 0.04 && !planted.fell);
+    assert_eq!(planted.watchdog_resets, 0);
+}
+
 /// The stand-in's default performance as a clip, its root raised by `raise_m`, written into
 /// `dir`.
 fn raised_standin_clip(dir: &Path, raise_m: f32) -> PathBuf {
