@@ -191,6 +191,10 @@ pub struct CharacterSpec {
     /// (default false; see the grounding in ARCHITECTURE.md).
     #[serde(default)]
     pub plant_feet: bool,
+    /// A skinned glTF/GLB to draw the character with, relative to the scene file's folder;
+    /// its joints are mapped onto the segments by name (default: the generated mannequin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<PathBuf>,
 }
 
 fn default_preset() -> String {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use indicatif::ProgressBar;
-use kdcap::sim::{Snapshot, fill_world_view};
+use kdcap::sim::{SkinSet, Snapshot, fill_world_view};
 use kdcap::ui::gui_args::GuiArgs;
 use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
@@ -75,6 +75,10 @@ pub struct RunArgs {
     /// see `kdcap replay`); headless only.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+    /// The length unit of the take's BVH files: `source` (the input skeleton's, default) or
+    /// `cm` (centimetres, for MotionBuilder).
+    #[arg(long, value_enum, requires = "record")]
+    pub bvh_units: Option<super::take::BvhUnitsArg>,
     /// Size of the headless `--screenshot` of the final frame, `WIDTHxHEIGHT` [default: 1280x720].
     #[arg(long, value_name = "WxH", value_parser = screenshot::parse_size, requires = "screenshot")]
     pub size: Option<(u32, u32)>,
@@ -195,7 +199,8 @@ pub fn run(
                 "--record copies the scene file into the take: name one (e.g. scenes/default.ron)",
             ));
         };
-        super::take::run_recorded(scene_file, &options, &commands, dir)?
+        let units = args.bvh_units.map(Into::into).unwrap_or_default();
+        super::take::run_recorded(scene_file, &options, &commands, dir, units)?
     } else {
         let (world, report) = run_with_progress(&scene, &options, &commands).bad_input()?;
         (world, report, None)
@@ -203,6 +208,7 @@ pub fn run(
     if let Some(path) = &args.gui.screenshot {
         let mut snap = Snapshot::default();
         fill_world_view(&world, &mut snap);
+        SkinSet::for_world(&world).fill(&mut snap);
         let (width, height) = args.size.unwrap_or(DEFAULT_SHOT_SIZE);
         let camera = screenshot::camera_for(&snap, args.camera.unwrap_or_default());
         screenshot::write_png(&snap, &camera, width, height, path)?;

@@ -4,9 +4,11 @@
 mod command;
 mod latency;
 mod pacer;
+mod plot_history;
 pub mod priority;
 mod remote_view;
 mod scene_world;
+mod skins;
 mod snapshot;
 mod take_session;
 mod thread;
@@ -16,8 +18,10 @@ mod world_view;
 pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
+pub use plot_history::{PlotHistory, SAMPLE_S, SharedPlots};
 pub use remote_view::RemoteView;
 pub use scene_world::SceneSim;
+pub use skins::{CharacterSkin, SkinSet};
 pub use snapshot::{
     BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
     SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,

@@ -11,11 +11,12 @@ use kdcap_net::control::Welcome;
 use kdcap_net::datagram::{Datagram, ObjectsDatagram, SegmentPose, StateDatagram};
 use kdcap_scene::{RunOptions, Scene, SceneError, World};
 
-use super::{SimCommand, SimWorld, Snapshot, StepTiming, fill_world_view};
+use super::{SimCommand, SimWorld, SkinSet, Snapshot, StepTiming, fill_world_view};
 
 /// A [`SimWorld`] that shows the received states instead of simulating.
 pub struct RemoteView {
     world: World,
+    skins: SkinSet,
     states: Receiver<Datagram>,
     latest: Vec<Option<StateDatagram>>,
     /// Per scene object: the step and body pose of the newest objects datagram that held it.
@@ -43,8 +44,10 @@ impl RemoteView {
         )?;
         let world = World::from_scene(&scene, &RunOptions::default())?;
         let latest = vec![None; world.characters.len()];
+        let skins = SkinSet::for_world(&world);
         let objects = vec![None; world.objects.len()];
         Ok(Self {
+            skins,
             world,
             states,
             latest,
@@ -53,8 +56,20 @@ impl RemoteView {
         })
     }
 
+    /// Keeps each character's newest state. A state with another segment count than the
+    /// character built here is of a character the server rebuilt on a joining actor's own
+    /// skeleton: its segments are not these, so it is ignored (the character stays put).
     fn receive_state(&mut self, state: StateDatagram) {
-        let Some(slot) = self.latest.get_mut(state.character as usize) else {
+        let index = state.character as usize;
+        let segments = self
+            .world
+            .characters
+            .get(index)
+            .map(|c| c.character.bodies().len());
+        if segments != Some(state.segments.len()) {
+            return;
+        }
+        let Some(slot) = self.latest.get_mut(index) else {
             return;
         };
         // Reordered states are older than what is shown: skip them.
@@ -108,6 +123,7 @@ impl SimWorld for RemoteView {
 
     fn fill_snapshot(&self, out: &mut Snapshot) {
         fill_world_view(&self.world, out);
+        self.skins.fill(out);
         out.sim_time_s = self.time_s;
         let characters = out.characters.iter_mut().zip(&self.world.characters);
         for ((view, character), state) in characters.zip(&self.latest) {
@@ -119,6 +135,7 @@ impl SimWorld for RemoteView {
                     continue;
                 }
                 body.position = pose.origin_m + pose.rotation * segment.com_in_body_m;
+                body.origin = pose.origin_m;
                 body.rotation = pose.rotation;
                 body.bone = segment
                     .bone_in_body_m
@@ -186,6 +203,10 @@ mod tests {
         // Late: ignored.
         tx.send(Datagram::State(at(4, Vec3::new(-5.0, 1.0, 0.0))))
             .unwrap();
+        // On another skeleton (the server rebuilt it on a joining actor's): ignored.
+        let mut rebuilt = at(12, Vec3::new(9.0, 1.0, 0.0));
+        rebuilt.segments.push(rebuilt.segments[0]);
+        tx.send(Datagram::State(rebuilt)).unwrap();
         view.step(0.0);
         let mut snap = Snapshot::default();
         view.fill_snapshot(&mut snap);

@@ -61,8 +61,11 @@ impl KdcapApp {
     pub fn new(sim: SimHandle, unattended: Unattended) -> Self {
         Self {
             actor: ActorWindow::new(sim.snapshots()),
+            panel: OperatorPanel {
+                plots: sim.plots(),
+                ..OperatorPanel::default()
+            },
             sim,
-            panel: OperatorPanel::default(),
             operator_view: SceneViewport::new("operator view"),
             view_options: ViewOptions::default(),
             unattended,
@@ -225,20 +228,35 @@ impl eframe::App for KdcapApp {
         let rest = self.panel.shortcuts(&pressed, &snap, &mut commands);
         self.handle_window_shortcuts(&ctx, &rest);
 
+        egui::Panel::top("toolbar").show(ui, |ui| {
+            let timecode = kdcap_take::Timecode::now_utc(super::toolbar::TIMECODE_FPS).ok();
+            super::toolbar::show(ui, &snap, timecode, &mut commands);
+        });
         egui::Panel::left("operator panel")
             .default_size(430.0)
             .resizable(true)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    commands.extend(self.panel.show(ui, &snap));
-                });
+                commands.extend(self.panel.show(ui, &snap));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.checkbox(&mut self.view_options.ghost, "ghost");
                 ui.checkbox(&mut self.view_options.forces, "contact forces (F)");
                 ui.checkbox(&mut self.view_options.servo_forces, "servo pulls");
                 ui.checkbox(&mut self.view_options.balance, "support polygon + COM");
+                ui.checkbox(
+                    &mut self.view_options.physics_view,
+                    "physics view (capsules)",
+                );
+            });
+            ui.horizontal_wrapped(|ui| {
+                ui.label("actor window:");
+                let mut actor = self.actor.options();
+                ui.checkbox(&mut actor.ghost, "ghost");
+                ui.checkbox(&mut actor.forces, "contact forces");
+                ui.checkbox(&mut actor.balance, "support polygon + COM");
+                ui.checkbox(&mut actor.physics_view, "physics view");
+                self.actor.set_options(actor);
                 ui.separator();
                 ui.label("actor camera (C):");
                 let mut mode = self.actor.camera_mode();
@@ -252,7 +270,7 @@ impl eframe::App for KdcapApp {
             self.operator_view
                 .show_orbit(ui, render.as_ref(), &snap, self.view_options);
         });
-        self.actor.show(&ctx, render.as_ref(), self.view_options);
+        self.actor.show(&ctx, render.as_ref());
         if ctx.input(|i| i.key_pressed(Key::Escape)) && self.actor.is_fullscreen() {
             self.actor.toggle_fullscreen(&ctx);
         }

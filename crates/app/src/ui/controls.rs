@@ -166,10 +166,23 @@ pub fn grasps(
         let distance = |t: &GraspTargetView| {
             t.distance_m[hand.index()].map_or_else(String::new, |d| format!(" ({d:.2} m)"))
         };
+        let held_kind = c.hands[hand.index()]
+            .holding
+            .as_ref()
+            .map(|(_, kind)| *kind);
         ui.horizontal(|ui| {
             ui.label(format!("{name} hand ({key}):"));
-            ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
-            ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
+            // While the hand holds something the radio shows how (soft or hard), fixed until
+            // release; otherwise it is the choice for the next grasp.
+            if let Some(kind) = held_kind {
+                ui.add_enabled_ui(false, |ui| {
+                    let _ = ui.radio(kind == GraspKind::Soft, "soft");
+                    let _ = ui.radio(kind == GraspKind::Hard, "hard");
+                });
+            } else {
+                ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
+                ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
+            }
             let selected = match (&choice.target, chosen_target(c, hand, choice)) {
                 (None, Some(t)) => format!("nearest: {}{}", t.name, distance(t)),
                 (None, None) => "nearest".to_owned(),
@@ -225,6 +238,28 @@ pub fn grasps(
             }
             (None, None) => {}
         }
+    }
+}
+
+/// Pauses every source when any plays, else plays them all (space).
+pub fn play_pause_all(snap: &Snapshot, out: &mut Vec<SimCommand>) {
+    for (source, t) in snap.transport.iter().enumerate() {
+        let command = if t.playing {
+            TransportCommand::Pause
+        } else {
+            TransportCommand::Play
+        };
+        out.push(SimCommand::Transport { source, command });
+    }
+}
+
+/// Restarts every source (Backspace).
+pub fn restart_all(snap: &Snapshot, out: &mut Vec<SimCommand>) {
+    for source in 0..snap.transport.len() {
+        out.push(SimCommand::Transport {
+            source,
+            command: TransportCommand::Restart,
+        });
     }
 }
 
