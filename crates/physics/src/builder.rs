@@ -75,14 +75,34 @@ pub(crate) fn build(
     let parents = segment_parents(skeleton, &kinds, &starts, &owner, &index_of)?;
 
     let standing = standing_world(skeleton, options, metres_per_unit, &starts)?;
+    // A foot whose reference pose runs heel to toe keeps it: a sample's foot pitch wavers by
+    // ±10° while it stands, and a clip's first frame often catches a heel up (CMU 131_01's
+    // left heel is 3 cm up in it; laid there, the CMU clips' median support area was 0.00005
+    // m², laid in the rest pose 0.009–0.013 m²). Only a foot without one (its far point
+    // not ahead of and below the ankle, such as MocapBank's ankle site straight down) is
+    // laid in `standing`.
+    let reference_sole = [SegmentKind::LeftFoot, SegmentKind::RightFoot].map(|kind| {
+        kinds
+            .iter()
+            .position(|k| *k == kind)
+            .and_then(|s| {
+                frame_and_bone(skeleton, &world, kind, s, &starts, &owner, metres_per_unit).ok()
+            })
+            .and_then(|(_, bone)| heel_to_toe_axis(kind, bone, height_m, with_toes))
+            .is_some()
+    });
     // The pose each segment's geometry is laid out in: the feet and toes stand in `standing`
-    // where that foot is on the floor there, everything else in the reference pose.
+    // where that foot is on the floor there and has no sole in the reference pose, everything
+    // else in the reference pose.
     let layout_world = |kind: SegmentKind| -> &WorldPose {
         match (&standing, kind.side()) {
-            (Some((pose, flat)), Some(side))
-                if kind.is_foot() && flat[usize::from(side == crate::Side::Right)] =>
-            {
-                pose
+            (Some((pose, flat)), Some(side)) if kind.is_foot() => {
+                let side = usize::from(side == crate::Side::Right);
+                if flat[side] && !reference_sole[side] {
+                    pose
+                } else {
+                    &world
+                }
             }
             _ => &world,
         }

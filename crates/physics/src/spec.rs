@@ -21,9 +21,10 @@ pub struct BuildOptions {
     /// Build toe segments where the skeleton has toe joints on both sides (default true).
     pub with_toes: bool,
     /// A pose in which the performer stands on flat feet (for instance a clip's first
-    /// frame): each foot that is down in it gets its sole laid level under it as it stands
-    /// there (mocap rest poses often pitch the feet unlike a standing foot: CMU's by about 10°
-    /// less). Default: the reference pose.
+    /// frame): a foot whose reference pose gives it no heel-to-toe sole (its far point not
+    /// ahead of and below the ankle) and that is down in this pose gets its sole laid level
+    /// under it as it stands here. Feet that have a sole in the reference pose keep that one.
+    /// Default: the reference pose.
     pub standing_pose: Option<Pose>,
     /// Feet, toes and chest as boxes (default true); false keeps a capsule for every segment
     /// (the shapes before the boxes, for comparisons).

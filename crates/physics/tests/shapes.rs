@@ -1,5 +1,5 @@
 //! The boxes of the feet, toes and chest on real skeletons (the shared CMU clips, both unit
-//! scales) and the stand-in's: soles level under the feet as they stand, feet as broad and
+//! scales) and the stand-in's: soles level under the feet of the rest pose, feet as broad and
 //! long as the body's proportions say, a chest that reaches the shoulders.
 
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
@@ -50,7 +50,9 @@ fn distance_to_box(seg: &SegmentSpec, origin: Vec3, rotation: Quat, point: Vec3)
 fn feet_stand_on_level_soles_as_broad_and_long_as_a_foot() {
     for (name, skeleton, unit, standing) in skeletons() {
         let spec = build(&skeleton, unit, &standing, true);
-        let posed = spec.targets(&standing).poses;
+        // These feet run heel to toe in the rest pose, so their soles are laid there whatever
+        // the first frame (131_01's left heel is 3 cm up in it).
+        let posed = spec.targets(&Pose::rest(&skeleton)).poses;
         let height = spec.height_m;
         for kind in [
             SegmentKind::LeftFoot,
@@ -67,7 +69,7 @@ fn feet_stand_on_level_soles_as_broad_and_long_as_a_foot() {
                 "{name} {kind}: breadth {}",
                 2.0 * extents.x
             );
-            // The sole is level as the foot stands (both feet are down in these first frames).
+            // The sole is level in the rest pose.
             let up = posed.rotations[s] * seg.shape_in_body() * Vec3::Y;
             assert!(
                 up.angle_between(Vec3::Y).to_degrees() < 0.5,

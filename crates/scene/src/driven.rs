@@ -121,7 +121,7 @@ impl TargetTrack {
         pose.clone_from(&sample.pose);
         self.bridge.apply(capture_s, &mut pose);
         self.set_from_pose(spec, &pose);
-        self.plant_feet(spec, interval);
+        self.plant_feet(spec, capture_s);
         let restarted = sample.sequence < self.last_sequence;
         self.last_sequence = sample.sequence;
         let mut bridged = false;
@@ -153,7 +153,7 @@ impl TargetTrack {
                 pose.clone_from(&sample.pose);
                 self.bridge.apply(capture_s, &mut pose);
                 self.set_from_pose(spec, &pose);
-                self.plant_feet(spec, interval);
+                self.plant_feet(spec, capture_s);
                 self.velocities
                     .set_from_difference(&self.previous, &self.latest, interval as f32);
                 bridged = true;
@@ -184,10 +184,10 @@ impl TargetTrack {
         }
     }
 
-    /// Plants the still feet of the latest targets, `interval_s` after the previous ones.
-    fn plant_feet(&mut self, spec: &kdcap_physics::CharacterSpec, interval_s: f64) {
+    /// Plants the still feet of the latest targets, those of the sample at `capture_s`.
+    fn plant_feet(&mut self, spec: &kdcap_physics::CharacterSpec, capture_s: f64) {
         if let Some(g) = &mut self.grounding {
-            g.plant(spec, &mut self.latest, &self.previous, interval_s);
+            g.plant(spec, &mut self.latest, capture_s);
         }
     }
 

@@ -10,10 +10,11 @@
 //! to move is released smoothly. A foot on tiptoe is not planted: turned level about its raised
 //! ankle, its sole would hang above the floor.
 //!
-//! It is a character's choice (`plant_feet`, off by default): on the CMU clips it keeps the
-//! centre of mass over the support more often (131_01: outside 0.89 of the steps against 0.96)
-//! but does not yet give the support area, whose lack there comes mostly from one sole hovering
-//! above the floor while its foot stands (see the grounding in ARCHITECTURE.md).
+//! A planted foot is also set onto the floor: turned level, its sole lies where its ankle puts
+//! it, and a standing ankle's height wavers by ±1 cm in a clip (CMU `131_01`).
+//!
+//! It is a character's choice (`plant_feet`, off by default): on the CMU clips it helps one
+//! and not the other (`com_outside_fraction` `131_01`: 0.66 → 0.62, `131_02`: 0.32 → 0.39).
 
 use glam::{Quat, Vec3};
 use kdcap_physics::{CharacterSpec, Targets};
@@ -34,11 +35,24 @@ const PLANTED_WEIGHT: f32 = 0.5;
 #[derive(Debug, Clone)]
 pub(crate) struct FootPlanting {
     enabled: bool,
-    /// Planting weight per side, 0 (as performed) to 1 (sole-flat).
-    weights: [f32; 2],
+    /// Per side, the planting of the latest sample and of the one before.
+    sides: [SidePlanting; 2],
     /// Samples × sides seen, and those with the foot planted.
     observed: u64,
     planted: u64,
+}
+
+/// One foot's planting at the latest sample, and what it was at the one before (a sample
+/// planted again after a bridge starts from there, not from itself).
+#[derive(Debug, Clone, Copy, Default)]
+struct SidePlanting {
+    /// The latest sample's time and its ankle as performed (before planting moved it).
+    latest: Option<(f64, Vec3)>,
+    /// The ankle as performed at the sample before.
+    before: Option<(f64, Vec3)>,
+    /// Planting weight after the latest sample, 0 (as performed) to 1 (sole-flat on the floor).
+    weight: f32,
+    weight_before: f32,
 }
 
 impl FootPlanting {
@@ -46,7 +60,7 @@ impl FootPlanting {
     pub(crate) fn new(enabled: bool) -> Self {
         Self {
             enabled,
-            weights: [0.0; 2],
+            sides: [SidePlanting::default(); 2],
             observed: 0,
             planted: 0,
         }
@@ -61,45 +75,75 @@ impl FootPlanting {
         }
     }
 
-    /// Plants the feet of `latest` (the targets `dt_s` after `previous`), the floor at world
-    /// height `floor_y_m`. `feet` are each side's foot and toe segments.
+    /// Plants the feet of `latest` (the targets of the sample at `time_s`), the floor at world
+    /// height `floor_y_m`. `feet` are each side's foot and toe segments. The same sample may
+    /// be planted again (after a bridge replaced its targets): it is planted from the state
+    /// before it, once.
     pub(crate) fn plant(
         &mut self,
         spec: &CharacterSpec,
         feet: &[(Option<usize>, Option<usize>); 2],
         latest: &mut Targets,
-        previous: &Targets,
-        dt_s: f32,
+        time_s: f64,
         floor_y_m: f32,
     ) {
-        if !self.enabled || dt_s <= 0.0 || !dt_s.is_finite() || !floor_y_m.is_finite() {
+        if !self.enabled || !time_s.is_finite() || !floor_y_m.is_finite() {
             return;
         }
         for (side, &(foot, toe)) in feet.iter().enumerate() {
             let Some(foot) = foot else {
                 continue;
             };
-            let Some(flat) = flattening(spec, latest, foot) else {
+            let Some(&ankle) = latest.poses.origins_m.get(foot) else {
                 continue;
             };
-            let still = match (
-                latest.poses.origins_m.get(foot),
-                previous.poses.origins_m.get(foot),
-            ) {
-                (Some(now), Some(before)) => now.distance(*before) / dt_s < STILL_SPEED_M_PER_S,
-                _ => false,
+            let state = &mut self.sides[side];
+            let again = state.latest.is_some_and(|(t, _)| t == time_s);
+            if again {
+                state.weight = state.weight_before;
+            } else {
+                state.before = state.latest;
+                state.weight_before = state.weight;
+                self.observed += 1;
+            }
+            state.latest = Some((time_s, ankle));
+            let (still, dt_s) = match state.before {
+                Some((t, before)) if time_s > t => {
+                    let dt = (time_s - t) as f32;
+                    (ankle.distance(before) / dt < STILL_SPEED_M_PER_S, dt)
+                }
+                _ => (false, 0.0),
             };
-            let sole_y = rotated_lowest_y(spec, latest, foot, flat);
+            let sole_y = level_sole_y(spec, latest, foot);
             let near = sole_y.is_some_and(|y| (y - floor_y_m).abs() < NEAR_FLOOR_M);
             let goal = if still && near { 1.0 } else { 0.0 };
-            let weight = &mut self.weights[side];
             let step = dt_s / BLEND_S;
-            *weight += (goal - *weight).clamp(-step, step);
-            self.observed += 1;
-            self.planted += u64::from(*weight >= PLANTED_WEIGHT);
-            if *weight > 0.0 {
-                turn_foot(spec, latest, foot, toe, *weight);
+            state.weight += (goal - state.weight).clamp(-step, step);
+            let weight = state.weight;
+            if !again {
+                self.planted += u64::from(weight >= PLANTED_WEIGHT);
             }
+            if weight > 0.0 {
+                turn_foot(spec, latest, foot, toe, weight);
+                // Turned level about the ankle, the sole lies where the ankle puts it; a
+                // standing ankle's height wavers by ±1 cm in a clip (CMU 131_01), so the
+                // planted foot is also set onto the floor.
+                if let Some(y) = sole_y.filter(|_| near) {
+                    raise_foot(latest, foot, toe, weight * (floor_y_m - y));
+                }
+            }
+        }
+    }
+}
+
+/// Moves the foot's and the toe's targets up by `rise_m` (down when negative).
+fn raise_foot(targets: &mut Targets, foot: usize, toe: Option<usize>, rise_m: f32) {
+    for s in std::iter::once(foot).chain(toe) {
+        if let Some(o) = targets.poses.origins_m.get_mut(s) {
+            o.y += rise_m;
+        }
+        if let Some(c) = targets.com_m.get_mut(s) {
+            c.y += rise_m;
         }
     }
 }
@@ -112,13 +156,10 @@ fn flattening(spec: &CharacterSpec, targets: &Targets, segment: usize) -> Option
     Some(Quat::from_rotation_arc(up, Vec3::Y))
 }
 
-/// The lowest point of `segment`'s shape with its target turned by `turn` about its joint.
-fn rotated_lowest_y(
-    spec: &CharacterSpec,
-    targets: &Targets,
-    segment: usize,
-    turn: Quat,
-) -> Option<f32> {
+/// The lowest point of `segment`'s shape with its target turned sole-flat about its joint
+/// (see [`flattening`]), world y.
+pub(crate) fn level_sole_y(spec: &CharacterSpec, targets: &Targets, segment: usize) -> Option<f32> {
+    let turn = flattening(spec, targets, segment)?;
     let origin = *targets.poses.origins_m.get(segment)?;
     let rotation = *targets.poses.rotations.get(segment)?;
     Some(

@@ -11,7 +11,7 @@
 use glam::{Quat, Vec3};
 use kdcap_physics::{CharacterSpec, SegmentKind, Targets};
 
-use crate::foot_planting::FootPlanting;
+use crate::foot_planting::{FootPlanting, level_sole_y};
 
 /// How long a still foot's height counts towards the floor, seconds.
 pub const WINDOW_S: f64 = 2.0;
@@ -101,18 +101,12 @@ impl Grounding {
         self.planting.planted_fraction()
     }
 
-    /// Plants the still feet of `latest` (raised by the applied offset, `dt_s` after
-    /// `previous`) on the floor: see [`FootPlanting`].
-    pub(crate) fn plant(
-        &mut self,
-        spec: &CharacterSpec,
-        latest: &mut Targets,
-        previous: &Targets,
-        dt_s: f64,
-    ) {
+    /// Plants the still feet of `latest` (raised by the applied offset; the targets of the
+    /// sample at `time_s`) on the floor: see [`FootPlanting`].
+    pub(crate) fn plant(&mut self, spec: &CharacterSpec, latest: &mut Targets, time_s: f64) {
         let floor_y_m = self.floor_m + self.applied_m;
         self.planting
-            .plant(spec, &self.feet, latest, previous, dt_s as f32, floor_y_m);
+            .plant(spec, &self.feet, latest, time_s, floor_y_m);
     }
 
     /// The offset the estimate asks for.
@@ -123,17 +117,20 @@ impl Grounding {
         )
     }
 
-    /// The lowest point of side `side`'s foot shape at `targets`, world y, and whether the
-    /// foot stands flat. The toes are left out: a clip's toe rotations are its least reliable
-    /// (CMU's point into the floor in a crouch on the balls of the feet).
+    /// The lowest point of side `side`'s foot shape at `targets` turned sole-flat about its
+    /// ankle, world y, and whether the foot stands flat. Turned level, the sole's height
+    /// follows the ankle's and not the clip's foot pitch, which wavers by ±10° in a standing
+    /// foot (CMU `131_01`): the lowest corner of the pitched box, taken over a window, put the
+    /// floor 1–1.5 cm under the level soles. The toes are left out: a clip's toe rotations
+    /// are its least reliable (CMU's point into the floor in a crouch on the balls of the
+    /// feet).
     fn sole_y(&self, spec: &CharacterSpec, targets: &Targets, side: usize) -> Option<(f32, bool)> {
         let foot = self.feet[side].0?;
-        let origin = *targets.poses.origins_m.get(foot)?;
         let rotation = *targets.poses.rotations.get(foot)?;
         let seg = spec.segments.get(foot)?;
         let up = rotation * seg.shape_in_body() * Vec3::Y;
         Some((
-            seg.lowest_point_y_m(origin, rotation),
+            level_sole_y(spec, targets, foot)?,
             up.angle_between(Vec3::Y) < FLAT_RAD,
         ))
     }

@@ -63,7 +63,7 @@ pub(crate) fn build_character(
     else {
         return Ok(Err(opened));
     };
-    // The first pose lays the soles out level under the feet as they stand in it.
+    // The first pose lays the soles of feet that have none in the skeleton's rest pose.
     let body = spec.body_on(
         opened.source.skeleton(),
         opened.metres_per_unit,

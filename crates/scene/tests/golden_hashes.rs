@@ -26,7 +26,7 @@ fn state_hash_after(scene_file: &str, seconds: f64) -> String {
 fn the_default_scene_after_two_seconds_is_pinned() {
     assert_eq!(
         state_hash_after("scenes/default.ron", 2.0),
-        "23714be93cc66ba8"
+        "ee87c3909af1114d"
     );
 }
 
@@ -34,6 +34,6 @@ fn the_default_scene_after_two_seconds_is_pinned() {
 fn the_tetherball_scene_after_two_seconds_is_pinned() {
     assert_eq!(
         state_hash_after("scenes/tetherball.ron", 2.0),
-        "348a9287b9bbc228"
+        "b3a22b9df3a4e019"
     );
 }

@@ -66,6 +66,24 @@ fn cmu_clips_stand_on_the_floor_in_the_default_scene() {
             c.sole_height_median_m
         );
         assert_eq!(c.reference_frames_skipped, 0, "{name}");
+        // A flat foot's box under the character most of the time (0.009–0.013 m² measured;
+        // one sole alone is about 0.011 m²).
+        assert!(
+            c.support_area_m2_median > 0.005,
+            "{name}: {}",
+            c.support_area_m2_median
+        );
+        // 131_02 stands and walks on flat feet: the COM is over the support most of the time
+        // (outside 0.32–0.35 measured). 131_01's walk has a crouch on the toes, a hop and a
+        // stance on raised heels; its own targets have the COM outside their feet's footprint
+        // about 0.47 of the time, the character 0.66 (not asserted).
+        if name.to_string().contains("131_02") {
+            assert!(
+                c.com_outside_fraction < 0.5,
+                "{name}: {}",
+                c.com_outside_fraction
+            );
+        }
     }
 }
 
@@ -88,8 +106,8 @@ fn planting_the_feet_of_a_cmu_clip_keeps_its_com_over_the_support_more_often() {
         unplanted.com_outside_fraction
     );
     assert_eq!(unplanted.feet_planted_fraction, 0.0);
-    // Planted about a third of the time (0.32 measured), the COM is over the support more
-    // often (outside 0.89 of the steps against 0.96).
+    // Planted about a third of the time (0.31 measured), the COM is over the support more
+    // often (outside 0.62 of the steps against 0.66).
     assert!(planted.feet_planted_fraction > 0.2);
     assert!(planted.com_outside_fraction < unplanted.com_outside_fraction - 0.03);
     assert!(planted.tracking_rms_m <= 0.04 && !planted.fell);
@@ -167,6 +185,23 @@ fn with_t_pose_frame(clip: &Path, dir: &Path) -> PathBuf {
     path
 }
 
+/// The fastest any body's target moves in `scene` performed by `clip` over `seconds`, m/s.
+fn fastest_target_speed(scene: &Scene, clip: &Path, seconds: f64) -> f64 {
+    let options = RunOptions {
+        clips: vec![clip.to_owned()],
+        ..RunOptions::default()
+    };
+    let mut world = World::from_scene(scene, &options).unwrap();
+    let mut fastest = 0.0_f32;
+    while world.time_s() < seconds {
+        world.step();
+        for v in &world.characters[0].target_velocities().com_m_per_s {
+            fastest = fastest.max(v.length());
+        }
+    }
+    f64::from(fastest)
+}
+
 #[test]
 fn a_t_pose_frame_at_the_start_of_a_clip_never_reaches_the_character() {
     let Some(walk) = shared_data("mocap/cmu/131_01.bvh") else {
@@ -198,7 +233,13 @@ fn a_t_pose_frame_at_the_start_of_a_clip_never_reaches_the_character() {
             "{name}"
         );
         if name == "default.ron" {
-            assert!(c.max_body_speed_mps <= 10.0, "{}", c.max_body_speed_mps);
+            // No body outruns 10 m/s, or the performance's own fastest body: 131_01's right
+            // toe kicks at 9.97 m/s in the targets themselves (at 6.04 s), which a tracking
+            // character meets with a few per cent of overshoot (10.33 m/s measured).
+            let performed = fastest_target_speed(&scene, &walk, 8.0);
+            let bound = 10.0_f64.max(1.05 * performed);
+            println!("{name}: fastest target {performed:.2} m/s, bound {bound:.2} m/s");
+            assert!(c.max_body_speed_mps <= bound, "{}", c.max_body_speed_mps);
         }
     }
 }
