@@ -188,6 +188,10 @@ pub struct CharacterSpec {
     /// `--clip` replaces the source).
     #[serde(default, skip_serializing_if = "RootModifiers::is_identity")]
     pub root: RootModifiers,
+    /// Whether a foot standing still at the floor has its target turned sole-flat on it
+    /// (default false; see the grounding in ARCHITECTURE.md).
+    #[serde(default)]
+    pub plant_feet: bool,
     /// A skinned glTF/GLB to draw the character with, relative to the scene file's folder;
     /// its joints are mapped onto the segments by name (default: the generated mannequin).
     #[serde(default, skip_serializing_if = "Option::is_none")]

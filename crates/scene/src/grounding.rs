@@ -11,6 +11,8 @@
 use glam::{Quat, Vec3};
 use kdcap_physics::{CharacterSpec, SegmentKind, Targets};
 
+use crate::foot_planting::{FootPlanting, level_sole_y};
+
 /// How long a still foot's height counts towards the floor, seconds.
 pub const WINDOW_S: f64 = 2.0;
 /// A foot target slower than this stands still, m/s.
@@ -42,12 +44,21 @@ pub(crate) struct Grounding {
     last_time_s: f64,
     /// Foot and toe segments of each side.
     feet: [(Option<usize>, Option<usize>); 2],
+    /// Turns still feet at the floor sole-flat.
+    planting: FootPlanting,
 }
 
 impl Grounding {
     /// Starts from the first targets (before any offset): their lowest foot point is the
-    /// floor until still feet say otherwise. `explicit_m` is the scene's `root.offset_m.y`.
-    pub(crate) fn new(spec: &CharacterSpec, first: &Targets, time_s: f64, explicit_m: f32) -> Self {
+    /// floor until still feet say otherwise. `explicit_m` is the scene's `root.offset_m.y`,
+    /// `plant_feet` its `plant_feet`.
+    pub(crate) fn new(
+        spec: &CharacterSpec,
+        first: &Targets,
+        time_s: f64,
+        explicit_m: f32,
+        plant_feet: bool,
+    ) -> Self {
         let feet = [
             (SegmentKind::LeftFoot, SegmentKind::LeftToe),
             (SegmentKind::RightFoot, SegmentKind::RightToe),
@@ -60,6 +71,7 @@ impl Grounding {
             applied_m: 0.0,
             last_time_s: time_s,
             feet,
+            planting: FootPlanting::new(plant_feet),
         };
         let lowest = [0, 1]
             .map(|side| grounding.sole_y(spec, first, side))
@@ -83,6 +95,20 @@ impl Grounding {
         self.applied_m
     }
 
+    /// The share of samples and feet with the foot planted (the report's
+    /// `feet_planted_fraction`).
+    pub(crate) fn feet_planted_fraction(&self) -> f64 {
+        self.planting.planted_fraction()
+    }
+
+    /// Plants the still feet of `latest` (raised by the applied offset; the targets of the
+    /// sample at `time_s`) on the floor: see [`FootPlanting`].
+    pub(crate) fn plant(&mut self, spec: &CharacterSpec, latest: &mut Targets, time_s: f64) {
+        let floor_y_m = self.floor_m + self.applied_m;
+        self.planting
+            .plant(spec, &self.feet, latest, time_s, floor_y_m);
+    }
+
     /// The offset the estimate asks for. The floor of the samples includes the explicit
     /// offset, so the difference is the performance's own floor, negated, and that is what is
     /// bounded (bounded around the explicit offset instead, a performance raised 1 m was
@@ -91,17 +117,20 @@ impl Grounding {
         (self.explicit_m - self.floor_m).clamp(-MAX_OFFSET_M, MAX_OFFSET_M)
     }
 
-    /// The lowest point of side `side`'s foot shape at `targets`, world y, and whether the
-    /// foot stands flat. The toes are left out: a clip's toe rotations are its least reliable
-    /// (CMU's point into the floor in a crouch on the balls of the feet).
+    /// The lowest point of side `side`'s foot shape at `targets` turned sole-flat about its
+    /// ankle, world y, and whether the foot stands flat. Turned level, the sole's height
+    /// follows the ankle's and not the clip's foot pitch, which wavers by ±10° in a standing
+    /// foot (CMU `131_01`): the lowest corner of the pitched box, taken over a window, put the
+    /// floor 1–1.5 cm under the level soles. The toes are left out: a clip's toe rotations
+    /// are its least reliable (CMU's point into the floor in a crouch on the balls of the
+    /// feet).
     fn sole_y(&self, spec: &CharacterSpec, targets: &Targets, side: usize) -> Option<(f32, bool)> {
         let foot = self.feet[side].0?;
-        let origin = *targets.poses.origins_m.get(foot)?;
         let rotation = *targets.poses.rotations.get(foot)?;
         let seg = spec.segments.get(foot)?;
         let up = rotation * seg.shape_in_body() * Vec3::Y;
         Some((
-            seg.lowest_point_y_m(origin, rotation),
+            level_sole_y(spec, targets, foot)?,
             up.angle_between(Vec3::Y) < FLAT_RAD,
         ))
     }

@@ -33,6 +33,7 @@ mod fall;
 mod faults;
 mod file;
 mod file_limits;
+mod foot_planting;
 mod grounding;
 mod let_go;
 pub mod limits;
