@@ -3,12 +3,11 @@
 
 use glam::Vec3;
 use kdcap_kd::{ClassMultipliers, Gains, KdController, StepOutcome};
-use kdcap_mocap::Pose;
 use kdcap_physics::{
-    BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PhysicsWorld,
-    TargetVelocities, Targets, WorldSettings,
+    Character, CharacterOptions, CharacterState, PhysicsWorld, TargetVelocities, Targets,
 };
 use kdcap_scene::{RunOptions, Scene, World};
+use kdcap_testkit::{Standing, StandingSetup};
 
 use crate::BenchError;
 
@@ -38,22 +37,21 @@ pub struct StandingCharacter {
 impl StandingCharacter {
     /// Builds the character standing at x = `x_m` and lets it settle for half a second.
     pub fn new(x_m: f32) -> Result<Self, BenchError> {
-        let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-        let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
-            .map_err(|e| BenchError::Build(e.to_string()))?;
-        let mut targets = spec.targets(&Pose::rest(&skeleton));
-        let lift = -spec.lowest_point_y_m(&targets.poses);
-        targets.translate(Vec3::new(x_m, lift, 0.0));
-        let mut world = PhysicsWorld::new(&WorldSettings::default());
-        let character = Character::insert(
-            &mut world,
-            spec,
-            &targets.poses,
-            &CharacterOptions {
+        let Standing {
+            world,
+            character,
+            targets,
+            ..
+        } = StandingSetup {
+            character: CharacterOptions {
                 joint_damping_in_solver: false,
                 ..CharacterOptions::default()
             },
-        );
+            offset_m: Vec3::X * x_m,
+            ..StandingSetup::default()
+        }
+        .build()
+        .map_err(|e| BenchError::Build(e.to_string()))?;
         let controller =
             KdController::new(&character, Gains::default(), &ClassMultipliers::default());
         let velocities = TargetVelocities::zero(targets.com_m.len());

@@ -5,27 +5,17 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use glam::Vec3;
 use kdcap_contact::{Balance, BalanceEstimator, ColliderRegistry, ContactReadout, SupportSettings};
-use kdcap_mocap::Pose;
-use kdcap_physics::{
-    BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PhysicsWorld,
-    WorldSettings,
-};
+use kdcap_physics::CharacterState;
+use kdcap_testkit::Standing;
 
 fn contact_step(c: &mut Criterion) {
-    let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-    let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
-        .expect("stand-in builds");
-    let mut targets = spec.targets(&Pose::rest(&skeleton));
-    targets.translate(Vec3::Y * -spec.lowest_point_y_m(&targets.poses));
-    let mut world = PhysicsWorld::new(&WorldSettings::default());
-    let character = Character::insert(
-        &mut world,
-        spec,
-        &targets.poses,
-        &CharacterOptions::default(),
-    );
+    let Standing {
+        mut world,
+        character,
+        targets,
+        ..
+    } = Standing::new().expect("stand-in builds");
     let mut registry = ColliderRegistry::new(&world);
     registry.add_character(0, &character);
     // A few steps at the rest pose on the floor: the feet's contacts are live.

@@ -8,11 +8,7 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kdcap_kd::{ClassMultipliers, Gains, KdController};
-use kdcap_mocap::Pose;
-use kdcap_physics::{
-    BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PhysicsWorld,
-    TargetVelocities, Targets, WorldSettings,
-};
+use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 use kdcap_scene::{RunOptions, Scene, World, run_world};
 
 struct Standing {
@@ -25,19 +21,12 @@ struct Standing {
 }
 
 fn standing() -> Standing {
-    let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-    let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
-        .expect("the stand-in skeleton builds");
-    let mut targets = spec.targets(&Pose::rest(&skeleton));
-    let lift = -spec.lowest_point_y_m(&targets.poses);
-    targets.translate(glam::Vec3::Y * lift);
-    let mut world = PhysicsWorld::new(&WorldSettings::default());
-    let character = Character::insert(
-        &mut world,
-        spec,
-        &targets.poses,
-        &CharacterOptions::default(),
-    );
+    let kdcap_testkit::Standing {
+        world,
+        character,
+        targets,
+        ..
+    } = kdcap_testkit::Standing::new().expect("the stand-in skeleton builds");
     let controller = KdController::new(&character, Gains::default(), &ClassMultipliers::default());
     let velocities = TargetVelocities::zero(targets.com_m.len());
     let mut s = Standing {

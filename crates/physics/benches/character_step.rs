@@ -8,10 +8,11 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{DMat3, Vec3};
-use kdcap_mocap::Pose;
 use kdcap_physics::{
-    BuildOptions, Character, CharacterOptions, CharacterSpec, PdGains, PhysicsWorld, SegmentKind,
-    ServoForm, Targets, WorldSettings,
+    BuildOptions, Character, CharacterOptions, PhysicsWorld, ServoForm, Targets, WorldSettings,
+};
+use kdcap_testkit::{
+    PAPER_JOINT_GAINS, PAPER_KINEMATIC_GAINS, StandingSetup, paper_leg_multiplier,
 };
 
 struct Standing {
@@ -21,55 +22,35 @@ struct Standing {
     inertia: Vec<DMat3>,
 }
 
-/// The paper's per-limb multipliers: feet 125×, lower legs 25×, upper legs 5×, the rest 1×.
-fn multiplier(kind: SegmentKind) -> f32 {
-    match kind {
-        SegmentKind::LeftFoot
-        | SegmentKind::RightFoot
-        | SegmentKind::LeftToe
-        | SegmentKind::RightToe => 125.0,
-        SegmentKind::LeftShin | SegmentKind::RightShin => 25.0,
-        SegmentKind::LeftThigh | SegmentKind::RightThigh => 5.0,
-        _ => 1.0,
-    }
-}
-
 impl Standing {
     fn new(solver_iterations: usize, joint_damping: f32, boxes: bool) -> Self {
-        let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-        let options = BuildOptions {
-            boxes,
-            ..BuildOptions::default()
-        };
-        let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &options)
-            .expect("stand-in skeleton builds");
-        let mut targets = spec.targets(&Pose::rest(&skeleton));
-        targets.translate(Vec3::Y * -spec.lowest_point_y_m(&targets.poses));
-        let settings = WorldSettings {
-            solver_iterations,
-            ..WorldSettings::default()
-        };
-        let mut world = PhysicsWorld::new(&settings);
-        let character = Character::insert(
-            &mut world,
-            spec,
-            &targets.poses,
-            &CharacterOptions {
+        let standing = StandingSetup {
+            world: WorldSettings {
+                solver_iterations,
+                ..WorldSettings::default()
+            },
+            build: BuildOptions {
+                boxes,
+                ..BuildOptions::default()
+            },
+            character: CharacterOptions {
                 joint_damping_n_m_s_per_rad: joint_damping,
                 ..CharacterOptions::default()
             },
-        );
+            ..StandingSetup::default()
+        }
+        .build()
+        .expect("stand-in skeleton builds");
         Self {
-            world,
-            character,
-            targets,
+            world: standing.world,
+            character: standing.character,
+            targets: standing.targets,
             inertia: Vec::new(),
         }
     }
 
     fn step(&mut self) {
-        let kp = PdGains::new(160.0, 25.0);
-        let kq = PdGains::new(450.0, 10.0);
+        let (kp, kq) = (PAPER_KINEMATIC_GAINS, PAPER_JOINT_GAINS);
         self.character
             .outboard_inertia(&self.world, &mut self.inertia);
         for (s, seg) in self.character.spec().segments.iter().enumerate() {
@@ -78,7 +59,7 @@ impl Standing {
                 s,
                 self.targets.com_m[s],
                 Vec3::ZERO,
-                kp.scaled(multiplier(seg.kind)),
+                kp.scaled(paper_leg_multiplier(seg.kind)),
                 ServoForm::Stable,
             );
             if seg.parent.is_some() {

@@ -2,50 +2,35 @@
 //! gains and per-limb multipliers) holds its pose with joints together.
 
 use glam::Vec3;
-use kdcap_mocap::Pose;
-use kdcap_physics::{
-    BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PdGains,
-    PhysicsWorld, SegmentKind, ServoForm, WorldSettings,
+use kdcap_physics::{CharacterState, ServoForm, WorldSettings};
+use kdcap_testkit::{
+    PAPER_JOINT_GAINS, PAPER_KINEMATIC_GAINS, Standing, StandingSetup, paper_leg_multiplier,
 };
-
-fn multiplier(kind: SegmentKind) -> f32 {
-    match kind {
-        SegmentKind::LeftFoot
-        | SegmentKind::RightFoot
-        | SegmentKind::LeftToe
-        | SegmentKind::RightToe => 125.0,
-        SegmentKind::LeftShin | SegmentKind::RightShin => 25.0,
-        SegmentKind::LeftThigh | SegmentKind::RightThigh => 5.0,
-        _ => 1.0,
-    }
-}
 
 /// Worst COM tracking error and joint separation over 2 s of standing, metres.
 fn stand(solver_iterations: usize, form: ServoForm) -> (f32, f32) {
-    let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-    let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
-        .expect("stand-in skeleton builds");
-    let mut targets = spec.targets(&Pose::rest(&skeleton));
-    targets.translate(Vec3::Y * -spec.lowest_point_y_m(&targets.poses));
-    let settings = WorldSettings {
-        solver_iterations,
-        ..WorldSettings::default()
-    };
-    let mut world = PhysicsWorld::new(&settings);
-    let character = Character::insert(
-        &mut world,
-        spec,
-        &targets.poses,
-        &CharacterOptions::default(),
-    );
-    let (kp, kq) = (PdGains::new(160.0, 25.0), PdGains::new(450.0, 10.0));
+    let Standing {
+        mut world,
+        character,
+        targets,
+        ..
+    } = StandingSetup {
+        world: WorldSettings {
+            solver_iterations,
+            ..WorldSettings::default()
+        },
+        ..StandingSetup::default()
+    }
+    .build()
+    .expect("stand-in skeleton builds");
+    let (kp, kq) = (PAPER_KINEMATIC_GAINS, PAPER_JOINT_GAINS);
     let mut inertia = Vec::new();
     let mut state = CharacterState::default();
     let (mut tracking, mut separation) = (0.0_f32, 0.0_f32);
     for _ in 0..960 {
         character.outboard_inertia(&world, &mut inertia);
         for (s, seg) in character.spec().segments.clone().iter().enumerate() {
-            let gains = kp.scaled(multiplier(seg.kind));
+            let gains = kp.scaled(paper_leg_multiplier(seg.kind));
             character.apply_cartesian_servo(
                 &mut world,
                 s,

@@ -8,22 +8,10 @@ use glam::{Quat, Vec3};
 use kdcap_contact::{Balance, BalanceEstimator, ColliderRegistry, ContactReadout, SupportSettings};
 use kdcap_mocap::Pose;
 use kdcap_physics::{
-    BuildOptions, Character, CharacterOptions, CharacterSpec, CharacterState, PdGains,
-    PhysicsWorld, SegmentKind, ServoForm, Targets, WorldSettings,
+    Character, CharacterState, PdGains, PhysicsWorld, SegmentKind, ServoForm, Targets,
 };
+use kdcap_testkit::{PAPER_JOINT_GAINS, PAPER_KINEMATIC_GAINS, Standing, paper_leg_multiplier};
 use rapier3d::prelude::{ColliderBuilder, ColliderHandle, RigidBodyBuilder, RigidBodyHandle};
-
-pub fn multiplier(kind: SegmentKind) -> f32 {
-    match kind {
-        SegmentKind::LeftFoot
-        | SegmentKind::RightFoot
-        | SegmentKind::LeftToe
-        | SegmentKind::RightToe => 125.0,
-        SegmentKind::LeftShin | SegmentKind::RightShin => 25.0,
-        SegmentKind::LeftThigh | SegmentKind::RightThigh => 5.0,
-        _ => 1.0,
-    }
-}
 
 pub struct Rig {
     pub world: PhysicsWorld,
@@ -37,28 +25,25 @@ pub struct Rig {
     pub targets: Targets,
     /// Kinematic weight per segment (1: the servo at full strength).
     pub kinematic_weight: Vec<f32>,
-    /// Kinematic multiplier per segment (default the paper's leg table, [`multiplier`]).
+    /// Kinematic multiplier per segment (default the paper's leg table).
     pub multipliers: Vec<f32>,
     pub joint_gains: PdGains,
     pub kinematic_gains: PdGains,
+    /// How far the rest targets were raised onto the floor, metres.
+    lift_m: f32,
     inertia: Vec<glam::DMat3>,
 }
 
 impl Rig {
     /// The stand-in (1.75 m) in its rest pose, feet on the floor.
     pub fn standing() -> Self {
-        let skeleton = kdcap_performer::humanoid_skeleton(1.75);
-        let spec = CharacterSpec::from_skeleton(&skeleton, 1.0, &BuildOptions::default())
-            .expect("stand-in skeleton builds");
-        let mut targets = spec.targets(&Pose::rest(&skeleton));
-        targets.translate(Vec3::Y * -spec.lowest_point_y_m(&targets.poses));
-        let mut world = PhysicsWorld::new(&WorldSettings::default());
-        let character = Character::insert(
-            &mut world,
-            spec,
-            &targets.poses,
-            &CharacterOptions::default(),
-        );
+        let Standing {
+            world,
+            character,
+            targets,
+            skeleton,
+            lift_m,
+        } = Standing::new().expect("stand-in skeleton builds");
         let mut registry = ColliderRegistry::new(&world);
         registry.add_character(0, &character);
         let n = character.bodies().len();
@@ -77,10 +62,11 @@ impl Rig {
                 .spec()
                 .segments
                 .iter()
-                .map(|s| multiplier(s.kind))
+                .map(|s| paper_leg_multiplier(s.kind))
                 .collect(),
-            joint_gains: PdGains::new(450.0, 10.0),
-            kinematic_gains: PdGains::new(160.0, 25.0),
+            joint_gains: PAPER_JOINT_GAINS,
+            kinematic_gains: PAPER_KINEMATIC_GAINS,
+            lift_m,
             inertia: Vec::new(),
             character,
         }
@@ -92,11 +78,8 @@ impl Rig {
 
     /// Targets from `pose`, lifted like the rest pose.
     pub fn set_pose(&mut self, pose: &Pose) {
-        let spec = self.character.spec();
-        let rest = spec.targets(&Pose::rest(&self.skeleton));
-        let lift = -spec.lowest_point_y_m(&rest.poses);
-        self.targets = spec.targets(pose);
-        self.targets.translate(Vec3::Y * lift);
+        self.targets = self.character.spec().targets(pose);
+        self.targets.translate(Vec3::Y * self.lift_m);
     }
 
     /// Servos toward the targets (call before stepping).
