@@ -36,6 +36,7 @@ use kdcap_kd::{DampingMode, ServoMode};
 use kdcap_physics::{SegmentKind, Side};
 use serde::{Deserialize, Serialize};
 
+use crate::command_error::{CommandError, TargetError};
 use crate::objects::{ObjectCommand, ObjectSpec};
 use crate::{SceneError, World};
 
@@ -161,7 +162,7 @@ impl CommandList {
                     && !objects.iter().any(|s| s.name == name);
                 if !gone {
                     crate::objects::check_command(&objects, o)
-                        .map_err(|(f, r)| invalid(&format!("command.{f}"), r))?;
+                        .map_err(|e| invalid(&format!("command.{}", e.field), e.reason))?;
                 }
                 if matches!(o, ObjectCommand::Remove { .. }) {
                     removed.push(name);
@@ -179,7 +180,8 @@ impl CommandList {
                 Command::Grasp { target, .. } => {
                     let added = objects.iter().any(|o| &o.name == target);
                     if !added {
-                        resolve_target(world, target).map_err(|r| invalid("command.target", r))?;
+                        resolve_target(world, target)
+                            .map_err(|e| invalid("command.target", e.to_string()))?;
                     }
                 }
                 Command::Gains(set) => {
@@ -191,7 +193,7 @@ impl CommandList {
                 }
                 Command::Multiplier { segment, .. } => {
                     crate::controller_commands::segment_body(character, segment)
-                        .map_err(|r| invalid("command.segment", r))?;
+                        .map_err(|e| invalid("command.segment", e.to_string()))?;
                     validate_one(&c.command).map_err(|(f, r)| invalid(&f, r))?;
                 }
                 _ => validate_one(&c.command).map_err(|(f, r)| invalid(&f, r))?,
@@ -209,7 +211,7 @@ pub(crate) fn validate_times(
     for (i, c) in commands.iter().enumerate() {
         crate::limits::COMMAND_TIME_S
             .check(c.at_s)
-            .map_err(|reason| (format!("{list}[{i}].at_s"), reason))?;
+            .map_err(|e| (format!("{list}[{i}].at_s"), e.to_string()))?;
         validate_one(&c.command)
             .map_err(|(field, reason)| (format!("{list}[{i}].{field}"), reason))?;
     }
@@ -225,24 +227,32 @@ fn validate_one(command: &Command) -> Result<(), (String, String)> {
 }
 
 /// The collider called `name`: a registered object, or `character/segment`.
-pub(crate) fn resolve_target(world: &World, name: &str) -> Result<GraspTarget, String> {
+pub(crate) fn resolve_target(world: &World, name: &str) -> Result<GraspTarget, TargetError> {
     let collider = if let Some((character, segment)) = name.split_once('/') {
         let c = world
             .character(character)
-            .ok_or_else(|| format!("no character `{character}` for target `{name}`"))?;
-        let kind = SegmentKind::from_name(segment)
-            .ok_or_else(|| format!("no segment kind `{segment}` in target `{name}`"))?;
+            .ok_or_else(|| TargetError::NoCharacter {
+                character: character.to_owned(),
+                target: name.to_owned(),
+            })?;
+        let kind = SegmentKind::from_name(segment).ok_or_else(|| TargetError::NoSegmentKind {
+            segment: segment.to_owned(),
+            target: name.to_owned(),
+        })?;
         let s = c
             .character
             .spec()
             .find(kind)
-            .ok_or_else(|| format!("`{character}` has no `{segment}`"))?;
+            .ok_or_else(|| TargetError::NoSegment {
+                character: character.to_owned(),
+                segment: segment.to_owned(),
+            })?;
         c.character.colliders()[s]
     } else {
         world
             .registry
             .object_collider(name)
-            .ok_or_else(|| format!("no object `{name}` in the scene"))?
+            .ok_or_else(|| TargetError::NoObject(name.to_owned()))?
     };
     Ok(GraspTarget {
         name: name.to_owned(),
@@ -260,15 +270,15 @@ impl World {
     }
 
     /// The grasp target called `name`: a registered object, or `character/segment`.
-    pub fn grasp_target(&self, name: &str) -> Result<GraspTarget, String> {
+    pub fn grasp_target(&self, name: &str) -> Result<GraspTarget, TargetError> {
         resolve_target(self, name)
     }
 
     /// [`World::apply_command`], saying why the command was refused or skipped (the GUI
     /// shows it): an unknown name, a grasp refusal, a bad gain string.
-    pub fn try_command(&mut self, command: &TimedCommand) -> Result<(), String> {
+    pub fn try_command(&mut self, command: &TimedCommand) -> Result<(), CommandError> {
         if let Command::Object(o) = &command.command {
-            return self.object_command(o);
+            return Ok(self.object_command(o)?);
         }
         let now = self.time_s();
         let target = match &command.command {
@@ -280,15 +290,19 @@ impl World {
             .iter_mut()
             .find(|c| c.name == command.character)
         else {
-            return Err(format!("no character `{}` in the scene", command.character));
+            return Err(CommandError::NoCharacter(command.character.clone()));
         };
         match &command.command {
             Command::Grasp { hand, mode, .. } => {
-                let target = target.unwrap_or_else(|| Err("no grasp target".to_owned()))?;
-                c.contacts
-                    .grasps
-                    .start(&mut self.physics, &c.character, *hand, &target, *mode, now)
-                    .map_err(|refusal| refusal.to_string())?;
+                let target = target.unwrap_or(Err(TargetError::Missing))?;
+                c.contacts.grasps.start(
+                    &mut self.physics,
+                    &c.character,
+                    *hand,
+                    &target,
+                    *mode,
+                    now,
+                )?;
             }
             Command::Release { hand } => {
                 c.contacts.grasps.stop(&mut self.physics, *hand, now);
@@ -296,11 +310,7 @@ impl World {
             Command::Kinematic(on) => c.controller.blend.set_kinematic_enabled(*on),
             Command::Object(_) => {}
             Command::Gains(set) => {
-                c.controller.gains = c
-                    .controller
-                    .gains
-                    .with_overrides(set)
-                    .map_err(|e| e.to_string())?;
+                c.controller.gains = c.controller.gains.with_overrides(set)?;
             }
             other => {
                 c.controller_command(other)?;

@@ -16,7 +16,8 @@
 use kdcap_kd::{ClassMultipliers, LimbClass, Multipliers, limb_class};
 use kdcap_physics::SegmentKind;
 
-use crate::{Command, DrivenCharacter};
+use crate::error::FieldError;
+use crate::{Command, CommandError, DrivenCharacter};
 
 /// The largest time offset a command may set, seconds (either way).
 pub const MAX_TIME_OFFSET_S: f64 = 3600.0;
@@ -80,31 +81,36 @@ pub(crate) fn validate(command: &Command) -> Result<(), (String, String)> {
 }
 
 /// The body index of `segment` in `character`, or why there is none.
-pub(crate) fn segment_body(character: &DrivenCharacter, segment: &str) -> Result<usize, String> {
-    let kind =
-        SegmentKind::from_name(segment).ok_or_else(|| format!("no segment kind `{segment}`"))?;
+pub(crate) fn segment_body(
+    character: &DrivenCharacter,
+    segment: &str,
+) -> Result<usize, CommandError> {
+    let kind = SegmentKind::from_name(segment)
+        .ok_or_else(|| CommandError::NoSegmentKind(segment.to_owned()))?;
     character
         .character
         .spec()
         .find(kind)
-        .ok_or_else(|| format!("`{}` has no `{segment}`", character.name))
+        .ok_or_else(|| CommandError::NoSegment {
+            character: character.name.clone(),
+            segment: segment.to_owned(),
+        })
 }
 
 impl DrivenCharacter {
     /// Applies a controller or time-offset command now (any other command is left alone);
     /// an error says why it was refused.
-    pub(crate) fn controller_command(&mut self, command: &Command) -> Result<(), String> {
-        validate(command).map_err(|(_, reason)| reason)?;
+    pub(crate) fn controller_command(&mut self, command: &Command) -> Result<(), CommandError> {
+        validate(command)
+            .map_err(|(field, reason)| CommandError::Invalid(FieldError::new(field, reason)))?;
         match command {
             Command::Multiplier { segment, value } => {
                 let body = segment_body(self, segment)?;
-                self.controller
-                    .multipliers
-                    .set(body, *value)
-                    .map_err(|e| e.to_string())?;
+                self.controller.multipliers.set(body, *value)?;
             }
             Command::ClassMultiplier { class, value } => {
-                let class = limb_class_named(class).ok_or("no such limb class")?;
+                let class = limb_class_named(class)
+                    .ok_or_else(|| CommandError::NoLimbClass(class.clone()))?;
                 let kinds: Vec<SegmentKind> = self
                     .character
                     .spec()
@@ -114,10 +120,7 @@ impl DrivenCharacter {
                     .collect();
                 for (body, kind) in kinds.into_iter().enumerate() {
                     if limb_class(kind) == class {
-                        self.controller
-                            .multipliers
-                            .set(body, *value)
-                            .map_err(|e| e.to_string())?;
+                        self.controller.multipliers.set(body, *value)?;
                     }
                 }
             }

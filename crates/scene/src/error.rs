@@ -89,3 +89,33 @@ fn at_line(path: &std::path::Path, line: Option<usize>) -> String {
         None => path.display().to_string(),
     }
 }
+
+/// A value refused at a field path (`objects[2].shape.radius_m`), with why: the error of every
+/// check of a scene's, a command's or an object's values.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{field}: {reason}")]
+pub struct FieldError {
+    /// The field, as a path into the value's structure (`shape.radius_m`).
+    pub field: String,
+    /// Why it was refused.
+    pub reason: String,
+}
+
+impl FieldError {
+    /// `field` refused for `reason`.
+    pub fn new(field: impl Into<String>, reason: impl std::fmt::Display) -> Self {
+        Self {
+            field: field.into(),
+            reason: reason.to_string(),
+        }
+    }
+
+    /// The same refusal with its field below `parent` (`objects[2]` + `name`).
+    #[must_use]
+    pub fn under(self, parent: &str) -> Self {
+        Self {
+            field: format!("{parent}.{}", self.field),
+            reason: self.reason,
+        }
+    }
+}

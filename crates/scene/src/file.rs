@@ -266,7 +266,7 @@ impl Scene {
     fn validate(&self) -> Result<(), (String, String)> {
         limits::PHYSICS_DT_S
             .check(self.physics_dt_s)
-            .map_err(|reason| ("physics_dt_s".to_owned(), reason))?;
+            .map_err(|e| ("physics_dt_s".to_owned(), e.to_string()))?;
         if !(self.ground.friction.is_finite() && self.ground.friction >= 0.0) {
             return Err(("ground.friction".into(), "must be finite and ≥ 0".into()));
         }
@@ -275,18 +275,18 @@ impl Scene {
         }
         for (i, c) in self.characters.iter().enumerate() {
             let at = |f: &str| format!("characters[{i}].{f}");
-            limits::check_name(&c.name).map_err(|reason| (at("name"), reason))?;
+            limits::check_name(&c.name).map_err(|e| (at("name"), e.to_string()))?;
             if self.characters[..i].iter().any(|o| o.name == c.name) {
                 return Err((at("name"), format!("`{}` is used twice", c.name)));
             }
             limits::CHARACTER_MASS_KG
                 .check(c.mass_kg)
-                .map_err(|reason| (at("mass_kg"), reason))?;
+                .map_err(|e| (at("mass_kg"), e.to_string()))?;
             limits::CHARACTER_SCALE
                 .check(c.scale)
-                .map_err(|reason| (at("scale"), reason))?;
+                .map_err(|e| (at("scale"), e.to_string()))?;
             if let SourceSpec::Udp { port, .. } | SourceSpec::Vmc { port } = c.source {
-                limits::check_port(port).map_err(|reason| (at("source.port"), reason))?;
+                limits::check_port(port).map_err(|e| (at("source.port"), e.to_string()))?;
             }
             if let Some(u) = c.unit_scale
                 && !(u.is_finite() && u > 0.0)
@@ -302,11 +302,12 @@ impl Scene {
             if let Err(e) = c.multipliers.validate() {
                 return Err((at("multipliers"), e.to_string()));
             }
-            if let Err(reason) = c.root.validate() {
-                return Err((at("root"), reason));
+            if let Err(e) = c.root.validate() {
+                return Err((at("root"), e.to_string()));
             }
         }
-        crate::objects::validate_scene_objects(&self.objects, &self.characters)?;
+        crate::objects::validate_scene_objects(&self.objects, &self.characters)
+            .map_err(|e| (e.field, e.reason))?;
         crate::commands::validate_times(&self.commands, "commands")
     }
 

@@ -22,6 +22,7 @@
 //! ```
 
 mod binned_median;
+mod command_error;
 mod commands;
 mod contact;
 mod controller_commands;
@@ -46,11 +47,12 @@ mod sources;
 mod watchdog;
 mod world;
 
+pub use command_error::{CommandError, TargetError};
 pub use commands::{Command, CommandList, TimedCommand};
 pub use contact::CharacterContacts;
 pub use controller_commands::{MAX_TIME_OFFSET_S, limb_class_named};
 pub use driven::DrivenCharacter;
-pub use error::SceneError;
+pub use error::{FieldError, SceneError};
 pub use faults::{FaultInjector, FaultPlan, InjectedFaults, inject_faults};
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
@@ -59,7 +61,7 @@ pub use objects::{ObjectCommand, ObjectReport, ObjectSpec, SceneObject, SceneObj
 pub use paths::PathRule;
 pub use rebuild::Rebuilt;
 pub use report::{CharacterReport, Report, median};
-pub use root_modifiers::{ModifiedSource, RootModifiers};
+pub use root_modifiers::{ModifiedSource, RootModifierError, RootModifiers};
 pub use runner::{
     RunObserver, StepTimes, WallClockPaced, prepare_headless, run_headless,
     run_headless_keeping_world, run_headless_with_commands, run_world, run_world_observed,

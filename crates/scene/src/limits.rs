@@ -11,7 +11,7 @@
 //! use kdcap_scene::limits;
 //! assert!(limits::OBJECT_SIZE_M.check(0.1).is_ok());
 //! assert_eq!(
-//!     limits::OBJECT_SIZE_M.check(1e20).unwrap_err(),
+//!     limits::OBJECT_SIZE_M.check(1e20).unwrap_err().to_string(),
 //!     "1e20 is outside [0.001, 1000] m"
 //! );
 //! assert!(limits::check_name("gate_1").is_ok());
@@ -55,35 +55,82 @@ impl Range {
     }
 
     /// `Ok` for a value in the range; otherwise why not (`1e20 is outside [0.001, 1000] m`).
-    pub fn check<T>(&self, value: T) -> Result<(), String>
+    pub fn check<T>(&self, value: T) -> Result<(), RangeError>
     where
         T: Into<f64> + Copy + std::fmt::Display + std::fmt::LowerExp,
     {
         if self.contains(value.into()) {
             return Ok(());
         }
-        let open = if self.open_below { '(' } else { '[' };
-        let unit = if self.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {}", self.unit)
-        };
-        Err(format!(
-            "{} is outside {open}{}, {}]{unit}",
-            readable(value),
-            self.min,
-            self.max
-        ))
+        Err(RangeError {
+            axis: None,
+            value: readable(value),
+            range: *self,
+        })
     }
 
     /// [`Range::check`] of every component of `v` (`y: 1e38 is outside …`).
-    pub fn check_vec3(&self, v: Vec3) -> Result<(), String> {
+    pub fn check_vec3(&self, v: Vec3) -> Result<(), RangeError> {
         for (axis, value) in ["x", "y", "z"].into_iter().zip(v.to_array()) {
-            self.check(value)
-                .map_err(|reason| format!("{axis}: {reason}"))?;
+            self.check(value).map_err(|e| RangeError {
+                axis: Some(axis),
+                ..e
+            })?;
         }
         Ok(())
     }
+}
+
+impl std::fmt::Display for Range {
+    /// `[0.001, 1000] m`, `(0, 86400] s`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let open = if self.open_below { '(' } else { '[' };
+        write!(f, "{open}{}, {}]", self.min, self.max)?;
+        if !self.unit.is_empty() {
+            write!(f, " {}", self.unit)?;
+        }
+        Ok(())
+    }
+}
+
+/// A value outside its [`Range`] (or NaN).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}{value} is outside {range}", axis.map(|a| format!("{a}: ")).unwrap_or_default())]
+pub struct RangeError {
+    /// The component of a vector that is out of range (`x`, `y`, `z`), if the value is one.
+    pub axis: Option<&'static str>,
+    /// The value as written in the message (exponent form where huge or tiny).
+    pub value: String,
+    /// The range it is outside.
+    pub range: Range,
+}
+
+/// A UDP port that cannot be listened on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{port} is not a port to listen on (use 1 to 65535)")]
+pub struct PortError {
+    /// The port (0).
+    pub port: u16,
+}
+
+/// Why a character's or an object's name is refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NameError {
+    /// Blank.
+    #[error("must not be empty")]
+    Empty,
+    /// Longer than [`MAX_NAME_CHARS`].
+    #[error("{chars} characters; a name has at most {MAX_NAME_CHARS}")]
+    TooLong {
+        /// Its length, characters.
+        chars: usize,
+    },
+    /// Holds a control or bidirectional-text control character.
+    #[error("holds the control character U+{:04X}; names are printable text", u32::from(*.character))]
+    ControlCharacter {
+        /// The first such character.
+        character: char,
+    },
 }
 
 /// `value` as written, in exponent form where it is huge or tiny (`1e20`, not twenty digits).
@@ -142,9 +189,9 @@ pub const DENSITY_KG_PER_M3: Range = Range::closed(1e-2, 1e5, "kg/m³");
 pub const MAX_NAME_CHARS: usize = 64;
 
 /// Checks a UDP port of a scene source: 0 (any port the OS picks) cannot be sent to.
-pub fn check_port(port: u16) -> Result<(), String> {
+pub fn check_port(port: u16) -> Result<(), PortError> {
     if port == 0 {
-        return Err("0 is not a port to listen on (use 1 to 65535)".into());
+        return Err(PortError { port });
     }
     Ok(())
 }
@@ -152,21 +199,16 @@ pub fn check_port(port: u16) -> Result<(), String> {
 /// Checks a character's or an object's name: not blank, at most [`MAX_NAME_CHARS`]
 /// characters, no control characters (NUL, newlines, escapes) and no bidirectional-text
 /// controls (U+202E and its kind, which make a name print as another).
-pub fn check_name(name: &str) -> Result<(), String> {
+pub fn check_name(name: &str) -> Result<(), NameError> {
     if name.trim().is_empty() {
-        return Err("must not be empty".into());
+        return Err(NameError::Empty);
     }
-    let count = name.chars().count();
-    if count > MAX_NAME_CHARS {
-        return Err(format!(
-            "{count} characters; a name has at most {MAX_NAME_CHARS}"
-        ));
+    let chars = name.chars().count();
+    if chars > MAX_NAME_CHARS {
+        return Err(NameError::TooLong { chars });
     }
-    if let Some(c) = name.chars().find(|&c| c.is_control() || is_bidi_control(c)) {
-        return Err(format!(
-            "holds the control character U+{:04X}; names are printable text",
-            u32::from(c)
-        ));
+    if let Some(character) = name.chars().find(|&c| c.is_control() || is_bidi_control(c)) {
+        return Err(NameError::ControlCharacter { character });
     }
     Ok(())
 }
@@ -184,17 +226,24 @@ mod tests {
     fn ranges_refuse_out_of_range_and_nan() {
         assert!(PHYSICS_DT_S.check(1.0 / 480.0).is_ok());
         assert_eq!(
-            PHYSICS_DT_S.check(1e-9).unwrap_err(),
+            PHYSICS_DT_S.check(1e-9).unwrap_err().to_string(),
             "1e-9 is outside [0.0001, 0.02] s"
         );
-        assert!(RUN_S.check(0.0).unwrap_err().contains("(0, 86400] s"));
+        assert!(
+            RUN_S
+                .check(0.0)
+                .unwrap_err()
+                .to_string()
+                .contains("(0, 86400] s")
+        );
         assert!(RUN_S.check(86_400.0).is_ok());
         assert!(RUN_S.check(f64::NAN).is_err());
         assert!(OBJECT_SIZE_M.check(f32::INFINITY).is_err());
         assert_eq!(
             POSITION_M
                 .check_vec3(Vec3::new(0.0, 1e38, 0.0))
-                .unwrap_err(),
+                .unwrap_err()
+                .to_string(),
             "y: 1e38 is outside [-10000, 10000] m"
         );
         assert!(CHARACTER_SCALE.check(1e6).is_err());
@@ -220,5 +269,17 @@ mod tests {
         assert!(check_name(&"a".repeat(MAX_NAME_CHARS)).is_ok());
         assert!(check_name(&"a".repeat(MAX_NAME_CHARS + 1)).is_err());
         assert!(check_port(0).is_err() && check_port(9763).is_ok());
+        assert_eq!(
+            check_port(0).unwrap_err().to_string(),
+            "0 is not a port to listen on (use 1 to 65535)"
+        );
+        assert_eq!(
+            check_name("a\nb"),
+            Err(NameError::ControlCharacter { character: '\n' })
+        );
+        assert_eq!(
+            check_name("a\nb").unwrap_err().to_string(),
+            "holds the control character U+000A; names are printable text"
+        );
     }
 }

@@ -24,6 +24,20 @@ use serde::{Deserialize, Serialize};
 /// The largest time shift a scene may declare, seconds.
 const MAX_TIME_SHIFT_S: f64 = 3600.0;
 
+/// Why a character's root modifiers are refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RootModifierError {
+    /// The yaw is not finite or more than ten turns.
+    #[error("yaw_deg {0} must be finite, within ±3600°")]
+    Yaw(f32),
+    /// A component of the offset is out of range.
+    #[error("offset_m {0}")]
+    Offset(crate::limits::RangeError),
+    /// The time shift is not finite or longer than an hour.
+    #[error("time_shift_s {0} must be finite, within ±{MAX_TIME_SHIFT_S} s")]
+    TimeShift(f64),
+}
+
 /// The root modifiers of one character (all optional; the default changes nothing).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -46,21 +60,15 @@ impl RootModifiers {
     }
 
     /// Checks the values: finite, the time shift within an hour.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), RootModifierError> {
         if !self.yaw_deg.is_finite() || self.yaw_deg.abs() > 3600.0 {
-            return Err(format!(
-                "yaw_deg {} must be finite, within ±3600°",
-                self.yaw_deg
-            ));
+            return Err(RootModifierError::Yaw(self.yaw_deg));
         }
         crate::limits::POSITION_M
             .check_vec3(self.offset_m)
-            .map_err(|reason| format!("offset_m {reason}"))?;
+            .map_err(RootModifierError::Offset)?;
         if !(self.time_shift_s.is_finite() && self.time_shift_s.abs() <= MAX_TIME_SHIFT_S) {
-            return Err(format!(
-                "time_shift_s {} must be finite, within ±{MAX_TIME_SHIFT_S} s",
-                self.time_shift_s
-            ));
+            return Err(RootModifierError::TimeShift(self.time_shift_s));
         }
         Ok(())
     }
@@ -397,5 +405,14 @@ mod tests {
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }
+        let far = RootModifiers {
+            offset_m: Vec3::new(0.0, 1e5, 0.0),
+            ..RootModifiers::default()
+        };
+        assert!(matches!(far.validate(), Err(RootModifierError::Offset(_))));
+        assert_eq!(
+            far.validate().unwrap_err().to_string(),
+            "offset_m y: 100000 is outside [-10000, 10000] m"
+        );
     }
 }

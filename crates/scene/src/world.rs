@@ -95,9 +95,9 @@ impl RunOptions {
     /// the flag (`--seconds: 1e7 is outside (0, 86400] s`).
     pub fn validate(&self) -> Result<(), SceneError> {
         let bad = |field: &'static str| {
-            move |reason| SceneError::BadOption {
+            move |e: crate::limits::RangeError| SceneError::BadOption {
                 field: field.to_owned(),
-                reason,
+                reason: e.to_string(),
             }
         };
         if let Some(s) = self.seconds {

@@ -12,7 +12,8 @@ use kdcap_kd::{DampingMode, ServoMode};
 use kdcap_physics::SegmentKind;
 use kdcap_physics::Targets;
 use kdcap_scene::{
-    Command, CommandList, RunOptions, SceneError, TimedCommand, World, run_world_with_commands,
+    Command, CommandError, CommandList, RunOptions, SceneError, TimedCommand, World,
+    run_world_with_commands,
 };
 use kdcap_take::{ReplayChanges, replay_take, run_scene};
 
@@ -181,7 +182,12 @@ fn bad_controller_commands_say_where_and_why() {
             value: f32::NAN,
         },
     });
-    assert!(refused.unwrap_err().contains("multiplier"));
+    let refused = refused.unwrap_err();
+    assert!(
+        matches!(&refused, CommandError::Invalid(e) if e.field == "value"),
+        "{refused:?}"
+    );
+    assert!(refused.to_string().contains("multiplier"));
     assert_eq!(multiplier(&world, SegmentKind::LeftFoot), 125.0);
 }
 

@@ -1,7 +1,7 @@
 //! Triangle meshes of the scene objects' shapes, in the body frame, for the glTF export.
 
 use glam::Vec3;
-use kdcap_scene::objects::{ShapeSpec, mesh_triangles};
+use kdcap_scene::objects::{AssetError, ShapeSpec, mesh_triangles};
 
 /// Segments around a sphere's or capsule's axis.
 const AROUND: u32 = 24;
@@ -19,7 +19,7 @@ pub struct ShapeMesh {
 
 impl ShapeMesh {
     /// The mesh of `shape`; a mesh asset that can't be read gives its error.
-    pub fn of(shape: &ShapeSpec) -> Result<Self, String> {
+    pub fn of(shape: &ShapeSpec) -> Result<Self, AssetError> {
         Ok(match shape {
             ShapeSpec::Box { half_extents_m } => cuboid(*half_extents_m),
             ShapeSpec::Sphere { radius_m } => rounded(*radius_m, 0.0),

@@ -137,7 +137,7 @@ impl SceneSim {
         if let Some(take) = &mut self.take {
             take.command(&self.world, &command);
         }
-        result
+        result.map_err(|e| e.to_string())
     }
 }
 

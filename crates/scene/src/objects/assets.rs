@@ -3,6 +3,8 @@
 
 use glam::{Mat4, Vec3};
 
+use super::AssetError;
+
 /// The names a mesh shape's `asset` may take.
 pub const ASSET_NAMES: [&str; 1] = ["stapler"];
 
@@ -30,17 +32,18 @@ pub fn mesh_triangles(
     asset: &str,
     node: Option<&str>,
     scale: f32,
-) -> Result<MeshTriangles, String> {
-    let bytes = asset_gltf(asset)
-        .ok_or_else(|| format!("no asset `{asset}` (known: {})", ASSET_NAMES.join(", ")))?;
-    let gltf::Gltf { document, blob } =
-        gltf::Gltf::from_slice(bytes).map_err(|e| format!("asset `{asset}`: {e}"))?;
-    let buffers =
-        gltf::import_buffers(&document, None, blob).map_err(|e| format!("asset `{asset}`: {e}"))?;
+) -> Result<MeshTriangles, AssetError> {
+    let bytes = asset_gltf(asset).ok_or_else(|| AssetError::Unknown(asset.to_owned()))?;
+    let unreadable = |e: gltf::Error| AssetError::Unreadable {
+        asset: asset.to_owned(),
+        reason: e.to_string(),
+    };
+    let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(bytes).map_err(unreadable)?;
+    let buffers = gltf::import_buffers(&document, None, blob).map_err(unreadable)?;
     let scene = document
         .default_scene()
         .or_else(|| document.scenes().next())
-        .ok_or_else(|| format!("asset `{asset}` has no scene"))?;
+        .ok_or_else(|| AssetError::NoScene(asset.to_owned()))?;
     let mut out = MeshTriangles::default();
     let mut found = node.is_none();
     for root in scene.nodes() {
@@ -55,13 +58,13 @@ pub fn mesh_triangles(
         )?;
     }
     if !found {
-        return Err(format!(
-            "asset `{asset}` has no node `{}`",
-            node.unwrap_or_default()
-        ));
+        return Err(AssetError::NoNode {
+            asset: asset.to_owned(),
+            node: node.unwrap_or_default().to_owned(),
+        });
     }
     if out.indices.is_empty() {
-        return Err(format!("asset `{asset}` has no triangles there"));
+        return Err(AssetError::NoTriangles(asset.to_owned()));
     }
     for v in &mut out.vertices {
         *v *= scale;
@@ -79,7 +82,7 @@ fn collect(
     buffers: &[gltf::buffer::Data],
     out: &mut MeshTriangles,
     found: &mut bool,
-) -> Result<(), String> {
+) -> Result<(), AssetError> {
     let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
     let here = wanted.is_some_and(|w| node.name() == Some(w));
     *found |= here;
@@ -91,9 +94,7 @@ fn collect(
             }
             let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
             let base = out.vertices.len() as u32;
-            let positions = reader
-                .read_positions()
-                .ok_or_else(|| "a primitive without positions".to_owned())?;
+            let positions = reader.read_positions().ok_or(AssetError::NoPositions)?;
             let before = out.vertices.len();
             out.vertices
                 .extend(positions.map(|p| world.transform_point3(Vec3::from(p))));
@@ -104,7 +105,7 @@ fn collect(
             };
             for t in indices.chunks_exact(3) {
                 if t.iter().any(|&i| i >= count) {
-                    return Err("a triangle index past the vertices".into());
+                    return Err(AssetError::IndexPastVertices);
                 }
                 out.indices.push([base + t[0], base + t[1], base + t[2]]);
             }
@@ -138,11 +139,13 @@ mod tests {
         assert!(
             mesh_triangles("teapot", None, 1.0)
                 .unwrap_err()
+                .to_string()
                 .contains("no asset")
         );
         assert!(
             mesh_triangles("stapler", Some("lid"), 1.0)
                 .unwrap_err()
+                .to_string()
                 .contains("no node `lid`")
         );
     }

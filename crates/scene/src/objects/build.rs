@@ -10,14 +10,18 @@ use kdcap_physics::rapier3d::prelude::{
 };
 
 use super::spec::{BodySpec, JointSpec, JointTarget, MeshCollider, ObjectSpec, ShapeSpec};
-use super::{BuiltJoint, SceneObject, SceneObjects, SpecError, assets, behaviours, gate, metrics};
+use super::{
+    AssetError, BuiltJoint, ObjectError, SceneObject, SceneObjects, assets, behaviours, gate,
+    metrics,
+};
+use crate::error::FieldError;
 
 /// How far ahead along its motion an object with `ccd` has its contacts predicted, metres
 /// (rapier's soft CCD), on top of rapier's swept CCD.
 const SOFT_CCD_PREDICTION_M: f32 = 0.1;
 
 /// The rapier shape of `shape`.
-pub(crate) fn shared_shape(shape: &ShapeSpec) -> Result<SharedShape, String> {
+pub(crate) fn shared_shape(shape: &ShapeSpec) -> Result<SharedShape, AssetError> {
     Ok(match shape {
         ShapeSpec::Box { half_extents_m: h } => SharedShape::cuboid(h.x, h.y, h.z),
         ShapeSpec::Sphere { radius_m } => SharedShape::ball(*radius_m),
@@ -34,9 +38,12 @@ pub(crate) fn shared_shape(shape: &ShapeSpec) -> Result<SharedShape, String> {
             let mesh = assets::mesh_triangles(asset, node.as_deref(), *scale)?;
             match collider {
                 MeshCollider::ConvexHull => SharedShape::convex_hull(&mesh.vertices)
-                    .ok_or_else(|| format!("asset `{asset}`: no convex hull (flat mesh?)"))?,
+                    .ok_or_else(|| AssetError::NoConvexHull(asset.clone()))?,
                 MeshCollider::TriMesh => SharedShape::trimesh(mesh.vertices, mesh.indices)
-                    .map_err(|e| format!("asset `{asset}`: {e}"))?,
+                    .map_err(|e| AssetError::Unreadable {
+                        asset: asset.clone(),
+                        reason: e.to_string(),
+                    })?,
             }
         }
     })
@@ -54,7 +61,7 @@ impl SceneObjects {
         specs: &[ObjectSpec],
         physics: &mut PhysicsWorld,
         registry: &mut ColliderRegistry,
-    ) -> Result<Self, (usize, SpecError)> {
+    ) -> Result<Self, (usize, FieldError)> {
         let mut objects = Self::default();
         for (i, spec) in specs.iter().enumerate() {
             objects.add(spec, physics, registry).map_err(|e| (i, e))?;
@@ -68,10 +75,10 @@ impl SceneObjects {
         spec: &ObjectSpec,
         physics: &mut PhysicsWorld,
         registry: &mut ColliderRegistry,
-    ) -> Result<(), SpecError> {
+    ) -> Result<(), FieldError> {
         let earlier: Vec<ObjectSpec> = self.objects.iter().map(|o| o.spec.clone()).collect();
         spec.validate(&earlier)?;
-        let shape = shared_shape(&spec.shape).map_err(|r| ("shape".to_owned(), r))?;
+        let shape = shared_shape(&spec.shape).map_err(|e| FieldError::new("shape", e))?;
         let volume = volume_m3(&shape);
         let rotation = spec.rotation();
         let body = match spec.body {
@@ -220,12 +227,12 @@ impl SceneObjects {
         name: &str,
         physics: &mut PhysicsWorld,
         registry: &mut ColliderRegistry,
-    ) -> Result<(), String> {
+    ) -> Result<(), ObjectError> {
         let index = self
             .objects
             .iter()
             .position(|o| o.spec.name == name)
-            .ok_or_else(|| format!("no object `{name}` in the scene"))?;
+            .ok_or_else(|| ObjectError::NoObject(name.to_owned()))?;
         let object = self.objects.remove(index);
         physics.rapier.remove_body(object.body);
         if let Some(joint) = object.joint
@@ -252,15 +259,15 @@ impl SceneObjects {
         position: Vec3,
         rotation: Quat,
         physics: &mut PhysicsWorld,
-    ) -> Result<(), String> {
+    ) -> Result<(), ObjectError> {
         let object = self
             .get_mut(name)
-            .ok_or_else(|| format!("no object `{name}` in the scene"))?;
+            .ok_or_else(|| ObjectError::NoObject(name.to_owned()))?;
         let body = physics
             .rapier
             .bodies
             .get_mut(object.body)
-            .ok_or_else(|| format!("object `{name}` has no body"))?;
+            .ok_or_else(|| ObjectError::NoBody(name.to_owned()))?;
         body.set_position(Pose::from_parts(position, rotation), true);
         body.set_linvel(Vec3::ZERO, true);
         body.set_angvel(Vec3::ZERO, true);
@@ -275,7 +282,7 @@ impl SceneObject {
         &mut self,
         factor: f32,
         physics: &mut PhysicsWorld,
-    ) -> Result<(), String> {
+    ) -> Result<(), ObjectError> {
         let shape = self.spec.shape.scaled(factor);
         let shared = shared_shape(&shape)?;
         if let Some(c) = physics.rapier.colliders.get_mut(self.collider) {

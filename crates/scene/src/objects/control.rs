@@ -19,7 +19,8 @@ use kdcap_physics::PhysicsWorld;
 use serde::{Deserialize, Serialize};
 
 use super::spec::{ObjectSpec, rotation_from_yaw_pitch_roll_deg};
-use super::{SceneObject, SceneObjects};
+use super::{ObjectError, SceneObject, SceneObjects};
+use crate::error::FieldError;
 
 /// What a command does to an object. Fields left out keep their value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -109,14 +110,11 @@ impl ObjectCommand {
     }
 }
 
-/// A refusal: the field below `command` and why.
-type Refusal = (String, String);
-
-fn refuse<T>(field: &str, reason: impl Into<String>) -> Result<T, Refusal> {
-    Err((field.to_owned(), reason.into()))
+fn refuse<T>(field: &str, reason: impl Into<String>) -> Result<T, FieldError> {
+    Err(FieldError::new(field, reason.into()))
 }
 
-fn check_range(field: &str, v: Option<f32>, lo: f32, hi: f32) -> Result<(), Refusal> {
+fn check_range(field: &str, v: Option<f32>, lo: f32, hi: f32) -> Result<(), FieldError> {
     match v {
         Some(v) if !(v.is_finite() && (lo..=hi).contains(&v)) => {
             refuse(field, format!("{v} must be in [{lo}, {hi}]"))
@@ -128,7 +126,7 @@ fn check_range(field: &str, v: Option<f32>, lo: f32, hi: f32) -> Result<(), Refu
 impl SceneObjects {
     /// Checks `command` against the objects there are now; the error names the field below
     /// the command (`object`, `size`, `shape.radius_m`…) and why.
-    pub fn check(&self, command: &ObjectCommand) -> Result<(), (String, String)> {
+    pub fn check(&self, command: &ObjectCommand) -> Result<(), FieldError> {
         let objects: Vec<ObjectSpec> = self.iter().map(|o| o.spec.clone()).collect();
         check_command(&objects, command)
     }
@@ -150,7 +148,7 @@ pub(crate) fn apply_to_specs(objects: &mut Vec<ObjectSpec>, command: &ObjectComm
 pub(crate) fn check_command(
     objects: &[ObjectSpec],
     command: &ObjectCommand,
-) -> Result<(), Refusal> {
+) -> Result<(), FieldError> {
     if let ObjectCommand::Add(spec) = command {
         return spec.validate(objects);
     }
@@ -172,7 +170,7 @@ pub(crate) fn check_command(
             if let Some(size) = size {
                 crate::limits::SHAPE_SCALE
                     .check(*size)
-                    .map_err(|reason| ("size".to_owned(), reason))?;
+                    .map_err(|e| FieldError::new("size", e))?;
             }
         }
         ObjectCommand::Drive {
@@ -223,15 +221,12 @@ impl SceneObjects {
         command: &ObjectCommand,
         physics: &mut PhysicsWorld,
         registry: &mut ColliderRegistry,
-    ) -> Result<(), String> {
-        self.check(command)
-            .map_err(|(field, reason)| format!("{field}: {reason}"))?;
+    ) -> Result<(), ObjectError> {
+        self.check(command)?;
         let name = command.object();
         match command {
             ObjectCommand::Add(spec) => {
-                return self
-                    .add(spec, physics, registry)
-                    .map_err(|(field, reason)| format!("{field}: {reason}"));
+                return Ok(self.add(spec, physics, registry)?);
             }
             ObjectCommand::Remove { object } => return self.remove(object, physics, registry),
             ObjectCommand::Move {
@@ -245,7 +240,7 @@ impl SceneObjects {
             _ => {}
         }
         let Some(object) = self.get_mut(name) else {
-            return Err(format!("no object `{name}` in the scene"));
+            return Err(ObjectError::NoObject(name.to_owned()));
         };
         object.control(command, physics)
     }
@@ -257,7 +252,7 @@ impl SceneObject {
         &mut self,
         command: &ObjectCommand,
         physics: &mut PhysicsWorld,
-    ) -> Result<(), String> {
+    ) -> Result<(), ObjectError> {
         let c = &mut self.controls;
         match command {
             ObjectCommand::Buoyancy {
@@ -266,7 +261,7 @@ impl SceneObject {
                 ..
             } => {
                 let Some(b) = c.buoyancy.as_mut() else {
-                    return Err("no buoyancy".into());
+                    return Err(ObjectError::NoBuoyancy(self.spec.name.clone()));
                 };
                 if let Some(l) = lift_n_per_m3 {
                     b.settings.lift_n_per_m3 = *l;

@@ -12,6 +12,7 @@ mod assets;
 mod behaviours;
 mod build;
 mod control;
+mod error;
 mod gate;
 mod metrics;
 mod spec;
@@ -24,6 +25,7 @@ use kdcap_physics::rapier3d::prelude::{ColliderHandle, RigidBodyHandle};
 pub use assets::{ASSET_NAMES, MeshTriangles, asset_gltf, mesh_triangles};
 pub use behaviours::Controls;
 pub use control::{ObjectCommand, ObjectRefusal};
+pub use error::{AssetError, ObjectError};
 pub use metrics::{GateReport, ObjectReport};
 pub use spec::{
     BodySpec, BuoyancySpec, CarSpec, DEFAULT_DENSITY_KG_PER_M3, DriveSpec, GateSpec, JointSpec,
@@ -31,8 +33,8 @@ pub use spec::{
 };
 
 pub(crate) use control::{apply_to_specs, check_command};
-pub(crate) use spec::SpecError;
 
+use crate::error::FieldError;
 use crate::{CharacterSpec, Scene, SceneError, World};
 
 /// One object in the world: its spec, its rapier handles, its behaviours and its metrics.
@@ -231,11 +233,12 @@ impl SceneObjects {
         physics: &mut PhysicsWorld,
         registry: &mut kdcap_contact::ColliderRegistry,
     ) -> Result<Self, SceneError> {
-        Self::build(&scene.objects, physics, registry).map_err(|(i, (field, reason))| {
+        Self::build(&scene.objects, physics, registry).map_err(|(i, e)| {
+            let e = e.under(&format!("objects[{i}]"));
             SceneError::Invalid {
                 path: scene.origin.clone(),
-                field: format!("objects[{i}].{field}"),
-                reason,
+                field: e.field,
+                reason: e.reason,
             }
         })
     }
@@ -246,23 +249,23 @@ impl SceneObjects {
 pub(crate) fn validate_scene_objects(
     objects: &[ObjectSpec],
     characters: &[CharacterSpec],
-) -> Result<(), SpecError> {
+) -> Result<(), FieldError> {
     for (i, o) in objects.iter().enumerate() {
-        let at = |(field, reason): SpecError| (format!("objects[{i}].{field}"), reason);
+        let at = |e: FieldError| e.under(&format!("objects[{i}]"));
         o.validate(&objects[..i]).map_err(at)?;
         if let Some(g) = &o.gate
             && !objects.iter().any(|other| other.name == g.watch)
         {
-            return Err(at((
-                "gate.watch".into(),
+            return Err(at(FieldError::new(
+                "gate.watch",
                 format!("no object `{}` in the scene", g.watch),
             )));
         }
         if let Some(rider) = o.thrust.as_ref().and_then(|t| t.rider.as_ref())
             && !characters.iter().any(|c| &c.name == rider)
         {
-            return Err(at((
-                "thrust.rider".into(),
+            return Err(at(FieldError::new(
+                "thrust.rider",
                 format!("no character `{rider}` in the scene"),
             )));
         }
@@ -273,7 +276,7 @@ pub(crate) fn validate_scene_objects(
 impl World {
     /// Applies an object command now (at a step boundary); a refusal is recorded (the
     /// report's `object_refusals`) and returned.
-    pub fn object_command(&mut self, command: &ObjectCommand) -> Result<(), String> {
+    pub fn object_command(&mut self, command: &ObjectCommand) -> Result<(), ObjectError> {
         let result = self
             .objects
             .apply(command, &mut self.physics, &mut self.registry);
@@ -282,7 +285,7 @@ impl World {
             self.objects.refusals.push(ObjectRefusal {
                 at_s,
                 object: command.object().to_owned(),
-                reason: reason.clone(),
+                reason: reason.to_string(),
             });
         }
         result

@@ -19,6 +19,7 @@ use glam::{EulerRot, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::assets;
+use crate::error::FieldError;
 use crate::limits;
 
 /// One scene object as written in the scene file.
@@ -311,9 +312,6 @@ pub fn rotation_from_yaw_pitch_roll_deg(yaw_pitch_roll_deg: Vec3) -> Quat {
     Quat::from_euler(EulerRot::YXZ, r.x, r.y, r.z)
 }
 
-/// Why a spec was rejected: the field path below the object (`shape.radius_m`) and why.
-pub(crate) type SpecError = (String, String);
-
 impl ObjectSpec {
     /// The rotation the yaw/pitch/roll degrees describe.
     pub fn rotation(&self) -> Quat {
@@ -322,9 +320,9 @@ impl ObjectSpec {
 
     /// Checks values serde can't; `earlier` are the objects listed before this one (joint
     /// targets must be among them). Errors name the field below the object.
-    pub(crate) fn validate(&self, earlier: &[ObjectSpec]) -> Result<(), SpecError> {
-        let bad = |f: &str, reason: String| Err((f.to_owned(), reason));
-        limits::check_name(&self.name).map_err(|reason| ("name".to_owned(), reason))?;
+    pub(crate) fn validate(&self, earlier: &[ObjectSpec]) -> Result<(), FieldError> {
+        let bad = |f: &str, reason: String| Err(FieldError::new(f, reason));
+        limits::check_name(&self.name).map_err(|reason| FieldError::new("name", reason))?;
         if self.name.contains('/') {
             return bad("name", "must be without `/`".into());
         }
@@ -356,7 +354,7 @@ impl ObjectSpec {
         }
         limits::VELOCITY_M_PER_S
             .check_vec3(self.velocity_m_per_s)
-            .map_err(|reason| ("velocity_m_per_s".to_owned(), reason))?;
+            .map_err(|reason| FieldError::new("velocity_m_per_s", reason))?;
         if self.ccd && self.body == BodySpec::Static {
             return bad(
                 "ccd",
@@ -429,7 +427,7 @@ impl ObjectSpec {
     }
 }
 
-fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Result<(), SpecError> {
+fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Result<(), FieldError> {
     if let JointTarget::Object(other) = joint.target()
         && !earlier.iter().any(|o| &o.name == other)
     {
@@ -438,7 +436,7 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
         } else {
             format!("no object `{other}` listed before `{name}`")
         };
-        return Err(("joint.to".into(), reason));
+        return Err(FieldError::new("joint.to", reason));
     }
     match joint {
         JointSpec::Rope {
@@ -463,15 +461,15 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
             check_position("joint.anchor", *anchor)?;
             check_position("joint.attach", *attach)?;
             if !(axis.is_finite() && axis.length() > 1e-6) {
-                return Err(("joint.axis".into(), "must be a non-zero vector".into()));
+                return Err(FieldError::new("joint.axis", "must be a non-zero vector"));
             }
             check_nonnegative("joint.spring_nm_per_rad", *spring_nm_per_rad)?;
             check_nonnegative("joint.damping_nm_s_per_rad", *damping_nm_s_per_rad)?;
             if let Some((lo, hi)) = limits_deg
                 && !(lo.is_finite() && hi.is_finite() && lo <= hi)
             {
-                return Err((
-                    "joint.limits_deg".into(),
+                return Err(FieldError::new(
+                    "joint.limits_deg",
                     format!("({lo}, {hi}) must be finite with min ≤ max"),
                 ));
             }
@@ -481,11 +479,11 @@ fn validate_joint(joint: &JointSpec, name: &str, earlier: &[ObjectSpec]) -> Resu
 }
 
 impl ShapeSpec {
-    fn validate(&self) -> Result<(), SpecError> {
+    fn validate(&self) -> Result<(), FieldError> {
         match self {
             Self::Box { half_extents_m } => limits::OBJECT_SIZE_M
                 .check_vec3(*half_extents_m)
-                .map_err(|reason| ("shape.half_extents_m".to_owned(), reason)),
+                .map_err(|reason| FieldError::new("shape.half_extents_m", reason)),
             Self::Sphere { radius_m } => {
                 check_in("shape.radius_m", &limits::OBJECT_SIZE_M, *radius_m)
             }
@@ -506,7 +504,7 @@ impl ShapeSpec {
                 check_in("shape.scale", &limits::SHAPE_SCALE, *scale)?;
                 assets::mesh_triangles(asset, node.as_deref(), 1.0)
                     .map(|_| ())
-                    .map_err(|reason| ("shape.asset".into(), reason))
+                    .map_err(|reason| FieldError::new("shape.asset", reason))
             }
         }
     }
@@ -547,29 +545,31 @@ fn positive(v: f32) -> bool {
     v.is_finite() && v > 0.0
 }
 
-fn check_positive(field: &str, v: f32) -> Result<(), SpecError> {
+fn check_positive(field: &str, v: f32) -> Result<(), FieldError> {
     if positive(v) {
         Ok(())
     } else {
-        Err((field.into(), format!("{v} must be > 0")))
+        Err(FieldError::new(field, format!("{v} must be > 0")))
     }
 }
 
-fn check_nonnegative(field: &str, v: f32) -> Result<(), SpecError> {
+fn check_nonnegative(field: &str, v: f32) -> Result<(), FieldError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err((field.into(), format!("{v} must be ≥ 0")))
+        Err(FieldError::new(field, format!("{v} must be ≥ 0")))
     }
 }
 
-fn check_in(field: &str, range: &limits::Range, v: f32) -> Result<(), SpecError> {
-    range.check(v).map_err(|reason| (field.to_owned(), reason))
+fn check_in(field: &str, range: &limits::Range, v: f32) -> Result<(), FieldError> {
+    range
+        .check(v)
+        .map_err(|reason| FieldError::new(field, reason))
 }
 
 /// Checks a position against [`limits::POSITION_M`].
-pub(crate) fn check_position(field: &str, v: Vec3) -> Result<(), SpecError> {
+pub(crate) fn check_position(field: &str, v: Vec3) -> Result<(), FieldError> {
     limits::POSITION_M
         .check_vec3(v)
-        .map_err(|reason| (field.to_owned(), reason))
+        .map_err(|reason| FieldError::new(field, reason))
 }

@@ -117,7 +117,7 @@ impl ObjectTrack {
         view: &ObjectView<'_>,
         time_s: f32,
     ) -> Result<Self, TakeError> {
-        let mesh = ShapeMesh::of(view.shape).map_err(|reason| TakeError::format(gltf, reason))?;
+        let mesh = ShapeMesh::of(view.shape).map_err(|e| TakeError::format(gltf, e.to_string()))?;
         let stem = format!("objects/{index}");
         let mut mesh_stream = Stream::new(dir, format!("{stem}.mesh.bin"));
         push_mesh(&mut mesh_stream, &mesh);
