@@ -12,10 +12,11 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use glam::Vec3;
-use kdcap::sim::{GraspKind, SceneSim, SimHandle, SimOptions, Snapshot, TakeConfig};
+use kdcap::sim::{SceneSim, SimHandle, SimOptions, Snapshot, TakeConfig};
 use kdcap::ui::panel::{OperatorPanel, PanelTab};
 use kdcap::ui::shortcuts;
 use kdcap::ui::{actor, toolbar};
+use kdcap_contact::GraspMode;
 use kdcap_mocap::testdata::skip;
 use kdcap_physics::SegmentKind;
 use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
@@ -238,7 +239,7 @@ fn grasp_button_in_reach_starts_a_grasp_in_the_simulation_and_stop_releases_it()
         s.characters[0].hands[1].holding.is_some()
     });
     let hand = &snap.characters[0].hands[1];
-    assert_eq!(hand.holding, Some(("near".to_owned(), GraspKind::Soft)));
+    assert_eq!(hand.holding, Some(("near".to_owned(), GraspMode::Soft)));
     let [at_hand, at_box] = hand.anchors.unwrap();
     assert!(
         at_hand.distance(at_box) < 0.05,

@@ -19,7 +19,7 @@ fn default_sim() -> SceneSim {
 fn run_for(sim: &mut SceneSim, seconds: f64) -> Snapshot {
     let steps = (seconds / sim.dt_s()).round() as usize;
     for _ in 0..steps {
-        sim.step(0.0);
+        sim.step();
     }
     let mut snap = Snapshot::default();
     sim.fill_snapshot(&mut snap);

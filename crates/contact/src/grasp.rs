@@ -14,10 +14,11 @@ use serde::{Deserialize, Serialize};
 pub const DEFAULT_REACH_M: f32 = 0.05;
 
 /// How a grasp holds the object (`"soft"`/`"hard"` in JSON; RON also takes `Soft`/`Hard`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GraspMode {
     /// A PD spring between a hand point and an object point (the object can swing about it).
+    #[default]
     #[serde(alias = "Soft")]
     Soft,
     /// A rapier fixed joint at the relative pose of the moment of grasping.
@@ -130,20 +131,6 @@ struct ActiveGrasp {
     record: usize,
 }
 
-fn side_name(side: Side) -> &'static str {
-    match side {
-        Side::Left => "left",
-        Side::Right => "right",
-    }
-}
-
-fn side_index(side: Side) -> usize {
-    match side {
-        Side::Left => 0,
-        Side::Right => 1,
-    }
-}
-
 /// The grasps of one character's two hands.
 #[derive(Debug, Clone, Default)]
 pub struct Grasps {
@@ -169,7 +156,7 @@ impl Grasps {
 
     /// Whether the `side` hand holds something, and how.
     pub fn holding(&self, side: Side) -> Option<GraspMode> {
-        self.active[side_index(side)].as_ref().map(|g| g.mode)
+        self.active[side.index()].as_ref().map(|g| g.mode)
     }
 
     /// Gap between the surface of `character`'s `side` hand and the surface of `collider`,
@@ -207,7 +194,7 @@ impl Grasps {
         let result = self.try_start(world, character, side, target, mode);
         let refused_reason = result.as_ref().err().map(ToString::to_string);
         self.records.push(GraspRecord {
-            hand: side_name(side).to_owned(),
+            hand: side.name().to_owned(),
             object: target.name.clone(),
             mode,
             start_s: now_s,
@@ -216,7 +203,7 @@ impl Grasps {
         });
         let mut grasp = result?;
         grasp.record = self.records.len() - 1;
-        self.active[side_index(side)] = Some(grasp);
+        self.active[side.index()] = Some(grasp);
         Ok(())
     }
 
@@ -228,8 +215,8 @@ impl Grasps {
         target: &GraspTarget,
         mode: GraspMode,
     ) -> Result<ActiveGrasp, GraspRefusal> {
-        let hand_name = side_name(side);
-        if let Some(active) = &self.active[side_index(side)] {
+        let hand_name = side.name();
+        if let Some(active) = &self.active[side.index()] {
             return Err(GraspRefusal::Busy {
                 hand: hand_name,
                 object: self.records[active.record].object.clone(),
@@ -293,7 +280,7 @@ impl Grasps {
     /// Releases what the `side` hand holds at `now_s` (removing a hard grasp's joint);
     /// returns whether it held something.
     pub fn stop(&mut self, world: &mut PhysicsWorld, side: Side, now_s: f64) -> bool {
-        let Some(grasp) = self.active[side_index(side)].take() else {
+        let Some(grasp) = self.active[side.index()].take() else {
             return false;
         };
         if let Some(joint) = grasp.joint {
@@ -307,7 +294,7 @@ impl Grasps {
 
     /// World positions of the hand point and the object point of the `side` grasp.
     pub fn anchor_points_m(&self, world: &PhysicsWorld, side: Side) -> Option<(Vec3, Vec3)> {
-        let g = self.active[side_index(side)].as_ref()?;
+        let g = self.active[side.index()].as_ref()?;
         let bodies = &world.rapier.bodies;
         let hand = bodies
             .get(g.hand_body)?
@@ -359,9 +346,6 @@ impl Grasps {
 
 /// The hand segment of `side` and its kind.
 fn hand_segment(character: &Character, side: Side) -> Option<(usize, SegmentKind)> {
-    let kind = match side {
-        Side::Left => SegmentKind::LeftHand,
-        Side::Right => SegmentKind::RightHand,
-    };
+    let kind = side.hand();
     character.spec().find(kind).map(|s| (s, kind))
 }

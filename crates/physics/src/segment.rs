@@ -12,6 +12,35 @@ pub enum Side {
     Right,
 }
 
+impl Side {
+    /// Both sides, left first (the order of per-hand arrays).
+    pub const BOTH: [Self; 2] = [Self::Left, Self::Right];
+
+    /// 0 for the left side, 1 for the right.
+    pub fn index(self) -> usize {
+        match self {
+            Self::Left => 0,
+            Self::Right => 1,
+        }
+    }
+
+    /// `"left"` or `"right"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Left => "left",
+            Self::Right => "right",
+        }
+    }
+
+    /// The hand on this side.
+    pub fn hand(self) -> SegmentKind {
+        match self {
+            Self::Left => SegmentKind::LeftHand,
+            Self::Right => SegmentKind::RightHand,
+        }
+    }
+}
+
 /// One body part of the simulated character (one rigid body each).
 ///
 /// The order of the variants is the order in which a [`crate::CharacterSpec`] lists its

@@ -38,7 +38,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::command_error::{CommandError, TargetError};
 use crate::objects::{ObjectCommand, ObjectSpec};
-use crate::{SceneError, World};
+use crate::{SceneError, TargetName, World};
 
 /// What a command does.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -228,7 +228,7 @@ fn validate_one(command: &Command) -> Result<(), (String, String)> {
 
 /// The collider called `name`: a registered object, or `character/segment`.
 pub(crate) fn resolve_target(world: &World, name: &str) -> Result<GraspTarget, TargetError> {
-    let collider = if let Some((character, segment)) = name.split_once('/') {
+    let collider = if let TargetName::Segment { character, segment } = TargetName::parse(name) {
         let c = world
             .character(character)
             .ok_or_else(|| TargetError::NoCharacter {

@@ -5,72 +5,6 @@ use kdcap_kd::{DampingMode, Gains, ServoMode};
 use kdcap_physics::Side;
 use kdcap_scene::ObjectCommand;
 
-/// A hand, for grasps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Hand {
-    /// The left hand.
-    Left,
-    /// The right hand.
-    Right,
-}
-
-impl Hand {
-    /// Both hands, left first (the order of `CharacterView::hands`).
-    pub const BOTH: [Self; 2] = [Self::Left, Self::Right];
-
-    /// 0 for the left hand, 1 for the right.
-    pub fn index(self) -> usize {
-        match self {
-            Self::Left => 0,
-            Self::Right => 1,
-        }
-    }
-
-    /// `"left"` or `"right"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Left => "left",
-            Self::Right => "right",
-        }
-    }
-
-    /// The side of the body, as the physics and contact crates name it.
-    pub fn side(self) -> Side {
-        match self {
-            Self::Left => Side::Left,
-            Self::Right => Side::Right,
-        }
-    }
-}
-
-/// A grasp's strength: soft (a spring) or hard (a fixed joint).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum GraspKind {
-    /// A spring between hand and object.
-    #[default]
-    Soft,
-    /// A rigid joint between hand and object.
-    Hard,
-}
-
-impl GraspKind {
-    /// The contact crate's grasp mode.
-    pub fn mode(self) -> GraspMode {
-        match self {
-            Self::Soft => GraspMode::Soft,
-            Self::Hard => GraspMode::Hard,
-        }
-    }
-
-    /// The kind of a contact crate grasp mode.
-    pub fn of(mode: GraspMode) -> Self {
-        match mode {
-            GraspMode::Soft => Self::Soft,
-            GraspMode::Hard => Self::Hard,
-        }
-    }
-}
-
 /// What to do with a performance source's transport.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TransportCommand {
@@ -146,9 +80,9 @@ pub enum SimCommand {
         /// Character index.
         character: usize,
         /// Which hand.
-        hand: Hand,
+        hand: Side,
         /// Soft or hard.
-        kind: GraspKind,
+        kind: GraspMode,
         /// An object's name or `character/segment`.
         target: String,
     },
@@ -157,7 +91,7 @@ pub enum SimCommand {
         /// Character index.
         character: usize,
         /// Which hand.
-        hand: Hand,
+        hand: Side,
     },
     /// A scene object command (move, add, remove, buoyancy, drive, thrust, car), applied
     /// through the scene's own command path.

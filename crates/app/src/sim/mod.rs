@@ -15,7 +15,7 @@ mod thread;
 mod transport;
 mod world_view;
 
-pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
+pub use command::{SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
 pub use plot_history::{PlotHistory, SAMPLE_S, SharedPlots};

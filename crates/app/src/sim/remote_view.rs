@@ -106,7 +106,7 @@ impl SimWorld for RemoteView {
         self.time_s
     }
 
-    fn step(&mut self, _session_now_s: f64) -> StepTiming {
+    fn step(&mut self) -> StepTiming {
         while let Ok(datagram) = self.states.try_recv() {
             match datagram {
                 Datagram::State(state) => self.receive_state(state),
@@ -207,7 +207,7 @@ mod tests {
         let mut rebuilt = at(12, Vec3::new(9.0, 1.0, 0.0));
         rebuilt.segments.push(rebuilt.segments[0]);
         tx.send(Datagram::State(rebuilt)).unwrap();
-        view.step(0.0);
+        view.step();
         let mut snap = Snapshot::default();
         view.fill_snapshot(&mut snap);
         assert_eq!(snap.sim_time_s, 8.0 / 480.0);
@@ -257,7 +257,7 @@ mod tests {
         let mut bad = pose(0.0);
         bad.origin_m.x = f32::NAN;
         tx.send(objects(16, 0, 2, vec![bad])).unwrap(); // not finite
-        view.step(0.0);
+        view.step();
         let mut snap = Snapshot::default();
         view.fill_snapshot(&mut snap);
         let shown: Vec<_> = snap

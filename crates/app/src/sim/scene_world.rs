@@ -150,7 +150,7 @@ impl SimWorld for SceneSim {
         self.world.time_s()
     }
 
-    fn step(&mut self, _session_now_s: f64) -> StepTiming {
+    fn step(&mut self) -> StepTiming {
         let start = Instant::now();
         let (controller_s, physics_s) = self
             .world
@@ -228,14 +228,14 @@ impl SimWorld for SceneSim {
                 ref target,
             } => {
                 let command = Command::Grasp {
-                    hand: hand.side(),
+                    hand,
                     target: target.clone(),
-                    mode: kind.mode(),
+                    mode: kind,
                 };
                 self.scene_command(character, command)?;
             }
             SimCommand::GraspStop { character, hand } => {
-                self.scene_command(character, Command::Release { hand: hand.side() })?;
+                self.scene_command(character, Command::Release { hand })?;
             }
             SimCommand::Object(ref object) => {
                 self.apply_scene_command(String::new(), Command::Object(object.clone()))?;

@@ -10,11 +10,11 @@
 use std::sync::{Arc, Mutex, PoisonError};
 
 use glam::{Quat, Vec3};
+use kdcap_contact::GraspMode;
 use kdcap_kd::{DampingMode, Gains, LimbClass, ServoMode};
 use kdcap_scene::SampleRejections;
 use kdcap_scene::objects::Controls;
 
-use super::command::GraspKind;
 use super::skins::CharacterSkin;
 
 /// One rigid body of a character, as drawn.
@@ -109,7 +109,7 @@ pub struct HandView {
     /// Whether the character has this hand.
     pub exists: bool,
     /// What the hand holds (the target's name) and how.
-    pub holding: Option<(String, GraspKind)>,
+    pub holding: Option<(String, GraspMode)>,
     /// The grasp's hand point and target point, world metres.
     pub anchors: Option<[Vec3; 2]>,
 }

@@ -29,9 +29,9 @@ pub trait SimWorld: Send + 'static {
     fn dt_s(&self) -> f64;
     /// Simulated time now, seconds.
     fn sim_time_s(&self) -> f64;
-    /// Runs one step. Live sources are polled with `session_now_s`, the session clock (seconds
-    /// since the simulation thread started), which their samples' capture times are read in.
-    fn step(&mut self, session_now_s: f64) -> StepTiming;
+    /// Runs one step. Sources are polled at the world's simulated time: the thread's pacing
+    /// keeps that in step with the wall clock, so nothing here reads the session clock.
+    fn step(&mut self) -> StepTiming;
     /// Applies one operator command; the error says why it was refused.
     fn apply(&mut self, command: &SimCommand) -> Result<(), String>;
     /// Writes the world's state into `out` (everything but `out.stats`' timing and latency
@@ -223,7 +223,7 @@ impl<W: SimWorld> Runner<W> {
                         command,
                     });
                 }
-                let timing = self.world.step(self.now_s());
+                let timing = self.world.step();
                 steps += 1;
                 pacer.ran(1);
                 // Reuse the snapshot published two steps ago; cloned only if the UI still
@@ -317,7 +317,7 @@ mod tests {
         fn sim_time_s(&self) -> f64 {
             self.steps as f64 * self.dt
         }
-        fn step(&mut self, _session_now_s: f64) -> StepTiming {
+        fn step(&mut self) -> StepTiming {
             self.steps += 1;
             StepTiming::default()
         }

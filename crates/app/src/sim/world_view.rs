@@ -5,14 +5,12 @@
 use std::fmt::Write as _;
 
 use glam::Vec3;
-use kdcap_contact::{ColliderRegistry, Grasps};
+use kdcap_contact::Grasps;
 use kdcap_kd::limb_class;
-use kdcap_physics::rapier3d::prelude::ColliderHandle;
-use kdcap_physics::{PhysicsWorld, SegmentKind, SegmentState};
+use kdcap_physics::{PhysicsWorld, SegmentState, Side};
 use kdcap_scene::objects::ShapeSpec;
 use kdcap_scene::{DrivenCharacter, World};
 
-use super::command::{GraspKind, Hand};
 use super::snapshot::{
     BodyView, CharacterView, ContactView, GraspTargetView, HandView, ObjectShape, ObjectView,
     Snapshot,
@@ -31,18 +29,6 @@ pub fn fill_world_view(world: &World, out: &mut Snapshot) {
         fill_balance(c, view);
         fill_grasps(world, i, view);
     }
-}
-
-/// The collider of the registered object number `id`, with its name (`None` past the last;
-/// a removed object has an empty name).
-fn object(registry: &ColliderRegistry, id: usize) -> Option<(&str, Option<ColliderHandle>)> {
-    let name = registry.object_name(id)?;
-    let collider = if name.is_empty() {
-        None
-    } else {
-        registry.object_collider(name)
-    };
-    Some((name, collider))
 }
 
 /// The scene's objects: pose, current shape, controls, rope.
@@ -231,13 +217,9 @@ fn fill_grasps(world: &World, index: usize, view: &mut CharacterView) {
     let c = &world.characters[index];
     let grasps = &c.contacts.grasps;
     view.grasp_reach_m = grasps.settings.reach_m;
-    for hand in Hand::BOTH {
+    for hand in Side::BOTH {
         let out = &mut view.hands[hand.index()];
-        let kind = match hand {
-            Hand::Left => SegmentKind::LeftHand,
-            Hand::Right => SegmentKind::RightHand,
-        };
-        out.exists = c.character.spec().find(kind).is_some();
+        out.exists = c.character.spec().find(hand.hand()).is_some();
         fill_hand(grasps, &world.physics, hand, out);
     }
     let mut n = 0;
@@ -249,43 +231,20 @@ fn fill_grasps(world: &World, index: usize, view: &mut CharacterView) {
         target.name.clear();
         // Writing into a String cannot fail.
         let _ = target.name.write_fmt(name);
-        for hand in Hand::BOTH {
+        for hand in Side::BOTH {
             target.distance_m[hand.index()] =
-                Grasps::reach_distance_m(&world.physics, &c.character, hand.side(), collider);
+                Grasps::reach_distance_m(&world.physics, &c.character, hand, collider);
         }
         n += 1;
     };
-    for id in 0.. {
-        let Some((name, collider)) = object(&world.registry, id) else {
-            break;
-        };
-        if let Some(collider) = collider {
-            add(view, format_args!("{name}"), collider);
-        }
-    }
-    for (j, other) in world.characters.iter().enumerate() {
-        if j == index {
-            continue;
-        }
-        for (segment, collider) in other
-            .character
-            .spec()
-            .segments
-            .iter()
-            .zip(other.character.colliders())
-        {
-            add(
-                view,
-                format_args!("{}/{}", other.name, segment.kind.name()),
-                *collider,
-            );
-        }
-    }
+    world.for_each_grasp_target(index, |name, collider| {
+        add(view, format_args!("{name}"), collider);
+    });
     view.grasp_targets.truncate(n);
 }
 
-fn fill_hand(grasps: &Grasps, physics: &PhysicsWorld, hand: Hand, out: &mut HandView) {
-    let Some(mode) = grasps.holding(hand.side()) else {
+fn fill_hand(grasps: &Grasps, physics: &PhysicsWorld, hand: Side, out: &mut HandView) {
+    let Some(mode) = grasps.holding(hand) else {
         out.holding = None;
         out.anchors = None;
         return;
@@ -301,11 +260,9 @@ fn fill_hand(grasps: &Grasps, physics: &PhysicsWorld, hand: Hand, out: &mut Hand
         Some((held_name, kind)) => {
             held_name.clear();
             held_name.push_str(name);
-            *kind = GraspKind::of(mode);
+            *kind = mode;
         }
-        None => out.holding = Some((name.to_owned(), GraspKind::of(mode))),
+        None => out.holding = Some((name.to_owned(), mode)),
     }
-    out.anchors = grasps
-        .anchor_points_m(physics, hand.side())
-        .map(|(a, b)| [a, b]);
+    out.anchors = grasps.anchor_points_m(physics, hand).map(|(a, b)| [a, b]);
 }

@@ -3,17 +3,16 @@
 use egui::Ui;
 use kdcap_kd::{DampingMode, ServoMode};
 
-use kdcap_contact::GraspRefusal;
+use kdcap_contact::{GraspMode, GraspRefusal};
+use kdcap_physics::Side;
 
-use crate::sim::{
-    CharacterView, GraspKind, GraspTargetView, Hand, SimCommand, Snapshot, TransportCommand,
-};
+use crate::sim::{CharacterView, GraspTargetView, SimCommand, Snapshot, TransportCommand};
 
 /// UI-side choices of the grasp rows (what to grasp, soft or hard), per hand.
 #[derive(Debug, Clone, Default)]
 pub struct GraspChoice {
     /// Soft or hard.
-    pub kind: GraspKind,
+    pub kind: GraspMode,
     /// The target's name; `None`: whatever is nearest the hand.
     pub target: Option<String>,
 }
@@ -58,7 +57,7 @@ pub fn modes(ui: &mut Ui, index: usize, character: &CharacterView, out: &mut Vec
 /// The target `choice` names for `hand` now: the chosen one, or the one nearest the hand.
 pub fn chosen_target<'a>(
     character: &'a CharacterView,
-    hand: Hand,
+    hand: Side,
     choice: &GraspChoice,
 ) -> Option<&'a GraspTargetView> {
     let targets = &character.grasp_targets;
@@ -78,7 +77,7 @@ pub fn chosen_target<'a>(
 pub fn grasp_blocker(
     snap: &Snapshot,
     character: usize,
-    hand: Hand,
+    hand: Side,
     choice: &GraspChoice,
 ) -> Option<String> {
     let Some(c) = snap.characters.get(character) else {
@@ -123,7 +122,7 @@ pub fn grasp_blocker(
 pub fn grasp_toggle(
     snap: &Snapshot,
     character: usize,
-    hand: Hand,
+    hand: Side,
     choice: &GraspChoice,
 ) -> Option<SimCommand> {
     let c = snap.characters.get(character)?;
@@ -157,11 +156,11 @@ pub fn grasps(
         "Reach: {:.0} mm between the hand's and the target's surfaces.",
         c.grasp_reach_m * 1e3
     ));
-    for (hand, choice) in Hand::BOTH.into_iter().zip(choices.iter_mut()) {
+    for (hand, choice) in Side::BOTH.into_iter().zip(choices.iter_mut()) {
         let name = hand.name();
         let key = match hand {
-            Hand::Left => "G",
-            Hand::Right => "H",
+            Side::Left => "G",
+            Side::Right => "H",
         };
         let distance = |t: &GraspTargetView| {
             t.distance_m[hand.index()].map_or_else(String::new, |d| format!(" ({d:.2} m)"))
@@ -176,12 +175,12 @@ pub fn grasps(
             // release; otherwise it is the choice for the next grasp.
             if let Some(kind) = held_kind {
                 ui.add_enabled_ui(false, |ui| {
-                    let _ = ui.radio(kind == GraspKind::Soft, "soft");
-                    let _ = ui.radio(kind == GraspKind::Hard, "hard");
+                    let _ = ui.radio(kind == GraspMode::Soft, "soft");
+                    let _ = ui.radio(kind == GraspMode::Hard, "hard");
                 });
             } else {
-                ui.radio_value(&mut choice.kind, GraspKind::Soft, "soft");
-                ui.radio_value(&mut choice.kind, GraspKind::Hard, "hard");
+                ui.radio_value(&mut choice.kind, GraspMode::Soft, "soft");
+                ui.radio_value(&mut choice.kind, GraspMode::Hard, "hard");
             }
             let selected = match (&choice.target, chosen_target(c, hand, choice)) {
                 (None, Some(t)) => format!("nearest: {}{}", t.name, distance(t)),
@@ -227,10 +226,7 @@ pub fn grasps(
         });
         match (holding, blocker) {
             (Some((target, kind)), _) => {
-                let kind = match kind {
-                    GraspKind::Soft => "soft",
-                    GraspKind::Hard => "hard",
-                };
+                let kind = kind.name();
                 ui.label(format!("The {name} hand holds {target} ({kind})."));
             }
             (None, Some(why)) => {

@@ -9,7 +9,9 @@ use super::objects_panel::ObjectsPanel;
 
 use super::shortcuts::{self, Shortcut};
 use super::{body_map, status};
-use crate::sim::{Hand, LatencySummary, SharedPlots, SimCommand, Snapshot};
+use kdcap_physics::Side;
+
+use crate::sim::{LatencySummary, SharedPlots, SimCommand, Snapshot};
 
 /// The panel's tabs: each holds a few sections that fit the window, so every control is one
 /// click away.
@@ -161,9 +163,9 @@ impl OperatorPanel {
                 }
                 Shortcut::GraspLeft | Shortcut::GraspRight => {
                     let (hand, choice) = if shortcut == Shortcut::GraspLeft {
-                        (Hand::Left, &self.grasp[0])
+                        (Side::Left, &self.grasp[0])
                     } else {
-                        (Hand::Right, &self.grasp[1])
+                        (Side::Right, &self.grasp[1])
                     };
                     out.extend(controls::grasp_toggle(snap, character, hand, choice));
                 }
