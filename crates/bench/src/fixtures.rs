@@ -120,7 +120,6 @@ impl StandingCharacter {
 pub struct SceneFixture {
     /// The simulation.
     pub world: World,
-    nan_met: Vec<bool>,
 }
 
 impl SceneFixture {
@@ -139,10 +138,7 @@ impl SceneFixture {
             .collect();
         let world = World::from_scene(&scene, &RunOptions::default())
             .map_err(|e| BenchError::Build(e.to_string()))?;
-        let mut fixture = Self {
-            nan_met: Vec::with_capacity(characters),
-            world,
-        };
+        let mut fixture = Self { world };
         for _ in 0..SETTLE_STEPS {
             fixture.step();
         }
@@ -152,7 +148,7 @@ impl SceneFixture {
     /// One step of the whole simulation: sources, target conditioning, KD controller, physics,
     /// metrics.
     pub fn step(&mut self) {
-        self.world.step_timed(&mut self.nan_met, &mut || 0.0);
+        self.world.step();
     }
 
     /// One 120 Hz mocap frame: all its physics substeps.

@@ -86,14 +86,13 @@ fn kd_controller_step_allocates_nothing() {
 /// it; observe: metrics, contacts, balance), and the number of steps whose control part
 /// allocated.
 fn scene_step_allocations(fixture: &mut kdcap_bench::SceneFixture) -> ([u64; 3], u64) {
-    let mut nan_met = Vec::with_capacity(4);
     let mut parts = [0_u64; 3];
     let mut allocating_control_steps = 0;
     for _ in 0..STEPS {
         let mut marks = [0_u64; 2];
         let mut calls = 0;
         let start = ALLOCATIONS.load(Ordering::Relaxed);
-        fixture.world.step_timed(&mut nan_met, &mut || {
+        fixture.world.step_timed(&mut || {
             // Called before the control part, before the physics step and after it.
             if calls > 0 {
                 marks[calls - 1] = ALLOCATIONS.load(Ordering::Relaxed);

@@ -72,4 +72,4 @@ pub use runner::{
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source, open_source_with};
 pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
-pub use world::{RunOptions, SourceOverride, World, open_scene_sources};
+pub use world::{RunOptions, SourceOverride, StepTiming, World, open_scene_sources};

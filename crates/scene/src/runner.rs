@@ -142,7 +142,6 @@ pub fn run_world_observed(
     let dt = world.dt_s();
     let steps = (seconds / dt).round().max(0.0) as u64;
     let mut times = StepTimes::new();
-    let mut nan_met = Vec::with_capacity(world.characters.len());
     let mut clock = monotonic_now_s;
     let start = monotonic_now_s();
     for _ in 0..steps {
@@ -152,8 +151,8 @@ pub fn run_world_observed(
             observer.command_applied(world, c);
         }
         observer.between_steps(world);
-        let (controller_s, physics_s) = world.step_timed(&mut nan_met, &mut clock);
-        times.push(controller_s * 1e6, physics_s * 1e6);
+        let timing = world.step_timed(&mut clock);
+        times.push(timing.controller_us, timing.physics_us);
         observer.stepped(world);
     }
     let wall_seconds = monotonic_now_s() - start;

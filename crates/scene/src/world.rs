@@ -124,6 +124,19 @@ pub struct World {
     pub(crate) scripted: crate::scripted::ScriptedCommands,
     external_forces: Vec<(usize, usize, Vec3)>,
     longest_source_s: f64,
+    /// Per character, whether this step's control met a non-finite value (kept between the
+    /// control and the observe parts of a step, reused so a step does not allocate).
+    nan_met: Vec<bool>,
+}
+
+/// How long the two timed parts of one [`World::step_timed`] took, microseconds, by the
+/// clock the caller gave.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepTiming {
+    /// Sources, target conditioning, KD controller and the object drives.
+    pub controller_us: f64,
+    /// The joint friction and rapier's step.
+    pub physics_us: f64,
 }
 
 impl std::fmt::Debug for World {
@@ -187,6 +200,7 @@ impl World {
         }
         let objects =
             crate::objects::SceneObjects::build_scene(scene, &mut physics, &mut registry)?;
+        let nan_met = Vec::with_capacity(characters.len());
         let mut world = Self {
             physics,
             characters,
@@ -195,6 +209,7 @@ impl World {
             scripted: crate::scripted::ScriptedCommands::default(),
             external_forces: Vec::new(),
             longest_source_s,
+            nan_met,
         };
         world.scripted = crate::scripted::ScriptedCommands::checked(scene, &world)?;
         Ok(world)
@@ -234,13 +249,13 @@ impl World {
     /// One controller pass over all characters for the step ending at `now + dt`
     /// (targets from the sources polled at that time); returns per character whether a
     /// non-finite value was met.
-    fn control(&mut self, nan_met: &mut Vec<bool>) {
+    fn control(&mut self) {
         let t_next = self.time_s() + self.dt_s();
-        nan_met.clear();
+        self.nan_met.clear();
         for c in &mut self.characters {
             let bad_sample = c.update_targets(t_next);
             let bad_output = c.control(&mut self.physics);
-            nan_met.push(bad_sample || bad_output);
+            self.nan_met.push(bad_sample || bad_output);
         }
         for (ci, segment, force) in self.external_forces.drain(..) {
             let handle = self
@@ -253,9 +268,9 @@ impl World {
         }
     }
 
-    fn observe(&mut self, nan_met: &[bool]) {
+    fn observe(&mut self) {
         let now = self.time_s();
-        for (c, nan) in self.characters.iter_mut().zip(nan_met) {
+        for (c, nan) in self.characters.iter_mut().zip(&self.nan_met) {
             c.observe(&mut self.physics, now, *nan);
             c.observe_contacts(&self.physics, &self.registry);
         }
@@ -264,20 +279,15 @@ impl World {
 
     /// Advances the simulation by one physics step: sources, controller, physics, metrics.
     pub fn step(&mut self) {
-        let mut nan_met = Vec::with_capacity(self.characters.len());
-        self.step_timed(&mut nan_met, &mut || 0.0);
+        self.step_timed(&mut || 0.0);
     }
 
     /// [`World::step`], reading `clock` (seconds) around the controller and the physics
     /// parts; returns their durations. The clock only measures, it never drives anything.
-    pub fn step_timed(
-        &mut self,
-        nan_met: &mut Vec<bool>,
-        clock: &mut dyn FnMut() -> f64,
-    ) -> (f64, f64) {
+    pub fn step_timed(&mut self, clock: &mut dyn FnMut() -> f64) -> StepTiming {
         let t0 = clock();
         self.apply_scripted_commands();
-        self.control(nan_met);
+        self.control();
         let dt_s = self.physics.dt_s();
         self.objects
             .drive(&mut self.physics, &self.characters, dt_s);
@@ -287,8 +297,11 @@ impl World {
         }
         self.physics.step();
         let t2 = clock();
-        self.observe(nan_met);
-        (t1 - t0, t2 - t1)
+        self.observe();
+        StepTiming {
+            controller_us: (t1 - t0) * 1e6,
+            physics_us: (t2 - t1) * 1e6,
+        }
     }
 
     /// Hex hash of the simulation state (bit patterns of every body's pose and velocities).

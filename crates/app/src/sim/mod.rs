@@ -27,6 +27,6 @@ pub use snapshot::{
     SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,
 };
 pub use take_session::TakeConfig;
-pub use thread::{SimHandle, SimOptions, SimWorld, StepTiming};
+pub use thread::{SimHandle, SimOptions, SimWorld};
 pub use transport::{TransportSource, TransportState};
 pub use world_view::fill_world_view;

@@ -9,9 +9,9 @@ use std::sync::mpsc::Receiver;
 use glam::Vec3;
 use kdcap_net::control::Welcome;
 use kdcap_net::datagram::{Datagram, ObjectsDatagram, SegmentPose, StateDatagram};
-use kdcap_scene::{RunOptions, Scene, SceneError, World};
+use kdcap_scene::{RunOptions, Scene, SceneError, StepTiming, World};
 
-use super::{SimCommand, SimWorld, SkinSet, Snapshot, StepTiming, fill_world_view};
+use super::{SimCommand, SimWorld, SkinSet, Snapshot, fill_world_view};
 
 /// A [`SimWorld`] that shows the received states instead of simulating.
 pub struct RemoteView {

@@ -5,13 +5,13 @@ use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
 use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton};
-use kdcap_scene::{Command, TimedCommand, World};
+use kdcap_scene::{Command, StepTiming, TimedCommand, World};
 
 use super::command::SimCommand;
 use super::skins::SkinSet;
 use super::snapshot::Snapshot;
 use super::take_session::{ActiveTake, TakeConfig};
-use super::thread::{SimWorld, StepTiming};
+use super::thread::SimWorld;
 use super::transport::{TransportSource, TransportState};
 use super::world_view::fill_world_view;
 
@@ -22,7 +22,6 @@ pub struct SceneSim {
     transports: Vec<Arc<Mutex<TransportState>>>,
     skins: SkinSet,
     timing: StepTiming,
-    nan_scratch: Vec<bool>,
     takes: Option<TakeConfig>,
     take: Option<ActiveTake>,
     /// What the last take did (where it went, or why it failed).
@@ -61,7 +60,6 @@ impl SceneSim {
             scene_name: scene_name.to_owned(),
             transports,
             timing: StepTiming::default(),
-            nan_scratch: Vec::new(),
             takes: None,
             take: None,
             take_message: None,
@@ -152,13 +150,7 @@ impl SimWorld for SceneSim {
 
     fn step(&mut self) -> StepTiming {
         let start = Instant::now();
-        let (controller_s, physics_s) = self
-            .world
-            .step_timed(&mut self.nan_scratch, &mut || start.elapsed().as_secs_f64());
-        self.timing = StepTiming {
-            controller_us: controller_s * 1e6,
-            physics_us: physics_s * 1e6,
-        };
+        self.timing = self.world.step_timed(&mut || start.elapsed().as_secs_f64());
         if let Some(take) = &mut self.take {
             take.stepped(
                 &self.world,

@@ -7,21 +7,14 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use kdcap_scene::StepTiming;
+
 use super::command::{SimCommand, TimedCommand};
 use super::latency::{LatencySummary, LatencyWindow};
 use super::pacer::Pacer;
 use super::plot_history::SharedPlots;
 use super::priority;
 use super::snapshot::{Snapshot, SnapshotSlot};
-
-/// Time one step's parts took.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct StepTiming {
-    /// The KD controller (state read-out and servos), microseconds.
-    pub controller_us: f64,
-    /// The physics step, microseconds.
-    pub physics_us: f64,
-}
 
 /// A simulation the thread can run: the scene's world behind the operator's commands.
 pub trait SimWorld: Send + 'static {
