@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use kdcap::sim::{Snapshot, fill_world_view};
-use kdcap_scene::{RunOptions, Scene, World, run_world};
+use kdcap_scene::{Run, RunOptions, Scene, World};
 
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -24,7 +24,7 @@ fn assert_no_non_finite(what: &str, text: &str) {
 fn snapshots_and_reports_stay_finite_through_injected_divergence() {
     let scene = Scene::load(&workspace().join("scenes/default.ron")).unwrap();
     let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
-    run_world(&mut world, 0.5);
+    Run::for_seconds(0.5).on(&mut world);
     let bodies = world.characters[0].character.bodies().to_vec();
     world.physics.rapier.bodies[bodies[3]].set_translation(Vec3::splat(f32::NAN), true);
     world.step();
@@ -32,12 +32,12 @@ fn snapshots_and_reports_stay_finite_through_injected_divergence() {
     fill_world_view(&world, &mut snap);
     assert_no_non_finite("the snapshot after a NaN", &format!("{snap:?}"));
     // Past the first event (a divergence within 0.1 s of a reset is the same event).
-    run_world(&mut world, 0.5);
+    Run::for_seconds(0.5).on(&mut world);
     world.physics.rapier.bodies[bodies[5]].set_linvel(Vec3::new(1e6, 0.0, 0.0), true);
     world.step();
     fill_world_view(&world, &mut snap);
     assert_no_non_finite("the snapshot after 1e6 m/s", &format!("{snap:?}"));
-    let report = run_world(&mut world, 0.5);
+    let report = Run::for_seconds(0.5).on(&mut world);
     assert_eq!(report.characters[0].watchdog_resets, 2);
     assert_no_non_finite("the report", &format!("{report:?}"));
     assert!(!report.to_json().contains("null,"), "{}", report.to_json());

@@ -8,7 +8,7 @@ use std::process::Command;
 
 use kdcap::sim::{Snapshot, fill_world_view};
 use kdcap::ui::screenshot::{ShotCamera, camera_for};
-use kdcap_scene::{CommandList, RunOptions, Scene, run_headless_keeping_world};
+use kdcap_scene::{CommandList, Run, RunOptions, Scene, prepare_headless};
 
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -50,8 +50,8 @@ fn the_default_scene_after_two_seconds_shows_the_character_standing_on_the_grid(
         seconds: Some(2.0),
         ..RunOptions::default()
     };
-    let (world, report) =
-        run_headless_keeping_world(&scene, &options, &CommandList::default()).unwrap();
+    let (mut world, seconds) = prepare_headless(&scene, &options, &CommandList::default()).unwrap();
+    let report = Run::for_seconds(seconds).on(&mut world);
     assert!(!report.characters[0].fell);
     let mut snap = Snapshot::default();
     fill_world_view(&world, &mut snap);

@@ -9,7 +9,7 @@ use std::path::Path;
 use criterion::{Criterion, criterion_group, criterion_main};
 use kdcap_kd::{ClassMultipliers, Gains, KdController};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
-use kdcap_scene::{RunOptions, Scene, World, run_world};
+use kdcap_scene::{Run, RunOptions, Scene, World};
 
 struct Standing {
     world: PhysicsWorld,
@@ -87,7 +87,7 @@ fn benches(c: &mut Criterion) {
     group.bench_function("default scene, 1 s simulated at dt 1/480", |b| {
         b.iter_batched(
             || World::from_scene(&scene, &RunOptions::default()).expect("the scene builds"),
-            |mut world| black_box(run_world(&mut world, 1.0).state_hash),
+            |mut world| black_box(Run::for_seconds(1.0).on(&mut world).state_hash),
             criterion::BatchSize::LargeInput,
         );
     });

@@ -65,9 +65,7 @@ pub use rebuild::Rebuilt;
 pub use report::{CharacterReport, Report, median};
 pub use root_modifiers::{ModifiedSource, RootModifierError, RootModifiers};
 pub use runner::{
-    RunObserver, StepTimes, WallClockPaced, prepare_headless, run_headless,
-    run_headless_keeping_world, run_headless_with_commands, run_world, run_world_observed,
-    run_world_paced, run_world_with_commands, world_report,
+    Run, RunObserver, StepTimes, WallClockPaced, prepare_headless, run_headless, world_report,
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source, open_source_with};

@@ -6,32 +6,12 @@ use kdcap_mocap::monotonic_now_s;
 use crate::binned_median::BinnedMedian;
 use crate::{CommandList, Report, RunOptions, Scene, SceneError, TimedCommand, World};
 
-/// Builds `scene` with `options` and runs it headless; see [`run_world`].
+/// Builds `scene` with `options` and runs it headless for `options.seconds` (else the
+/// longest source), without commands.
 pub fn run_headless(scene: &Scene, options: &RunOptions) -> Result<Report, SceneError> {
     let mut world = World::from_scene(scene, options)?;
     let seconds = options.seconds.unwrap_or_else(|| world.longest_source_s());
-    Ok(run_world(&mut world, seconds))
-}
-
-/// [`run_headless`] with timed `commands` (checked against the scene before the run).
-pub fn run_headless_with_commands(
-    scene: &Scene,
-    options: &RunOptions,
-    commands: &CommandList,
-) -> Result<Report, SceneError> {
-    run_headless_keeping_world(scene, options, commands).map(|(_, report)| report)
-}
-
-/// [`run_headless_with_commands`], also handing back the world as the run left it (for a
-/// screenshot of the final frame, say).
-pub fn run_headless_keeping_world(
-    scene: &Scene,
-    options: &RunOptions,
-    commands: &CommandList,
-) -> Result<(World, Report), SceneError> {
-    let (mut world, seconds) = prepare_headless(scene, options, commands)?;
-    let report = run_world_with_commands(&mut world, seconds, commands);
-    Ok((world, report))
+    Ok(Run::for_seconds(seconds).on(&mut world))
 }
 
 /// The world a headless run of `scene` with `commands` starts from (the commands checked
@@ -47,14 +27,80 @@ pub fn prepare_headless(
     Ok((world, seconds))
 }
 
-/// Steps `world` for `seconds` of simulated time (rounded to whole steps) and reports.
-pub fn run_world(world: &mut World, seconds: f64) -> Report {
-    run_world_with_commands(world, seconds, &CommandList::default())
+/// One run of a world: how long, which timed commands, who watches it, whether it follows
+/// the wall clock. The one way every caller steps a world for a stretch of time:
+///
+/// ```no_run
+/// # fn f(world: &mut kdcap_scene::World, commands: &kdcap_scene::CommandList) {
+/// use kdcap_scene::Run;
+/// let report = Run::for_seconds(2.0).commands(commands).on(world);
+/// # }
+/// ```
+pub struct Run<'a> {
+    /// Simulated seconds (rounded to whole steps).
+    pub seconds: f64,
+    /// Applied in order, each at the first step boundary at or after its time.
+    pub commands: &'a [TimedCommand],
+    /// Told of every applied command and every step; may edit the world between steps.
+    pub observer: Option<&'a mut dyn RunObserver>,
+    /// Whether each step waits for the wall clock to reach its simulated time (a run with a
+    /// live source, see [`WallClockPaced`]).
+    pub paced: bool,
 }
 
-/// [`run_world`], applying each of `commands` at the first step boundary at or after its time.
-pub fn run_world_with_commands(world: &mut World, seconds: f64, commands: &CommandList) -> Report {
-    run_world_observed(world, seconds, commands, &mut ())
+impl<'a> Run<'a> {
+    /// A run of `seconds` without commands or observer, as fast as it goes.
+    pub fn for_seconds(seconds: f64) -> Self {
+        Self {
+            seconds,
+            commands: &[],
+            observer: None,
+            paced: false,
+        }
+    }
+
+    /// The same run applying `commands`.
+    #[must_use]
+    pub fn commands(self, commands: &'a CommandList) -> Self {
+        Self {
+            commands: &commands.commands,
+            ..self
+        }
+    }
+
+    /// The same run told to `observer`.
+    #[must_use]
+    pub fn observer(self, observer: &'a mut dyn RunObserver) -> Self {
+        Self {
+            observer: Some(observer),
+            ..self
+        }
+    }
+
+    /// The same run, paced to the wall clock when `paced`.
+    #[must_use]
+    pub fn paced(self, paced: bool) -> Self {
+        Self { paced, ..self }
+    }
+
+    /// Steps `world` through the run and reports on it.
+    pub fn on(self, world: &mut World) -> Report {
+        let mut nothing = ();
+        let observer: &mut dyn RunObserver = match self.observer {
+            Some(o) => o,
+            None => &mut nothing,
+        };
+        if self.paced {
+            run_observed(
+                world,
+                self.seconds,
+                self.commands,
+                &mut WallClockPaced::new(observer),
+            )
+        } else {
+            run_observed(world, self.seconds, self.commands, observer)
+        }
+    }
 }
 
 /// Sees a run as it happens (a take recorder): every command as it is applied and the world
@@ -116,29 +162,14 @@ impl RunObserver for WallClockPaced<'_> {
     }
 }
 
-/// [`run_world_observed`], paced to the wall clock when `live` (see [`WallClockPaced`]).
-pub fn run_world_paced(
+/// The one command loop: `commands` applied with half a step of tolerance, `observer` told.
+fn run_observed(
     world: &mut World,
     seconds: f64,
-    commands: &CommandList,
-    observer: &mut dyn RunObserver,
-    live: bool,
-) -> Report {
-    if live {
-        run_world_observed(world, seconds, commands, &mut WallClockPaced::new(observer))
-    } else {
-        run_world_observed(world, seconds, commands, observer)
-    }
-}
-
-/// [`run_world_with_commands`], telling `observer` of every applied command and every step.
-pub fn run_world_observed(
-    world: &mut World,
-    seconds: f64,
-    commands: &CommandList,
+    commands: &[TimedCommand],
     observer: &mut dyn RunObserver,
 ) -> Report {
-    let mut pending = commands.commands.iter().peekable();
+    let mut pending = commands.iter().peekable();
     let dt = world.dt_s();
     let steps = (seconds / dt).round().max(0.0) as u64;
     let mut times = StepTimes::new();

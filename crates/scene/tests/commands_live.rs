@@ -12,8 +12,7 @@ use kdcap_kd::{DampingMode, ServoMode};
 use kdcap_physics::SegmentKind;
 use kdcap_physics::Targets;
 use kdcap_scene::{
-    Command, CommandError, CommandList, RunOptions, SceneError, TimedCommand, World,
-    run_world_with_commands,
+    Command, CommandError, CommandList, Run, RunOptions, SceneError, TimedCommand, World,
 };
 use kdcap_take::{ReplayChanges, replay_take, run_scene};
 
@@ -43,7 +42,7 @@ fn multiplier_and_mode_commands_apply_at_the_step_after_their_time() {
     // Just before 0.1 s nothing has changed.
     let mut before = actor_world();
     list.check(&before).unwrap();
-    run_world_with_commands(&mut before, 0.09, &list);
+    Run::for_seconds(0.09).commands(&list).on(&mut before);
     assert_eq!(multiplier(&before, SegmentKind::LeftFoot), 125.0);
     assert_eq!(multiplier(&before, SegmentKind::LeftShin), 25.0);
     let controller = &before.characters[0].controller;
@@ -51,7 +50,7 @@ fn multiplier_and_mode_commands_apply_at_the_step_after_their_time() {
     assert_eq!(controller.servo, ServoMode::Stable);
     // After 0.1 s: the foot, both shins and the modes are set; other segments keep theirs.
     let mut after = actor_world();
-    run_world_with_commands(&mut after, 0.11, &list);
+    Run::for_seconds(0.11).commands(&list).on(&mut after);
     assert_eq!(multiplier(&after, SegmentKind::LeftFoot), 50.0);
     assert_eq!(multiplier(&after, SegmentKind::RightFoot), 125.0);
     assert_eq!(multiplier(&after, SegmentKind::LeftShin), 10.0);
@@ -62,7 +61,7 @@ fn multiplier_and_mode_commands_apply_at_the_step_after_their_time() {
     assert_eq!(controller.servo, ServoMode::Explicit);
     // After 0.2 s the paper's defaults are back.
     let mut reset = actor_world();
-    run_world_with_commands(&mut reset, 0.21, &list);
+    Run::for_seconds(0.21).commands(&list).on(&mut reset);
     assert_eq!(multiplier(&reset, SegmentKind::LeftFoot), 125.0);
     assert_eq!(multiplier(&reset, SegmentKind::LeftShin), 25.0);
 }

@@ -9,7 +9,7 @@ use glam::Vec3;
 use kdcap_contact::GraspMode;
 use kdcap_physics::SegmentKind;
 use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
-use kdcap_scene::{CommandList, SceneError, run_world_with_commands};
+use kdcap_scene::{CommandList, Run, SceneError};
 
 use support::actor_world;
 
@@ -47,7 +47,7 @@ fn report_has_support_and_grasp_figures_and_commands_apply_on_time() {
     )
     .unwrap();
     commands.check(&world).unwrap();
-    let report = run_world_with_commands(&mut world, 0.5, &commands);
+    let report = Run::for_seconds(0.5).commands(&commands).on(&mut world);
     let c = &report.characters[0];
     println!("{}", report.to_json());
     assert!(c.support_area_m2_median > 0.0, "no support polygon");

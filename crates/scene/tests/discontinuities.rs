@@ -9,9 +9,7 @@ use std::path::Path;
 use glam::Vec3;
 use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton, testdata};
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance, Performer};
-use kdcap_scene::{
-    CommandList, OpenedSource, Report, RunObserver, RunOptions, Scene, World, run_world_observed,
-};
+use kdcap_scene::{OpenedSource, Report, Run, RunObserver, RunOptions, Scene, World};
 
 fn scene(name: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.ron"));
@@ -39,7 +37,7 @@ impl RunObserver for RootSteps {
 
 fn run_watching_root(world: &mut World, seconds: f64) -> (Report, f32) {
     let mut steps = RootSteps::default();
-    let report = run_world_observed(world, seconds, &CommandList::default(), &mut steps);
+    let report = Run::for_seconds(seconds).observer(&mut steps).on(world);
     (report, steps.largest_m)
 }
 

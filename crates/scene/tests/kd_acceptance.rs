@@ -13,7 +13,7 @@ use glam::Vec3;
 use kdcap_kd::{GainPreset, ServoMode};
 use kdcap_mocap::testdata::shared_data_files;
 use kdcap_physics::SegmentKind;
-use kdcap_scene::{Report, RunOptions, Scene, World, run_headless, run_world};
+use kdcap_scene::{Report, Run, RunOptions, Scene, World, run_headless};
 
 use support::workspace;
 
@@ -258,12 +258,12 @@ fn a_push_moves_the_chest_and_leaves_the_feet_planted() {
 fn kinematic_forces_off_let_it_fall_and_ramp_back_without_a_step() {
     let mut world = World::from_scene(&default_scene(), &RunOptions::default()).unwrap();
     let standing = world.characters[0].standing_pelvis_height_m();
-    run_world(&mut world, 0.5);
+    Run::for_seconds(0.5).on(&mut world);
     world.characters[0]
         .controller
         .blend
         .set_kinematic_enabled(false);
-    run_world(&mut world, 3.0);
+    Run::for_seconds(3.0).on(&mut world);
     let pelvis = world.characters[0].state().segments[0].com_m.y;
     assert!(
         world.characters[0].has_fallen(),

@@ -11,10 +11,7 @@ use std::path::Path;
 
 use glam::{Quat, Vec3};
 use kdcap_scene::objects::ObjectCommand;
-use kdcap_scene::{
-    Command, CommandList, RunOptions, Scene, SceneError, TimedCommand, World,
-    run_world_with_commands,
-};
+use kdcap_scene::{Command, CommandList, Run, RunOptions, Scene, SceneError, TimedCommand, World};
 
 use support::workspace;
 
@@ -35,7 +32,7 @@ fn world(objects: &str, commands: &str) -> World {
 }
 
 fn run(world: &mut World, seconds: f64) -> kdcap_scene::Report {
-    run_world_with_commands(world, seconds, &CommandList::default())
+    Run::for_seconds(seconds).on(world)
 }
 
 /// The names of the world's objects, in order.

@@ -9,7 +9,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::Path;
 use std::sync::atomic::{AtomicI64, Ordering};
 
-use kdcap_scene::{CommandList, RunObserver, RunOptions, Scene, World, limits, run_world_observed};
+use kdcap_scene::{Run, RunObserver, RunOptions, Scene, World, limits};
 
 struct Counting;
 
@@ -64,7 +64,9 @@ fn held_after_the_first_step(scene: &Scene, seconds: f64) -> i64 {
     let mut observer = FirstStep { live_bytes: None };
     let before = LIVE_BYTES.load(Ordering::Relaxed);
     let stopped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        run_world_observed(&mut world, seconds, &CommandList::default(), &mut observer)
+        Run::for_seconds(seconds)
+            .observer(&mut observer)
+            .on(&mut world)
     }));
     assert!(stopped.is_err(), "the observer stops the run");
     observer.live_bytes.unwrap() - before

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use kdcap_scene::{RunOptions, Scene, World, run_world};
+use kdcap_scene::{Run, RunOptions, Scene, World};
 
 #[test]
 fn the_inflated_balloon_lifts_the_character() {
@@ -11,7 +11,7 @@ fn the_inflated_balloon_lifts_the_character() {
     let scene = Scene::load(&path).unwrap();
     let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
     let standing = f64::from(world.characters[0].standing_pelvis_height_m());
-    let report = run_world(&mut world, 20.0);
+    let report = Run::for_seconds(20.0).on(&mut world);
     let actor = &report.characters[0];
     println!(
         "standing pelvis {standing:.3} m, max {:.3} m; grasps {:?}; objects {:?}",

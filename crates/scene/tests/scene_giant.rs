@@ -9,7 +9,7 @@ use std::path::Path;
 
 use kdcap_contact::GraspMode;
 use kdcap_physics::Side;
-use kdcap_scene::{Command, CommandList, Report, RunObserver, RunOptions, Scene, World};
+use kdcap_scene::{Command, Report, RunObserver, RunOptions, Scene, World};
 
 fn giant_scene() -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/giant.ron");
@@ -51,8 +51,9 @@ fn run(scene: &Scene) -> (Report, LiftWatch, f32) {
         all_finite: true,
         ..LiftWatch::default()
     };
-    let report =
-        kdcap_scene::run_world_observed(&mut world, 20.0, &CommandList::default(), &mut watch);
+    let report = kdcap_scene::Run::for_seconds(20.0)
+        .observer(&mut watch)
+        .on(&mut world);
     (report, watch, standing)
 }
 

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use glam::Vec3;
-use kdcap_scene::{RunOptions, Scene, World, run_world};
+use kdcap_scene::{Run, RunOptions, Scene, World};
 
 /// The board's heading: the yaw of its local +Z, degrees.
 fn heading_deg(world: &World) -> f32 {
@@ -41,7 +41,7 @@ fn the_board_flies_under_its_rider_and_follows_the_turn() {
             after_turn = Some(heading_deg(&world));
         }
     }
-    let report = run_world(&mut world, 0.0);
+    let report = Run::for_seconds(0.0).on(&mut world);
     let (before, after) = (before_turn.unwrap(), after_turn.unwrap());
     println!(
         "airborne {airborne_s:.2} s, board at most {farthest_m:.3} m from the pelvis, heading {before:.1}° → {after:.1}°; {:?}",

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use kdcap_physics::SegmentKind;
-use kdcap_scene::{RunOptions, Scene, World, run_world};
+use kdcap_scene::{Run, RunOptions, Scene, World};
 
 /// The simulated left and right hands after `seconds` of the default stand-in (which reaches
 /// out with its right hand to (-0.3, 1.35, 0.45) from 4 s to 7 s) with `root` modifiers.
@@ -15,7 +15,7 @@ fn hands_at(seconds: f64, root: &str) -> [Vec3; 2] {
     let text = format!("(characters: [(name: \"a\", source: StandIn(\"default\"), root: {root})])");
     let scene = Scene::parse(&text, Path::new("inline.ron"), Path::new(".")).unwrap();
     let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
-    let report = run_world(&mut world, seconds);
+    let report = Run::for_seconds(seconds).on(&mut world);
     let c = &report.characters[0];
     assert!(c.nan_events == 0 && !c.fell, "{root}: {c:?}");
     let a = world.character("a").unwrap();

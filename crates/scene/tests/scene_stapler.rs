@@ -27,7 +27,7 @@ fn run(scene: &Scene) -> (Report, f32) {
             hi = hi.max(a);
         }
     }
-    (kdcap_scene::run_world(&mut world, 0.0), hi - lo)
+    (kdcap_scene::Run::for_seconds(0.0).on(&mut world), hi - lo)
 }
 
 #[test]

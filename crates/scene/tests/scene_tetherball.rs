@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use kdcap_scene::{CommandList, Report, RunOptions, Scene, World, run_world_with_commands};
+use kdcap_scene::{CommandList, Report, Run, RunOptions, Scene, World};
 
 fn assert_finite(report: &Report) {
     for c in &report.characters {
@@ -26,7 +26,7 @@ fn the_swing_sends_the_ball_flying() {
     let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
     let none = CommandList::default();
     // The first swing starts at 2 s: until then the ball hangs against the pole.
-    let before = run_world_with_commands(&mut world, 1.9, &none);
+    let before = Run::for_seconds(1.9).commands(&none).on(&mut world);
     let ball = |r: &Report| r.objects.iter().find(|o| o.name == "ball").unwrap().clone();
     let still = ball(&before);
     println!("before the swing: {still:?}");
@@ -34,7 +34,7 @@ fn the_swing_sends_the_ball_flying() {
         still.max_speed_mps < 0.3,
         "the ball moved before the swing: {still:?}"
     );
-    let after = run_world_with_commands(&mut world, 18.1, &none);
+    let after = Run::for_seconds(18.1).commands(&none).on(&mut world);
     let hit = ball(&after);
     println!("after the swings: {hit:?}");
     assert_finite(&after);

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use kdcap_physics::SegmentKind;
-use kdcap_scene::{CommandList, Report, RunObserver, RunOptions, Scene, World};
+use kdcap_scene::{Report, RunObserver, RunOptions, Scene, World};
 
 const SECONDS: f64 = 20.0;
 /// The window at the end the displacement is averaged over, seconds.
@@ -84,8 +84,9 @@ fn run(scene: &Scene) -> (Report, HandWatch, Vec<(String, Vec3)>) {
         paths: vec![Vec::new(); world.characters.len()],
         all_finite: true,
     };
-    let report =
-        kdcap_scene::run_world_observed(&mut world, SECONDS, &CommandList::default(), &mut watch);
+    let report = kdcap_scene::Run::for_seconds(SECONDS)
+        .observer(&mut watch)
+        .on(&mut world);
     (report, watch, starts)
 }
 

@@ -11,7 +11,7 @@ use glam::Vec3;
 use kdcap_mocap::naming::{Convention, Side, joint_sides};
 use kdcap_performer::{DEFAULT_HEIGHT_M, Performance};
 use kdcap_physics::{BuildOptions, CharacterSpec, SegmentKind};
-use kdcap_scene::{CharacterReport, RunOptions, Scene, World, run_headless, run_world};
+use kdcap_scene::{CharacterReport, Run, RunOptions, Scene, World, run_headless};
 fn default_scene() -> Scene {
     Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron")).unwrap()
 }
@@ -132,7 +132,7 @@ fn a_character_pushed_over_while_the_performance_stands_fell() {
         ..RunOptions::default()
     };
     let mut world = World::from_scene(&default_scene(), &options).unwrap();
-    run_world(&mut world, 0.5);
+    Run::for_seconds(0.5).on(&mut world);
     // The kinematic servo alone would pull any body back onto its target: take it away, as a
     // strong push overpowering the servos would, and push.
     world.characters[0]
@@ -149,7 +149,7 @@ fn a_character_pushed_over_while_the_performance_stands_fell() {
         world.push(0, chest, Vec3::new(0.0, 0.0, 1500.0));
         world.step();
     }
-    let report = run_world(&mut world, 3.0);
+    let report = Run::for_seconds(3.0).on(&mut world);
     let c = &world.characters[0];
     assert!(
         c.has_fallen(),
@@ -242,7 +242,7 @@ fn a_kneeling_performance_is_followed_not_a_fall() {
             below_half_s += world.dt_s();
         }
     }
-    let report = run_world(&mut world, 0.0);
+    let report = Run::for_seconds(0.0).on(&mut world);
     let c = &report.characters[0];
     println!("kneel: pelvis {standing:.3} -> {lowest:.3} m, {below_half_s:.2} s below half; {c:?}");
     assert!(

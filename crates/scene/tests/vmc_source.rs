@@ -9,9 +9,7 @@ mod vmc;
 use std::net::UdpSocket;
 use std::path::Path;
 
-use kdcap_scene::{
-    CommandList, RunOptions, Scene, SourceOverride, SourceSpec, World, run_world_paced,
-};
+use kdcap_scene::{Run, RunOptions, Scene, SourceOverride, SourceSpec, World};
 
 fn free_port() -> u16 {
     UdpSocket::bind("127.0.0.1:0")
@@ -48,7 +46,7 @@ fn a_vmc_source_drives_the_character_on_the_humanoid_skeleton() {
     // On the wall clock, as a run with a live source is.
     let live = options.has_live_source(&scene);
     assert!(live);
-    run_world_paced(&mut world, 3.5, &CommandList::default(), &mut (), live);
+    Run::for_seconds(3.5).paced(live).on(&mut world);
     assert!(performer.wait().unwrap().success());
     let c = &world.characters[0];
     let report = c.report();

@@ -11,7 +11,7 @@ mod support;
 use glam::Vec3;
 use kdcap_kd::GainPreset;
 use kdcap_mocap::testdata::shared_data_files;
-use kdcap_scene::{Divergence, RunOptions, Scene, World, run_world};
+use kdcap_scene::{Divergence, Run, RunOptions, Scene, World};
 
 use support::workspace;
 
@@ -78,7 +78,7 @@ fn injected_divergence_is_reset_once(
         error < 0.1,
         "not tracking 1 s after the reset: {error} m (before: {settled_error} m)"
     );
-    let report = run_world(&mut world, 0.5);
+    let report = Run::for_seconds(0.5).on(&mut world);
     let r = &report.characters[0];
     assert_eq!(r.watchdog_resets, 1);
     let json = report.to_json();
@@ -142,7 +142,7 @@ fn an_energy_blow_up_below_the_speed_limit_is_reset() {
 #[test]
 fn the_default_scene_runs_twenty_seconds_without_a_reset() {
     let mut world = default_world();
-    let report = run_world(&mut world, 20.0);
+    let report = Run::for_seconds(20.0).on(&mut world);
     let r = &report.characters[0];
     assert_eq!(
         r.watchdog_resets,
@@ -173,7 +173,7 @@ fn every_preset_on_the_cmu_clips_runs_without_a_reset() {
             };
             let mut world = World::from_scene(&scene, &options).unwrap();
             let seconds = world.longest_source_s();
-            let report = run_world(&mut world, seconds);
+            let report = Run::for_seconds(seconds).on(&mut world);
             let r = &report.characters[0];
             assert_eq!(
                 r.watchdog_resets,

@@ -4,8 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use kdcap_scene::{
-    CommandList, OpenedSource, Report, RunOptions, Scene, World, open_scene_sources,
-    run_world_paced,
+    CommandList, OpenedSource, Report, Run, RunOptions, Scene, World, open_scene_sources,
 };
 
 use crate::integrity::{
@@ -248,7 +247,10 @@ fn run_with_sources(
     let seconds = seconds.unwrap_or_else(|| world.longest_source_s());
     setup.seconds = seconds;
     let Some(dir) = record else {
-        let report = run_world_paced(&mut world, seconds, commands, &mut (), live);
+        let report = Run::for_seconds(seconds)
+            .commands(commands)
+            .paced(live)
+            .on(&mut world);
         return Ok(RunOutcome {
             world,
             report,
@@ -258,7 +260,11 @@ fn run_with_sources(
     };
     let mut recorder = TakeRecorder::create(dir, &setup, &world)?;
     recorder.set_error_handler(on_error);
-    let report = run_world_paced(&mut world, seconds, commands, &mut recorder, live);
+    let report = Run::for_seconds(seconds)
+        .commands(commands)
+        .observer(&mut recorder)
+        .paced(live)
+        .on(&mut world);
     let start_timecode = recorder.start_timecode();
     let take = recorder.finish(&report);
     Ok(RunOutcome {

@@ -5,10 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use kdcap_scene::{
-    CommandList, RunObserver, RunOptions, Scene, TimedCommand, World, open_scene_sources,
-    run_world_observed,
-};
+use kdcap_scene::{Run, RunObserver, RunOptions, Scene, TimedCommand, World, open_scene_sources};
 use kdcap_take::{FLUSH_SIM_S, FRAMES_FIELD_DIGITS, TakeRecorder, TakeSetup};
 
 /// Forwards to the recorder and, every few steps, reads how far the BVH on disk reaches.
@@ -64,7 +61,7 @@ fn the_take_on_disk_lags_the_simulation_by_at_most_the_flush_interval() {
         worst_lag_s: 0.0,
         checks: 0,
     };
-    let report = run_world_observed(&mut world, 3.0, &CommandList::default(), &mut watch);
+    let report = Run::for_seconds(3.0).observer(&mut watch).on(&mut world);
     assert!(watch.checks > 100);
     // One flush interval, plus the frame and step in flight.
     let bound = FLUSH_SIM_S + 1.0 / 120.0 + world.dt_s();

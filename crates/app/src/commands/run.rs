@@ -11,8 +11,8 @@ use kdcap::ui::screenshot::{self, ShotCamera};
 use kdcap_kd::{DampingMode, GainPreset, Gains, ServoMode};
 use kdcap_net::ClientSource;
 use kdcap_scene::{
-    CommandList, PathRule, Report, RunObserver, RunOptions, Scene, SceneError, World,
-    prepare_headless, run_world_paced,
+    CommandList, PathRule, Report, Run, RunObserver, RunOptions, Scene, SceneError, World,
+    prepare_headless,
 };
 
 use super::default_scene::SceneSource;
@@ -233,7 +233,7 @@ impl RunObserver for StepProgress {
     }
 }
 
-/// Runs `scene` headless with `commands` (as `kdcap_scene::run_headless_keeping_world` does),
+/// Runs `scene` headless with `commands` (as `kdcap_scene::prepare_headless` and `kdcap_scene::Run` do),
 /// a progress bar on a terminal's stderr following the steps. A run with a live source (a
 /// `Udp`/`Vmc` scene source, `--source udp:`/`vmc:`) follows the wall clock: its receivers
 /// stamp samples on arrival, so the simulation may not run ahead of real time.
@@ -258,7 +258,11 @@ fn run_with_progress(
         tracing::info!("a live source: the run follows the wall clock");
     }
     let mut progress = StepProgress(progress::bar("simulating", steps, "steps"));
-    let report = run_world_paced(&mut world, seconds, commands, &mut progress, live);
+    let report = Run::for_seconds(seconds)
+        .commands(commands)
+        .observer(&mut progress)
+        .paced(live)
+        .on(&mut world);
     progress.0.finish_and_clear();
     tracing::debug!(
         wall_s = report.wall_seconds,

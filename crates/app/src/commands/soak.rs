@@ -13,8 +13,8 @@ use anyhow::Context as _;
 use clap::Args;
 use kdcap_kd::GainPreset;
 use kdcap_scene::{
-    FaultPlan, InjectedFaults, Report, RunOptions, SampleRejections, Scene, World, inject_faults,
-    open_scene_sources, run_world,
+    FaultPlan, InjectedFaults, Report, Run, RunOptions, SampleRejections, Scene, World,
+    inject_faults, open_scene_sources,
 };
 use serde::Serialize;
 
@@ -206,7 +206,7 @@ fn run_cycle(
         .map(|o| inject_faults(o, FaultPlan::default(), faults))
         .collect();
     let mut world = World::from_scene_with_sources(scene, &options, sources)?;
-    let report = run_world(&mut world, seconds);
+    let report = Run::for_seconds(seconds).on(&mut world);
     let finite = report_is_finite(&report) && world_is_finite(&world);
     Ok((report, finite))
 }

@@ -5,7 +5,7 @@ use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use kdcap_scene::{CommandList, Report, RunObserver, World, run_world_observed};
+use kdcap_scene::{Report, Run, RunObserver, World};
 
 use crate::datagram::{MAX_OBJECTS_PER_DATAGRAM, ObjectsDatagram, SegmentPose, StateDatagram};
 use crate::report::StepHash;
@@ -46,7 +46,9 @@ pub(crate) fn run_simulation(
         steps: 0,
         broadcaster: Broadcaster::default(),
     };
-    let report = run_world_observed(&mut world, seconds, &CommandList::default(), &mut pacer);
+    let report = Run::for_seconds(seconds)
+        .observer(&mut pacer)
+        .on(&mut world);
     SimOutcome {
         last_step_hash: (pacer.steps, world.physics.state_hash()),
         report,
