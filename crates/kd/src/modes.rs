@@ -7,17 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::KdError;
 
-/// How a PD servo is turned into a force for one physics step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ServoMode {
-    /// Implicit ("stable PD", Tan, Liu & Turk 2011): the force uses the state one step ahead,
-    /// stable at any gain for the step sizes we run.
-    #[default]
-    Stable,
-    /// The paper's explicit PD, evaluated on the current state; needs small steps at high gains.
-    Explicit,
-}
+/// How a PD servo is turned into a force for one physics step: the physics crate's servo
+/// form itself (`stable`, the default, or the paper's `explicit`), under the controller's name.
+pub use kdcap_physics::ServoForm as ServoMode;
 
 /// What the servos' damping term acts on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -30,16 +22,6 @@ pub enum DampingMode {
     Absolute,
 }
 
-impl ServoMode {
-    /// The name on the command line and in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Stable => "stable",
-            Self::Explicit => "explicit",
-        }
-    }
-}
-
 impl DampingMode {
     /// The name on the command line and in reports.
     pub fn name(self) -> &'static str {
@@ -50,31 +32,9 @@ impl DampingMode {
     }
 }
 
-impl fmt::Display for ServoMode {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
 impl fmt::Display for DampingMode {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
-    }
-}
-
-impl FromStr for ServoMode {
-    type Err = KdError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "stable" => Ok(Self::Stable),
-            "explicit" => Ok(Self::Explicit),
-            other => Err(KdError::UnknownMode {
-                field: "servo",
-                value: other.to_owned(),
-                expected: "stable or explicit",
-            }),
-        }
     }
 }
 

@@ -78,7 +78,9 @@ pub use damping::implicit_damping_torque;
 pub use inertia::{BodyMass, outboard_inertia_into};
 pub use mapping::{MappingError, SegmentMapping, StartJoints, detect_start_joints};
 pub use segment::{SegmentKind, Side, TOE_SHARE_OF_FOOT};
-pub use servo::{PdGains, ServoForm, joint_servo_acceleration, servo_acceleration};
+pub use servo::{
+    PdGains, ServoForm, UnknownServoForm, joint_servo_acceleration, servo_acceleration,
+};
 pub use shapes::SegmentShape;
 pub use spec::{BuildError, BuildOptions, CharacterSpec, SegmentSpec};
 pub use targets::{SegmentPoses, TargetVelocities, Targets, rotation_vector};

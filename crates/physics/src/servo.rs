@@ -8,8 +8,12 @@ use crate::targets::rotation_vector;
 use crate::{Character, PhysicsWorld};
 use glam::Quat;
 
-/// How a PD servo is integrated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+/// How a PD servo is integrated (`stable`/`explicit` in files and on the command line; the
+/// controller's servo mode is this same enum).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum ServoForm {
     /// `a = kp·e + dp·ė`: the paper's formulation; needs tiny steps at high gains.
     Explicit,
@@ -17,6 +21,39 @@ pub enum ServoForm {
     /// step, solved for the acceleration (unconditionally stable for one body).
     #[default]
     Stable,
+}
+
+impl ServoForm {
+    /// The name on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Stable => "stable",
+            Self::Explicit => "explicit",
+        }
+    }
+}
+
+impl std::fmt::Display for ServoForm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A servo form name that does not exist.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("servo mode `{0}` is unknown (expected stable or explicit)")]
+pub struct UnknownServoForm(pub String);
+
+impl std::str::FromStr for ServoForm {
+    type Err = UnknownServoForm;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "stable" => Ok(Self::Stable),
+            "explicit" => Ok(Self::Explicit),
+            other => Err(UnknownServoForm(other.to_owned())),
+        }
+    }
 }
 
 /// Mass- (or inertia-) normalised PD gains.

@@ -102,7 +102,8 @@ fn parse_preset(s: &str) -> Result<GainPreset, String> {
 }
 
 fn parse_servo(s: &str) -> Result<ServoMode, String> {
-    s.parse().map_err(|e: kdcap_kd::KdError| e.to_string())
+    s.parse()
+        .map_err(|e: kdcap_physics::UnknownServoForm| e.to_string())
 }
 
 fn parse_damping(s: &str) -> Result<DampingMode, String> {
