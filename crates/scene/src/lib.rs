@@ -24,6 +24,7 @@
 
 mod advice;
 mod binned_median;
+mod command_error;
 mod commands;
 mod contact;
 mod controller_commands;
@@ -34,6 +35,7 @@ mod faults;
 mod file;
 mod file_limits;
 mod foot_planting;
+mod grasp_targets;
 mod grounding;
 mod let_go;
 pub mod limits;
@@ -55,14 +57,16 @@ mod watchdog;
 mod world;
 
 pub use advice::{character_stability_warnings, stability_warnings};
+pub use command_error::{CommandError, TargetError};
 pub use commands::{Command, CommandList, TimedCommand};
 pub use contact::CharacterContacts;
 pub use controller_commands::{MAX_TIME_OFFSET_S, limb_class_named};
 pub use driven::DrivenCharacter;
-pub use error::SceneError;
+pub use error::{FieldError, SceneError};
 pub use faults::{FaultInjector, FaultPlan, InjectedFaults, inject_faults};
 pub use file::{CharacterSpec, DEFAULT_PHYSICS_DT_S, GainOverrides, Ground, Scene, SourceSpec};
 pub use file_limits::{MAX_SCENE_BYTES, MAX_SCENE_DEPTH};
+pub use grasp_targets::TargetName;
 pub use let_go::LET_GO_AFTER_S;
 pub use live_source::vmc_humanoid_clip;
 pub use objects::{ObjectCommand, ObjectReport, ObjectSpec, SceneObject, SceneObjects};
@@ -70,14 +74,12 @@ pub use paths::PathRule;
 pub use reactions::Reactions;
 pub use rebuild::Rebuilt;
 pub use report::{CharacterReport, Report, median};
-pub use root_modifiers::{ModifiedSource, RootModifiers};
+pub use root_modifiers::{ModifiedSource, RootModifierError, RootModifiers};
 pub use runner::{
-    RunObserver, StepTimes, WallClockPaced, prepare_headless, run_headless,
-    run_headless_keeping_world, run_headless_with_commands, run_world, run_world_observed,
-    run_world_paced, run_world_with_commands, world_report,
+    Run, RunObserver, StepTimes, WallClockPaced, prepare_headless, run_headless, world_report,
 };
 pub use source_health::{STALE_AFTER_S, SampleRejections};
 pub use sources::{OpenedSource, open_source, open_source_with};
 pub use target_frame::TargetFrame;
 pub use watchdog::{Divergence, Watchdog, WatchdogSettings};
-pub use world::{RunOptions, SourceOverride, World, open_scene_sources};
+pub use world::{RunOptions, SourceOverride, StepTiming, World, open_scene_sources};

@@ -9,6 +9,7 @@
 //! The force acts at the segment's centre of mass for `round(seconds / dt)` steps (at least
 //! one), so the same command gives the same impulse on every run and every replay.
 
+use crate::error::FieldError;
 use glam::Vec3;
 
 /// A push acting now.
@@ -30,14 +31,14 @@ pub struct Pushes {
     active: Vec<ActivePush>,
 }
 
-/// Checks a push's force and duration; the error is `(field under command, reason)`.
-pub(crate) fn validate(force_n: Vec3, seconds: f64) -> Result<(), (String, String)> {
+/// Checks a push's force and duration; the error names the field under the command.
+pub(crate) fn validate(force_n: Vec3, seconds: f64) -> Result<(), FieldError> {
     crate::limits::PUSH_FORCE_N
         .check_vec3(force_n)
-        .map_err(|reason| ("force_n".to_owned(), reason))?;
+        .map_err(|reason| FieldError::new("force_n", reason))?;
     crate::limits::PUSH_S
         .check(seconds)
-        .map_err(|reason| ("seconds".to_owned(), reason))
+        .map_err(|reason| FieldError::new("seconds", reason))
 }
 
 impl Pushes {
@@ -111,11 +112,13 @@ mod tests {
     #[test]
     fn bad_forces_and_durations_are_refused_by_field() {
         assert_eq!(
-            validate(Vec3::new(0.0, f32::NAN, 0.0), 0.1).unwrap_err().0,
+            validate(Vec3::new(0.0, f32::NAN, 0.0), 0.1)
+                .unwrap_err()
+                .field,
             "force_n"
         );
-        assert_eq!(validate(Vec3::Z, 0.0).unwrap_err().0, "seconds");
-        assert_eq!(validate(Vec3::Z, 1e9).unwrap_err().0, "seconds");
+        assert_eq!(validate(Vec3::Z, 0.0).unwrap_err().field, "seconds");
+        assert_eq!(validate(Vec3::Z, 1e9).unwrap_err().field, "seconds");
         assert!(validate(Vec3::Z * 200.0, 0.1).is_ok());
     }
 }

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use kdcap_physics::SegmentKind;
-use kdcap_scene::{CommandList, RunObserver, RunOptions, Scene, World, run_world_observed};
+use kdcap_scene::{CommandList, Run, RunObserver, RunOptions, Scene, World};
 use kdcap_take::{ReplayChanges, replay_take, run_scene};
 
 use support::workspace;
@@ -48,7 +48,10 @@ fn default_scene() -> Scene {
 fn run(commands: &CommandList, seconds: f64) -> Track {
     let mut world = World::from_scene(&default_scene(), &RunOptions::default()).unwrap();
     let mut track = Track::default();
-    run_world_observed(&mut world, seconds, commands, &mut track);
+    Run::for_seconds(seconds)
+        .commands(commands)
+        .observer(&mut track)
+        .on(&mut world);
     track
 }
 

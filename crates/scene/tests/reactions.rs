@@ -9,9 +9,7 @@ mod support;
 
 use std::path::Path;
 
-use kdcap_scene::{
-    CharacterReport, CommandList, RunOptions, Scene, World, run_world_with_commands,
-};
+use kdcap_scene::{CharacterReport, Run, RunOptions, Scene, World};
 
 use support::workspace;
 
@@ -24,7 +22,7 @@ fn run(script: &str, fields: &str, objects: &str, seconds: Option<f64>) -> Chara
     let scene = Scene::parse(&text, Path::new("inline.ron"), &workspace()).unwrap();
     let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
     let seconds = seconds.unwrap_or_else(|| world.longest_source_s());
-    let report = run_world_with_commands(&mut world, seconds, &CommandList::default());
+    let report = Run::for_seconds(seconds).on(&mut world);
     report.characters[0].clone()
 }
 
@@ -58,7 +56,7 @@ fn the_tetherball_hits_are_counted() {
     let scene = Scene::load(&workspace().join("scenes/tetherball.ron")).unwrap();
     let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
     let seconds = world.longest_source_s();
-    let report = run_world_with_commands(&mut world, seconds, &CommandList::default());
+    let report = Run::for_seconds(seconds).on(&mut world);
     let impacts = report.characters[0].impacts;
     println!("tetherball over {seconds:.1} s: {impacts} impacts");
     assert!(impacts >= 1);
@@ -106,7 +104,7 @@ fn support_aware_multipliers_on_the_cmu_clips() {
             };
             world.characters[0].set_reactions(reactions);
             let seconds = world.longest_source_s();
-            let report = run_world_with_commands(&mut world, seconds, &CommandList::default());
+            let report = Run::for_seconds(seconds).on(&mut world);
             let c = report.characters[0].clone();
             println!(
                 "{name} support_aware {support_aware}: tracking rms {:.4} m, root rms {:.4} m, \

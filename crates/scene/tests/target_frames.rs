@@ -8,7 +8,7 @@ mod support;
 
 use std::path::Path;
 
-use kdcap_scene::{CommandList, RunOptions, Scene, World, run_world_with_commands};
+use kdcap_scene::{CommandList, Run, RunOptions, Scene, World};
 
 use support::workspace;
 
@@ -34,7 +34,7 @@ fn the_glider_board_carries_its_rider() {
         travelled = travelled.max((board - start).with_y(0.0).length());
         apart = apart.max((board - pelvis).with_y(0.0).length());
     }
-    let report = run_world_with_commands(&mut world, 0.0, &CommandList::default());
+    let report = Run::for_seconds(0.0).on(&mut world);
     let board = report.objects.iter().find(|o| o.name == "glider").unwrap();
     let rider = &report.characters[0];
     println!(
@@ -53,7 +53,7 @@ fn a_board_nobody_stands_on_hovers() {
     // The board 3 m to the side of its rider: nobody stands on it.
     let text = glider_text().replace("position: (0.0, 0.99, 0.0)", "position: (3.0, 0.99, 0.0)");
     let mut world = World::from_scene(&parse(&text), &RunOptions::default()).unwrap();
-    let report = run_world_with_commands(&mut world, 10.0, &CommandList::default());
+    let report = Run::for_seconds(10.0).on(&mut world);
     let board = report.objects.iter().find(|o| o.name == "glider").unwrap();
     println!(
         "riderless board: max height {:.2} m, max speed {:.2} m/s",
@@ -80,7 +80,7 @@ fn a_root_frame_character_stays_where_a_push_put_it() {
         let scene = Scene::parse(&text, Path::new("inline.ron"), &workspace()).unwrap();
         let run = |commands: &CommandList| {
             let mut world = World::from_scene(&scene, &RunOptions::default()).unwrap();
-            run_world_with_commands(&mut world, 3.0, commands);
+            Run::for_seconds(3.0).commands(commands).on(&mut world);
             world.characters[0].state().segments[0].com_m
         };
         (run(&push) - run(&CommandList::default()))
@@ -108,6 +108,6 @@ fn an_object_frame_names_an_object() {
 fn a_gate_is_no_grasp_target() {
     let world = World::from_scene(&parse(&glider_text()), &RunOptions::default()).unwrap();
     let why = world.grasp_target("gate_2").unwrap_err();
-    assert!(why.contains("gate"), "{why}");
+    assert!(why.to_string().contains("gate"), "{why}");
     assert!(world.grasp_target("glider").is_ok());
 }

@@ -16,7 +16,7 @@ mod thread;
 mod transport;
 mod world_view;
 
-pub use command::{GraspKind, Hand, SimCommand, TimedCommand, TransportCommand};
+pub use command::{SimCommand, TimedCommand, TransportCommand};
 pub use latency::{LatencySummary, LatencyWindow};
 pub use pacer::Pacer;
 pub use plot_history::{PlotHistory, SAMPLE_S, SharedPlots};
@@ -28,6 +28,6 @@ pub use snapshot::{
     PushView, SimStats, Snapshot, SnapshotSlot, TakeView, TransportView,
 };
 pub use take_session::TakeConfig;
-pub use thread::{SimHandle, SimOptions, SimWorld, StepTiming};
+pub use thread::{SimHandle, SimOptions, SimWorld};
 pub use transport::{TransportSource, TransportState};
 pub use world_view::fill_world_view;

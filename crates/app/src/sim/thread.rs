@@ -7,6 +7,8 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use kdcap_scene::StepTiming;
+
 use super::command::{SimCommand, TimedCommand};
 use super::latency::{LatencySummary, LatencyWindow};
 use super::pacer::Pacer;
@@ -14,24 +16,15 @@ use super::plot_history::SharedPlots;
 use super::priority;
 use super::snapshot::{Snapshot, SnapshotSlot};
 
-/// Time one step's parts took.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct StepTiming {
-    /// The KD controller (state read-out and servos), microseconds.
-    pub controller_us: f64,
-    /// The physics step, microseconds.
-    pub physics_us: f64,
-}
-
 /// A simulation the thread can run: the scene's world behind the operator's commands.
 pub trait SimWorld: Send + 'static {
     /// The fixed physics step, seconds.
     fn dt_s(&self) -> f64;
     /// Simulated time now, seconds.
     fn sim_time_s(&self) -> f64;
-    /// Runs one step. Live sources are polled with `session_now_s`, the session clock (seconds
-    /// since the simulation thread started), which their samples' capture times are read in.
-    fn step(&mut self, session_now_s: f64) -> StepTiming;
+    /// Runs one step. Sources are polled at the world's simulated time: the thread's pacing
+    /// keeps that in step with the wall clock, so nothing here reads the session clock.
+    fn step(&mut self) -> StepTiming;
     /// Applies one operator command; the error says why it was refused.
     fn apply(&mut self, command: &SimCommand) -> Result<(), String>;
     /// Writes the world's state into `out` (everything but `out.stats`' timing and latency
@@ -223,7 +216,7 @@ impl<W: SimWorld> Runner<W> {
                         command,
                     });
                 }
-                let timing = self.world.step(self.now_s());
+                let timing = self.world.step();
                 steps += 1;
                 pacer.ran(1);
                 // Reuse the snapshot published two steps ago; cloned only if the UI still
@@ -317,7 +310,7 @@ mod tests {
         fn sim_time_s(&self) -> f64 {
             self.steps as f64 * self.dt
         }
-        fn step(&mut self, _session_now_s: f64) -> StepTiming {
+        fn step(&mut self) -> StepTiming {
             self.steps += 1;
             StepTiming::default()
         }

@@ -11,8 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use super::goal::{Goal, PushGoal};
 use crate::{
-    CharacterReport, Command, CommandList, GainOverrides, RunObserver, RunOptions, Scene,
-    SceneError, TimedCommand, World, run_world_observed,
+    CharacterReport, Command, CommandList, GainOverrides, Run, RunObserver, RunOptions, Scene,
+    SceneError, TimedCommand, World,
 };
 
 /// One point of the search: the four gains and the class multipliers.
@@ -246,7 +246,10 @@ impl<'a> Evaluator<'a> {
             }
         }
         let commands = CommandList::new(commands, Path::new("tuning goal"));
-        let report = run_world_observed(&mut world, self.goal.seconds, &commands, &mut probe);
+        let report = Run::for_seconds(self.goal.seconds)
+            .commands(&commands)
+            .observer(&mut probe)
+            .on(&mut world);
         let report = report
             .characters
             .get(ci)
