@@ -2,215 +2,21 @@
 
 use glam::Vec3;
 use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
-use kdcap_mocap::{Bridge, LiveSource, Pose, Sample, SampleBuffer, WorldPose};
+use kdcap_mocap::{LiveSource, Sample, SampleBuffer};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
 use crate::binned_median::BinnedMedian;
 use crate::fall::{FallDetector, Posture};
 use crate::grounding::Grounding;
 use crate::source_health::SourceHealth;
+use crate::target_track::TargetTrack;
 use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
-
-/// A target pelvis faster than this between two samples means the performance jumped (a loop
-/// restarting, a source reconnecting): the root is re-anchored where it stood, m/s.
-const MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S: f32 = 15.0;
-
-/// Any body's target faster than this between two samples is a jump no performer makes (a
-/// reference pose, a limb flipping), m/s: twice a fast hand strike, above a giant's walking
-/// toe (a CMU walk at scale 1.8 reaches 14 m/s).
-const MAX_PLAUSIBLE_BODY_SPEED_M_PER_S: f32 = 30.0;
 
 /// How far to raise a character whose lowest point is at `lowest_point_y_m` so that it is not
 /// in the floor y = 0 (placing a body, never the performance: that is [`Grounding`]'s). Only
 /// lifts, by at most 10 cm.
 pub(crate) fn lift_onto_floor(lowest_point_y_m: f32) -> Vec3 {
     Vec3::Y * (-lowest_point_y_m).clamp(0.0, 0.1)
-}
-
-/// The targets of one character: the latest sample's, its velocities, and the targets for the
-/// instant being simulated (positions carried forward by the velocities since that sample).
-#[derive(Debug, Clone, Default)]
-struct TargetTrack {
-    latest: Targets,
-    previous: Targets,
-    latest_time_s: f64,
-    frame_interval_s: f64,
-    have_latest: bool,
-    velocities: TargetVelocities,
-    now: Targets,
-    /// The velocities that go with `now`: the joints' as sampled, the COM targets' those of
-    /// the continuous path `now` follows (see `TargetTrack::bridge`).
-    now_velocities: TargetVelocities,
-    /// Where each COM target stood when the latest sample arrived, m, and when (the time of
-    /// the step that computed it), s.
-    bridge_start_m: Vec<Vec3>,
-    bridge_start_s: f64,
-    /// The time `now` is for, s.
-    now_time_s: f64,
-    fk_scratch: WorldPose,
-    /// Storage for the pose being bridged (kept to reuse its vectors).
-    fk_pose_scratch: Pose,
-    /// Re-anchors and eases in the source's discontinuities.
-    bridge: Bridge,
-    /// The latest sample's pose as bridged (what `latest` was computed from).
-    bridged_pose: Pose,
-    /// The latest accepted sample's sequence number.
-    last_sequence: u64,
-    /// Added to every target's height: puts the performance's floor on the world's.
-    grounding: Option<Grounding>,
-    /// Added to every target's horizontal position: where the target frame stands (see
-    /// [`crate::target_frame`]); zero in the world frame.
-    frame_offset_m: Vec3,
-    /// The frame offset the latest targets were computed with (the targets between two
-    /// samples still stand there, whatever the offset became since).
-    applied_frame_offset_m: Vec3,
-}
-
-impl TargetTrack {
-    /// Starts the path from where the COM targets are now to the latest sample's trajectory
-    /// one frame ahead (`latest + v·T`), so the targets never jump when a sample arrives and
-    /// their velocity is the path's own. Jumps matter: the feet's servo is heavily damped
-    /// (125 × dp against 125 × kp), so a target velocity that disagrees with the target's
-    /// motion leaves a position error of about dp/kp times the disagreement — 3 cm at a
-    /// swing foot's heel strike when the targets stepped at every 120 Hz sample.
-    fn bridge(&mut self) {
-        self.bridge_start_m.clone_from(&self.now.com_m);
-        self.bridge_start_s = self.now_time_s.min(self.latest_time_s);
-        let frame = self.frame_interval_s as f32;
-        let t = (self.latest_time_s + self.frame_interval_s - self.bridge_start_s) as f32;
-        self.now_velocities
-            .com_m_per_s
-            .clone_from(&self.velocities.com_m_per_s);
-        self.now_velocities
-            .joint_angular_velocity_rad_per_s
-            .clone_from(&self.velocities.joint_angular_velocity_rad_per_s);
-        self.now_velocities
-            .segment_angular_velocity_rad_per_s
-            .clone_from(&self.velocities.segment_angular_velocity_rad_per_s);
-        if t <= 0.0 || self.bridge_start_m.len() != self.latest.com_m.len() {
-            self.bridge_start_m.clone_from(&self.latest.com_m);
-            return;
-        }
-        for ((v, start), (latest, sampled_v)) in self
-            .now_velocities
-            .com_m_per_s
-            .iter_mut()
-            .zip(&self.bridge_start_m)
-            .zip(self.latest.com_m.iter().zip(&self.velocities.com_m_per_s))
-        {
-            *v = (*latest + *sampled_v * frame - *start) / t;
-        }
-    }
-
-    /// Takes `sample` (captured at `capture_s` on the simulation clock) as the latest: bridged,
-    /// then its targets and their velocities since the previous one. A discontinuity — the
-    /// sequence going back (a restart, a switched source), a target moving faster than any
-    /// performer — is bridged: the root re-anchored where it stood if the root itself jumped
-    /// or the sequence went back, the pose eased in from the last one; returns whether it was
-    /// one. Speeds are judged over one usual frame however long the samples are apart: after
-    /// a live stream's gap, the pose it resumes with is as much a jump as a skipped frame.
-    fn take_sample(
-        &mut self,
-        spec: &kdcap_physics::CharacterSpec,
-        sample: &Sample,
-        capture_s: f64,
-    ) -> bool {
-        let interval = capture_s - self.latest_time_s;
-        let usual_interval = if self.frame_interval_s > 0.0 {
-            self.frame_interval_s
-        } else {
-            interval.max(0.0)
-        };
-        std::mem::swap(&mut self.previous, &mut self.latest);
-        let lift_m = self.grounding.as_ref().map_or(0.0, Grounding::offset_m);
-        let mut pose = std::mem::take(&mut self.fk_pose_scratch);
-        pose.clone_from(&sample.pose);
-        self.bridge.apply(capture_s, &mut pose);
-        self.set_from_pose(spec, &pose);
-        self.plant_feet(spec, capture_s);
-        let restarted = sample.sequence < self.last_sequence;
-        self.last_sequence = sample.sequence;
-        let mut bridged = false;
-        if interval > 0.0 {
-            self.velocities
-                .set_from_difference(&self.previous, &self.latest, interval as f32);
-            let frames = if usual_interval > 0.0 {
-                (interval / usual_interval).max(1.0) as f32
-            } else {
-                1.0
-            };
-            let too_fast = |v: &Vec3, limit: f32| !v.is_finite() || v.length() * frames > limit;
-            let root_jumped = self
-                .velocities
-                .com_m_per_s
-                .first()
-                .is_some_and(|v| too_fast(v, MAX_PLAUSIBLE_TARGET_SPEED_M_PER_S));
-            let limb_jumped = self
-                .velocities
-                .com_m_per_s
-                .iter()
-                .any(|v| too_fast(v, MAX_PLAUSIBLE_BODY_SPEED_M_PER_S));
-            if restarted || root_jumped || limb_jumped {
-                // Ease in from the last pose as if the jump had come one usual frame after it.
-                let start_s = capture_s - usual_interval;
-                let reanchor = restarted || root_jumped;
-                self.bridge
-                    .begin(&self.bridged_pose, &sample.pose, start_s, reanchor);
-                pose.clone_from(&sample.pose);
-                self.bridge.apply(capture_s, &mut pose);
-                self.set_from_pose(spec, &pose);
-                self.plant_feet(spec, capture_s);
-                self.velocities
-                    .set_from_difference(&self.previous, &self.latest, interval as f32);
-                bridged = true;
-            }
-            self.frame_interval_s = interval;
-        }
-        self.latest_time_s = capture_s;
-        if interval > 0.0 {
-            self.observe_floor(spec, lift_m);
-        }
-        self.fk_pose_scratch = std::mem::replace(&mut self.bridged_pose, pose);
-        self.bridge();
-        bridged
-    }
-
-    fn set_from_pose(&mut self, spec: &kdcap_physics::CharacterSpec, pose: &kdcap_mocap::Pose) {
-        spec.targets_into(pose, &mut self.fk_scratch, &mut self.latest);
-        self.applied_frame_offset_m = self.frame_offset_m;
-        let lift = Vec3::Y * self.grounding.as_ref().map_or(0.0, Grounding::offset_m)
-            + self.frame_offset_m;
-        if lift != Vec3::ZERO {
-            for p in self
-                .latest
-                .com_m
-                .iter_mut()
-                .chain(self.latest.poses.origins_m.iter_mut())
-            {
-                *p += lift;
-            }
-        }
-    }
-
-    /// Plants the still feet of the latest targets, those of the sample at `capture_s`.
-    fn plant_feet(&mut self, spec: &kdcap_physics::CharacterSpec, capture_s: f64) {
-        if let Some(g) = &mut self.grounding {
-            g.plant(spec, &mut self.latest, capture_s);
-        }
-    }
-
-    /// Takes the latest sample (lifted by `lift_m`) into the floor estimate.
-    fn observe_floor(&mut self, spec: &kdcap_physics::CharacterSpec, lift_m: f32) {
-        if let Some(g) = &mut self.grounding {
-            g.observe(
-                spec,
-                &self.latest,
-                &self.velocities.com_m_per_s,
-                lift_m,
-                self.latest_time_s,
-            );
-        }
-    }
 }
 
 /// A character driven by a live source through the KD controller.
@@ -284,23 +90,8 @@ impl DrivenCharacter {
     ) -> Self {
         let ground_y_m = 0.0;
         let n = character.bodies().len();
-        let mut track = TargetTrack {
-            grounding: Some(grounding),
-            ..TargetTrack::default()
-        };
-        track.set_from_pose(character.spec(), &first.pose);
-        track.bridged_pose.clone_from(&first.pose);
-        track.last_sequence = first.sequence;
-        track.previous.clone_from(&track.latest);
-        track.now.clone_from(&track.latest);
-        track.latest_time_s = first.capture_time_s;
-        track.have_latest = true;
-        track.velocities = TargetVelocities::zero(n);
-        track.now_velocities = TargetVelocities::zero(n);
-        track.bridge_start_m.clone_from(&track.latest.com_m);
-        track.bridge_start_s = first.capture_time_s;
-        track.now_time_s = first.capture_time_s;
-        let standing = track.latest.com_m.first().map_or(1.0, |p| p.y - ground_y_m);
+        let track = TargetTrack::new(&character, first, grounding);
+        let standing = track.now().com_m.first().map_or(1.0, |p| p.y - ground_y_m);
         let head_segment = character
             .spec()
             .find(kdcap_physics::SegmentKind::Head)
@@ -338,22 +129,22 @@ impl DrivenCharacter {
 
     /// The horizontal offset of the target frame added to every sample from now on, metres.
     pub(crate) fn set_frame_offset(&mut self, offset_m: Vec3) {
-        self.track.frame_offset_m = offset_m.with_y(0.0);
+        self.track.set_frame_offset(offset_m);
     }
 
     /// The horizontal offset of the target frame that the latest targets include, metres.
     pub(crate) fn applied_frame_offset_m(&self) -> Vec3 {
-        self.track.applied_frame_offset_m
+        self.track.applied_frame_offset_m()
     }
 
     /// The targets used for the step being taken (p̂ per body, q̂ per joint).
     pub fn targets(&self) -> &Targets {
-        &self.track.now
+        self.track.now()
     }
 
     /// The target velocities (ṗ̂, q̇̂) of the latest sample.
     pub fn target_velocities(&self) -> &TargetVelocities {
-        &self.track.velocities
+        self.track.sampled_velocities()
     }
 
     /// What the controller did in the last step (force and torque totals).
@@ -397,7 +188,6 @@ impl DrivenCharacter {
         let mut bad_sample = false;
         let mut good = 0;
         let spec = self.character.spec();
-        let track = &mut self.track;
         for sample in &self.samples {
             if let Err(why) = self.health.accept(sample, joints) {
                 // A non-unit rotation is refused but is no non-finite value.
@@ -405,25 +195,12 @@ impl DrivenCharacter {
                 continue;
             }
             good += 1;
-            track.take_sample(spec, sample, sample.capture_time_s + offset);
+            self.track
+                .accept(spec, sample, sample.capture_time_s + offset);
         }
         self.health.note_poll(now_s, good);
         self.samples_accepted += good as u64;
-        // Carry the COM targets along the bridge from where they stood when the latest sample
-        // arrived (at most one frame), so they move smoothly instead of in 120 Hz steps.
-        let bridge_end_s = track.latest_time_s + track.frame_interval_s;
-        let ahead = (now_s.min(bridge_end_s) - track.bridge_start_s).max(0.0) as f32;
-        track.now.clone_from(&track.latest);
-        track.now_time_s = now_s;
-        for ((p, start), v) in track
-            .now
-            .com_m
-            .iter_mut()
-            .zip(&track.bridge_start_m)
-            .zip(&track.now_velocities.com_m_per_s)
-        {
-            *p = *start + *v * ahead;
-        }
+        self.track.advance_to(now_s);
         bad_sample
     }
 
@@ -434,8 +211,8 @@ impl DrivenCharacter {
         let outcome = self.controller.apply(
             world,
             &self.character,
-            &self.track.now,
-            &self.track.now_velocities,
+            self.track.now(),
+            self.track.now_velocities(),
         );
         // Before the first step nothing was read: the first pose stands on the floor.
         let supported = self.contacts.readout.dt_s == 0.0
@@ -465,11 +242,11 @@ impl DrivenCharacter {
         let rotations = self.state.joints.iter().skip(1).map(|j| j.rotation);
         self.metrics.record(
             positions,
-            self.track.now.com_m.iter().copied(),
+            self.track.now().com_m.iter().copied(),
             rotations,
-            self.track.now.joint_rotations.iter().skip(1).copied(),
+            self.track.now().joint_rotations.iter().skip(1).copied(),
         );
-        if let Some(g) = &self.track.grounding {
+        if let Some(g) = self.track.grounding() {
             let segments = &self.state.segments;
             let sole = g.lowest_sole_y(self.character.spec(), |s| {
                 segments.get(s).map(|s| (s.origin_m, s.rotation))
@@ -491,12 +268,12 @@ impl DrivenCharacter {
             pelvis_m: pelvis,
             head_m: self.state.segments.get(head).map_or(pelvis, |s| s.com_m),
         };
-        let target_pelvis = self.track.now.com_m.first().copied().unwrap_or(pelvis);
+        let target_pelvis = self.track.now().com_m.first().copied().unwrap_or(pelvis);
         let performance = Posture {
             pelvis_m: target_pelvis,
             head_m: self
                 .track
-                .now
+                .now()
                 .com_m
                 .get(head)
                 .copied()
@@ -508,7 +285,7 @@ impl DrivenCharacter {
     /// Puts the character at rest on the current performance pose and eases the kinematic
     /// servo back in (the watchdog's recovery).
     fn reset_to_performance(&mut self, world: &mut PhysicsWorld, now_s: f64, why: Divergence) {
-        crate::watchdog::reset_at_rest(&self.character, world, &self.track.now.poses);
+        crate::watchdog::reset_at_rest(&self.character, world, &self.track.now().poses);
         self.character.read_state(world, &mut self.state);
         self.controller
             .blend
@@ -564,7 +341,7 @@ impl DrivenCharacter {
     /// Source discontinuities bridged so far: the character's own (restarts, gaps, jumps)
     /// and the loop seams its source bridged itself.
     pub fn discontinuities_bridged(&self) -> u64 {
-        self.track.bridge.bridged() + self.source.loop_seams()
+        self.track.bridged() + self.source.loop_seams()
     }
 
     /// This character's part of the report.
@@ -598,14 +375,12 @@ impl DrivenCharacter {
             discontinuities_bridged: self.discontinuities_bridged(),
             ground_offset_m: self
                 .track
-                .grounding
-                .as_ref()
+                .grounding()
                 .map_or(0.0, |g| f64::from(g.offset_m())),
             sole_height_median_m: self.sole_heights_m.median(),
             feet_planted_fraction: self
                 .track
-                .grounding
-                .as_ref()
+                .grounding()
                 .map_or(0.0, Grounding::feet_planted_fraction),
             reference_frames_skipped: self.reference_frames_skipped,
         }

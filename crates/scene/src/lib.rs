@@ -52,6 +52,7 @@ mod scripted;
 mod source_health;
 mod sources;
 pub mod target_frame;
+mod target_track;
 pub mod tune;
 mod watchdog;
 mod world;
