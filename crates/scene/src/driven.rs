@@ -5,9 +5,9 @@ use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{LiveSource, Sample, SampleBuffer};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
-use crate::binned_median::BinnedMedian;
 use crate::fall::{FallDetector, Posture};
 use crate::grounding::Grounding;
+use crate::run_statistics::RunStatistics;
 use crate::source_health::SourceHealth;
 use crate::target_track::TargetTrack;
 use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
@@ -45,11 +45,7 @@ pub struct DrivenCharacter {
     fall: FallDetector,
     /// The head segment's index (the top of the trunk, for the fall test).
     head_segment: usize,
-    nan_events: u64,
-    /// Samples that passed every check and drove the targets.
-    samples_accepted: u64,
-    max_body_speed_m_per_s: f32,
-    pelvis_max_height_m: f32,
+    statistics: RunStatistics,
     last_outcome: StepOutcome,
     /// Notices divergence and resets the character (see [`Watchdog`]).
     pub watchdog: Watchdog,
@@ -57,8 +53,6 @@ pub struct DrivenCharacter {
     /// The source's delay, seconds (a `TimeOffset` command): it is polled at `now − offset`
     /// and its samples are read `offset` later.
     pub(crate) time_offset_s: f64,
-    /// The simulated soles' lowest point above the ground after every step, m.
-    sole_heights_m: BinnedMedian,
     /// Leading reference frames (T- or A-pose) its clip skipped.
     pub(crate) reference_frames_skipped: u64,
     /// Where the targets live (see [`crate::target_frame`]).
@@ -112,16 +106,11 @@ impl DrivenCharacter {
             standing_pelvis_height_m: standing.max(0.05),
             fall: FallDetector::new(standing.max(0.05)),
             head_segment,
-            nan_events: 0,
-            samples_accepted: 0,
-            max_body_speed_m_per_s: 0.0,
-            pelvis_max_height_m: f32::NEG_INFINITY,
+            statistics: RunStatistics::default(),
             last_outcome: StepOutcome::default(),
             watchdog: Watchdog::new(WatchdogSettings::default()),
             health: SourceHealth::new(first.capture_time_s),
             time_offset_s: 0.0,
-            // 0.1 mm bins over ±0.5 m.
-            sole_heights_m: BinnedMedian::new(-0.5, 0.5, 10_000),
             reference_frames_skipped: 0,
             frame: crate::target_frame::FrameState::default(),
         }
@@ -199,7 +188,7 @@ impl DrivenCharacter {
                 .accept(spec, sample, sample.capture_time_s + offset);
         }
         self.health.note_poll(now_s, good);
-        self.samples_accepted += good as u64;
+        self.statistics.note_accepted(good);
         self.track.advance_to(now_s);
         bad_sample
     }
@@ -230,13 +219,13 @@ impl DrivenCharacter {
         self.character.read_state(world, &mut self.state);
         if let Some(divergence) = self.watchdog.check(&self.character, world, &self.state) {
             if divergence == Divergence::NonFinite {
-                self.nan_events += 1;
+                self.statistics.note_non_finite();
             }
             self.reset_to_performance(world, now_s, divergence);
             return;
         }
         if nan_met {
-            self.nan_events += 1;
+            self.statistics.note_non_finite();
         }
         let positions = self.state.segments.iter().map(|s| s.com_m);
         let rotations = self.state.joints.iter().skip(1).map(|j| j.rotation);
@@ -252,17 +241,11 @@ impl DrivenCharacter {
                 segments.get(s).map(|s| (s.origin_m, s.rotation))
             });
             if let Some(y) = sole {
-                self.sole_heights_m.push(f64::from(y - self.ground_y_m));
+                self.statistics.record_sole_height(y - self.ground_y_m);
             }
         }
-        for s in &self.state.segments {
-            self.max_body_speed_m_per_s = self
-                .max_body_speed_m_per_s
-                .max(s.com_velocity_m_per_s.length());
-        }
+        self.statistics.record_state(&self.state, self.ground_y_m);
         let pelvis = self.state.segments.first().map_or(Vec3::ZERO, |s| s.com_m);
-        let height = pelvis.y - self.ground_y_m;
-        self.pelvis_max_height_m = self.pelvis_max_height_m.max(height);
         let head = self.head_segment;
         let character = Posture {
             pelvis_m: pelvis,
@@ -356,13 +339,9 @@ impl DrivenCharacter {
             joint_rms_rad: self.metrics.all_joints().rms(),
             fell: self.has_fallen(),
             fell_at_s: self.fell_at_s(),
-            nan_events: self.nan_events,
-            max_body_speed_mps: f64::from(self.max_body_speed_m_per_s),
-            pelvis_max_height_m: if self.pelvis_max_height_m.is_finite() {
-                f64::from(self.pelvis_max_height_m)
-            } else {
-                0.0
-            },
+            nan_events: self.statistics.nan_events(),
+            max_body_speed_mps: self.statistics.max_body_speed_mps(),
+            pelvis_max_height_m: self.statistics.pelvis_max_height_m(),
             support_area_m2_median: self.contacts.support_area_m2_median(),
             balance_margin_m_median: self.contacts.balance_margin_m_median(),
             com_outside_fraction: self.contacts.com_outside_fraction(),
@@ -371,13 +350,13 @@ impl DrivenCharacter {
             watchdog_resets: self.watchdog.resets(),
             stale_seconds: self.stale_seconds(),
             samples_rejected: self.samples_rejected(),
-            samples_accepted: self.samples_accepted,
+            samples_accepted: self.statistics.samples_accepted(),
             discontinuities_bridged: self.discontinuities_bridged(),
             ground_offset_m: self
                 .track
                 .grounding()
                 .map_or(0.0, |g| f64::from(g.offset_m())),
-            sole_height_median_m: self.sole_heights_m.median(),
+            sole_height_median_m: self.statistics.sole_height_median_m(),
             feet_planted_fraction: self
                 .track
                 .grounding()

@@ -47,6 +47,7 @@ pub mod reactions;
 mod rebuild;
 mod report;
 mod root_modifiers;
+mod run_statistics;
 mod runner;
 mod scripted;
 mod source_health;
