@@ -156,7 +156,7 @@ impl DrivenCharacter {
             }
             Command::Damping(mode) => self.controller.damping = *mode,
             Command::Servo(mode) => self.controller.servo = *mode,
-            Command::TimeOffset(offset) => self.time_offset_s = *offset,
+            Command::TimeOffset(offset) => self.set_time_offset(*offset),
             Command::Reactions {
                 impact_blend,
                 support_aware,

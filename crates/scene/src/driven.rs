@@ -5,10 +5,10 @@ use kdcap_kd::{KdController, StepOutcome, TrackingMetrics};
 use kdcap_mocap::{LiveSource, Sample, SampleBuffer};
 use kdcap_physics::{Character, CharacterState, PhysicsWorld, TargetVelocities, Targets};
 
-use crate::fall::{FallDetector, Posture};
+use crate::fall::FallDetector;
 use crate::grounding::Grounding;
 use crate::run_statistics::RunStatistics;
-use crate::source_health::SourceHealth;
+use crate::source_feed::SourceFeed;
 use crate::target_track::TargetTrack;
 use crate::{CharacterContacts, CharacterReport, Divergence, Watchdog, WatchdogSettings};
 
@@ -34,25 +34,16 @@ pub struct DrivenCharacter {
     /// The skinned glTF the views draw it with (the scene's `mesh`, resolved against the
     /// scene's folder); `None`: the generated mannequin.
     pub mesh: Option<std::path::PathBuf>,
-    source: Box<dyn LiveSource>,
-    /// Every sample the latest poll delivered (see [`DrivenCharacter::last_poll`]).
-    samples: SampleBuffer,
-    last_poll_s: f64,
+    /// The live source and its latest poll (see [`DrivenCharacter::last_poll`]).
+    feed: SourceFeed,
     track: TargetTrack,
     state: CharacterState,
     ground_y_m: f32,
-    standing_pelvis_height_m: f32,
     fall: FallDetector,
-    /// The head segment's index (the top of the trunk, for the fall test).
-    head_segment: usize,
     statistics: RunStatistics,
     last_outcome: StepOutcome,
     /// Notices divergence and resets the character (see [`Watchdog`]).
     pub watchdog: Watchdog,
-    health: SourceHealth,
-    /// The source's delay, seconds (a `TimeOffset` command): it is polled at `now − offset`
-    /// and its samples are read `offset` later.
-    pub(crate) time_offset_s: f64,
     /// Leading reference frames (T- or A-pose) its clip skipped.
     pub(crate) reference_frames_skipped: u64,
     /// Where the targets live (see [`crate::target_frame`]).
@@ -63,7 +54,7 @@ impl std::fmt::Debug for DrivenCharacter {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("DrivenCharacter")
             .field("name", &self.name)
-            .field("source", &self.source.name())
+            .field("source", &self.source_name())
             .finish_non_exhaustive()
     }
 }
@@ -85,11 +76,7 @@ impl DrivenCharacter {
         let ground_y_m = 0.0;
         let n = character.bodies().len();
         let track = TargetTrack::new(&character, first, grounding);
-        let standing = track.now().com_m.first().map_or(1.0, |p| p.y - ground_y_m);
-        let head_segment = character
-            .spec()
-            .find(kdcap_physics::SegmentKind::Head)
-            .unwrap_or(n.saturating_sub(1));
+        let fall = FallDetector::for_character(&character, track.now(), ground_y_m);
         Self {
             name,
             metrics: TrackingMetrics::new(n, n.saturating_sub(1)),
@@ -97,20 +84,14 @@ impl DrivenCharacter {
             mesh: None,
             character,
             controller,
-            source,
-            samples: initial_poll,
-            last_poll_s: 0.0,
+            feed: SourceFeed::new(source, initial_poll, first.capture_time_s),
             track,
             state: CharacterState::default(),
             ground_y_m,
-            standing_pelvis_height_m: standing.max(0.05),
-            fall: FallDetector::new(standing.max(0.05)),
-            head_segment,
+            fall,
             statistics: RunStatistics::default(),
             last_outcome: StepOutcome::default(),
             watchdog: Watchdog::new(WatchdogSettings::default()),
-            health: SourceHealth::new(first.capture_time_s),
-            time_offset_s: 0.0,
             reference_frames_skipped: 0,
             frame: crate::target_frame::FrameState::default(),
         }
@@ -148,13 +129,13 @@ impl DrivenCharacter {
 
     /// The live source's name.
     pub fn source_name(&self) -> &str {
-        self.source.name()
+        self.feed.source().name()
     }
 
     /// Puts `source` in place of the live source and returns the old one (the GUI wraps each
     /// source in its transport this way).
     pub fn replace_source(&mut self, source: Box<dyn LiveSource>) -> Box<dyn LiveSource> {
-        std::mem::replace(&mut self.source, source)
+        self.feed.replace(source)
     }
 
     /// The latest poll of the source: its time (seconds on the source's clock: the simulation
@@ -163,34 +144,25 @@ impl DrivenCharacter {
     /// is that step's poll; right after [`crate::World::from_scene`] the poll at time 0 that
     /// posed the character. Takes record these to replay a run exactly.
     pub fn last_poll(&self) -> (f64, &[Sample]) {
-        (self.last_poll_s, &self.samples)
+        self.feed.last_poll()
     }
 
     /// Polls the source at `now_s` and updates the targets for that instant.
     pub(crate) fn update_targets(&mut self, now_s: f64) -> bool {
-        self.samples.clear();
-        // The source is polled (and recorded) on its own, shifted clock.
-        let offset = self.time_offset_s;
-        self.last_poll_s = crate::root_modifiers::shifted_time(now_s, offset);
-        self.source.poll(self.last_poll_s, &mut self.samples);
-        let joints = self.source.skeleton().joint_count();
-        let mut bad_sample = false;
-        let mut good = 0;
         let spec = self.character.spec();
-        for sample in &self.samples {
-            if let Err(why) = self.health.accept(sample, joints) {
-                // A non-unit rotation is refused but is no non-finite value.
-                bad_sample |= why != crate::source_health::Refusal::NonUnitQuaternion;
-                continue;
-            }
-            good += 1;
-            self.track
-                .accept(spec, sample, sample.capture_time_s + offset);
-        }
-        self.health.note_poll(now_s, good);
-        self.statistics.note_accepted(good);
+        let track = &mut self.track;
+        let polled = self.feed.poll(now_s, |sample, capture_s| {
+            track.accept(spec, sample, capture_s);
+        });
+        self.statistics.note_accepted(polled.accepted);
         self.track.advance_to(now_s);
-        bad_sample
+        polled.non_finite
+    }
+
+    /// Sets the source's delay, seconds (a `TimeOffset` command): it is polled at
+    /// `now − offset` and its samples are read `offset` later.
+    pub(crate) fn set_time_offset(&mut self, offset_s: f64) {
+        self.feed.set_time_offset(offset_s);
     }
 
     /// Applies the controller for the next step; returns whether anything non-finite was met.
@@ -245,24 +217,7 @@ impl DrivenCharacter {
             }
         }
         self.statistics.record_state(&self.state, self.ground_y_m);
-        let pelvis = self.state.segments.first().map_or(Vec3::ZERO, |s| s.com_m);
-        let head = self.head_segment;
-        let character = Posture {
-            pelvis_m: pelvis,
-            head_m: self.state.segments.get(head).map_or(pelvis, |s| s.com_m),
-        };
-        let target_pelvis = self.track.now().com_m.first().copied().unwrap_or(pelvis);
-        let performance = Posture {
-            pelvis_m: target_pelvis,
-            head_m: self
-                .track
-                .now()
-                .com_m
-                .get(head)
-                .copied()
-                .unwrap_or(target_pelvis),
-        };
-        self.fall.observe(now_s, character, performance);
+        self.fall.observe_step(now_s, &self.state, self.track.now());
     }
 
     /// Puts the character at rest on the current performance pose and eases the kinematic
@@ -279,35 +234,35 @@ impl DrivenCharacter {
     /// Whether the live source has given no good sample for more than
     /// [`STALE_AFTER_S`](crate::STALE_AFTER_S) (the character holds the last good pose).
     pub fn is_source_stale(&self) -> bool {
-        self.health.is_stale()
+        self.feed.health().is_stale()
     }
 
     /// Seconds the source has been stale so far.
     pub fn stale_seconds(&self) -> f64 {
-        self.health.stale_seconds()
+        self.feed.health().stale_seconds()
     }
 
     /// What is wrong with the live source, for the operator (`None` while it is fresh).
     pub fn source_status(&self) -> Option<String> {
-        self.health.status(&self.samples_rejected())
+        self.feed.health().status(&self.samples_rejected())
     }
 
     /// The skeleton the character was built on (its source's; a stream for another skeleton is
     /// refused, never adopted).
     pub fn source_skeleton(&self) -> &kdcap_mocap::Skeleton {
-        self.source.skeleton()
+        self.feed.source().skeleton()
     }
 
     /// Samples rejected so far, per reason (the source's decoding and conditioning, and the
     /// character's own checks).
     pub fn samples_rejected(&self) -> crate::SampleRejections {
-        self.health.rejections(self.source.as_ref())
+        self.feed.rejections()
     }
 
     /// The performance's pelvis height above the ground at the start, m: the fall test's
     /// measure of how far below the performance counts as fallen.
     pub fn standing_pelvis_height_m(&self) -> f32 {
-        self.standing_pelvis_height_m
+        self.fall.standing_pelvis_height_m()
     }
 
     /// Whether the character has fallen so far: gone down while its performance did not (see
@@ -324,7 +279,7 @@ impl DrivenCharacter {
     /// Source discontinuities bridged so far: the character's own (restarts, gaps, jumps)
     /// and the loop seams its source bridged itself.
     pub fn discontinuities_bridged(&self) -> u64 {
-        self.track.bridged() + self.source.loop_seams()
+        self.track.bridged() + self.feed.source().loop_seams()
     }
 
     /// This character's part of the report.
@@ -332,7 +287,7 @@ impl DrivenCharacter {
         let all = self.metrics.all_bodies();
         CharacterReport {
             name: self.name.clone(),
-            joints: self.source.skeleton().joint_count() as u64,
+            joints: self.feed.source().skeleton().joint_count() as u64,
             tracking_rms_m: all.rms(),
             tracking_max_m: all.max(),
             root_rms_m: self.metrics.body(0).map_or(0.0, kdcap_kd::ErrorStats::rms),

@@ -11,6 +11,7 @@
 //!   [`UPRIGHT_TILT_DEG`].
 
 use glam::Vec3;
+use kdcap_physics::{Character, CharacterState, SegmentKind, Targets};
 
 /// How long a fall condition must hold without a break, seconds.
 pub const FALL_HOLD_S: f64 = 0.5;
@@ -50,19 +51,54 @@ impl Posture {
 #[derive(Debug, Clone)]
 pub(crate) struct FallDetector {
     standing_pelvis_height_m: f32,
+    /// The head segment's index (the top of the trunk).
+    head_segment: usize,
     since_s: Option<f64>,
     fell_at_s: Option<f64>,
 }
 
 impl FallDetector {
     /// A detector for a performance whose pelvis stands `standing_pelvis_height_m` above the
-    /// ground.
-    pub fn new(standing_pelvis_height_m: f32) -> Self {
+    /// ground (at least 5 cm), judging the trunk up to segment `head_segment`.
+    pub fn new(standing_pelvis_height_m: f32, head_segment: usize) -> Self {
         Self {
-            standing_pelvis_height_m,
+            standing_pelvis_height_m: standing_pelvis_height_m.max(0.05),
+            head_segment,
             since_s: None,
             fell_at_s: None,
         }
+    }
+
+    /// The detector for `character` whose first targets are `targets`, over the ground at
+    /// `ground_y_m`.
+    pub fn for_character(character: &Character, targets: &Targets, ground_y_m: f32) -> Self {
+        let standing = targets.com_m.first().map_or(1.0, |p| p.y - ground_y_m);
+        let head_segment = character
+            .spec()
+            .find(SegmentKind::Head)
+            .unwrap_or(character.bodies().len().saturating_sub(1));
+        Self::new(standing, head_segment)
+    }
+
+    /// The performance's pelvis height above the ground at the start, m.
+    pub fn standing_pelvis_height_m(&self) -> f32 {
+        self.standing_pelvis_height_m
+    }
+
+    /// Notes the simulated `state` against the `targets` it was driven to at `now_s`.
+    pub fn observe_step(&mut self, now_s: f64, state: &CharacterState, targets: &Targets) {
+        let pelvis = state.segments.first().map_or(Vec3::ZERO, |s| s.com_m);
+        let head = self.head_segment;
+        let character = Posture {
+            pelvis_m: pelvis,
+            head_m: state.segments.get(head).map_or(pelvis, |s| s.com_m),
+        };
+        let target_pelvis = targets.com_m.first().copied().unwrap_or(pelvis);
+        let performance = Posture {
+            pelvis_m: target_pelvis,
+            head_m: targets.com_m.get(head).copied().unwrap_or(target_pelvis),
+        };
+        self.observe(now_s, character, performance);
     }
 
     /// Notes the character's and the performance's postures at `now_s`.
@@ -114,7 +150,7 @@ mod tests {
 
     #[test]
     fn following_a_kneeling_or_lying_performance_is_no_fall() {
-        let mut d = FallDetector::new(0.93);
+        let mut d = FallDetector::new(0.93, 1);
         run(&mut d, 2.0, 0.0, upright(0.45), upright(0.5));
         run(&mut d, 2.0, 2.0, lying(0.1), lying(0.12));
         assert_eq!(d.fell_at_s(), None);
@@ -122,7 +158,7 @@ mod tests {
 
     #[test]
     fn going_down_while_the_performance_stands_is_a_fall_from_when_it_began() {
-        let mut d = FallDetector::new(0.93);
+        let mut d = FallDetector::new(0.93, 1);
         run(&mut d, 1.0, 0.0, upright(0.93), upright(0.93));
         // Brief dips do not count.
         run(&mut d, 0.3, 1.0, upright(0.4), upright(0.93));
@@ -138,7 +174,7 @@ mod tests {
 
     #[test]
     fn lying_at_the_pelvis_height_of_an_upright_performance_is_a_fall() {
-        let mut d = FallDetector::new(0.93);
+        let mut d = FallDetector::new(0.93, 1);
         run(&mut d, 1.0, 0.0, lying(0.5), upright(0.5));
         assert_eq!(d.fell_at_s(), Some(0.0));
     }

@@ -50,6 +50,7 @@ mod root_modifiers;
 mod run_statistics;
 mod runner;
 mod scripted;
+mod source_feed;
 mod source_health;
 mod sources;
 pub mod target_frame;

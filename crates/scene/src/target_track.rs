@@ -171,10 +171,10 @@ impl TargetTrack {
     /// then its targets and their velocities since the previous one. A discontinuity — the
     /// sequence going back (a restart, a switched source), a target moving faster than any
     /// performer — is bridged: the root re-anchored where it stood if the root itself jumped
-    /// or the sequence went back, the pose eased in from the last one; returns whether it was
-    /// one. Speeds are judged over one usual frame however long the samples are apart: after
+    /// or the sequence went back, the pose eased in from the last one (counted in
+    /// [`TargetTrack::bridged`]). Speeds are judged over one usual frame however long the samples are apart: after
     /// a live stream's gap, the pose it resumes with is as much a jump as a skipped frame.
-    pub(crate) fn accept(&mut self, spec: &CharacterSpec, sample: &Sample, capture_s: f64) -> bool {
+    pub(crate) fn accept(&mut self, spec: &CharacterSpec, sample: &Sample, capture_s: f64) {
         let interval = capture_s - self.latest_time_s;
         let usual_interval = if self.frame_interval_s > 0.0 {
             self.frame_interval_s
@@ -190,7 +190,6 @@ impl TargetTrack {
         self.plant_feet(spec, capture_s);
         let restarted = sample.sequence < self.last_sequence;
         self.last_sequence = sample.sequence;
-        let mut bridged = false;
         if interval > 0.0 {
             self.velocities
                 .set_from_difference(&self.previous, &self.latest, interval as f32);
@@ -222,7 +221,6 @@ impl TargetTrack {
                 self.plant_feet(spec, capture_s);
                 self.velocities
                     .set_from_difference(&self.previous, &self.latest, interval as f32);
-                bridged = true;
             }
             self.frame_interval_s = interval;
         }
@@ -232,7 +230,6 @@ impl TargetTrack {
         }
         self.fk_pose_scratch = std::mem::replace(&mut self.bridged_pose, pose);
         self.bridge();
-        bridged
     }
 
     fn set_from_pose(&mut self, spec: &CharacterSpec, pose: &Pose) {
