@@ -86,3 +86,46 @@ impl RunStatistics {
         self.sole_heights_m.median()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+    use kdcap_physics::SegmentState;
+
+    use super::*;
+
+    fn state(pelvis_y: f32, speeds: &[f32]) -> CharacterState {
+        CharacterState {
+            segments: speeds
+                .iter()
+                .map(|v| SegmentState {
+                    com_m: Vec3::Y * pelvis_y,
+                    com_velocity_m_per_s: Vec3::X * *v,
+                    ..SegmentState::default()
+                })
+                .collect(),
+            ..CharacterState::default()
+        }
+    }
+
+    #[test]
+    fn before_any_step_the_figures_are_zero() {
+        let s = RunStatistics::default();
+        assert_eq!(s.pelvis_max_height_m(), 0.0);
+        assert_eq!(s.max_body_speed_mps(), 0.0);
+        assert_eq!((s.nan_events(), s.samples_accepted()), (0, 0));
+    }
+
+    #[test]
+    fn the_top_speed_and_the_highest_pelvis_are_kept_over_the_steps() {
+        let mut s = RunStatistics::default();
+        s.record_state(&state(1.0, &[0.5, 3.0]), 0.25);
+        s.record_state(&state(0.5, &[2.0, 1.0]), 0.25);
+        assert_eq!(s.max_body_speed_mps(), 3.0);
+        assert_eq!(s.pelvis_max_height_m(), 0.75);
+        s.note_accepted(3);
+        s.note_accepted(2);
+        s.note_non_finite();
+        assert_eq!((s.nan_events(), s.samples_accepted()), (1, 5));
+    }
+}
