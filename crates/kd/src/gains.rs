@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::KdError;
+use crate::{GainOverrides, KdError};
 
 /// The KD controller's gains, read per unit mass (kp, dp) and per unit inertia (kq, dq).
 ///
@@ -58,38 +58,11 @@ impl Gains {
     /// of `self`. Unknown names, missing `=`, values that are not finite non-negative numbers →
     /// an error naming the field and why; `self` is unchanged on error.
     pub fn with_overrides(self, text: &str) -> Result<Self, KdError> {
-        let mut out = self;
-        for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            let (name, value) = item.split_once('=').ok_or_else(|| KdError::BadGain {
-                field: item.to_owned(),
-                reason: "expected NAME=VALUE (kp, dp, kq or dq)".to_owned(),
-            })?;
-            let name = name.trim();
-            let value_text = value.trim();
-            let value: f32 = value_text.parse().map_err(|_| KdError::BadGain {
-                field: name.to_owned(),
-                reason: format!("`{value_text}` is not a number"),
-            })?;
-            let slot = match name {
-                "kp" => &mut out.kp,
-                "dp" => &mut out.dp,
-                "kq" => &mut out.kq,
-                "dq" => &mut out.dq,
-                other => {
-                    return Err(KdError::BadGain {
-                        field: other.to_owned(),
-                        reason: "unknown gain (expected kp, dp, kq or dq)".to_owned(),
-                    });
-                }
-            };
-            check_gain(name, value)?;
-            *slot = value;
-        }
-        Ok(out)
+        Ok(GainOverrides::parse_with(text, check_gain)?.apply(self))
     }
 }
 
-fn check_gain(field: &str, value: f32) -> Result<(), KdError> {
+pub(crate) fn check_gain(field: &str, value: f32) -> Result<(), KdError> {
     if !value.is_finite() {
         return Err(KdError::BadGain {
             field: field.to_owned(),

@@ -27,6 +27,7 @@ mod gains;
 mod metrics;
 mod modes;
 mod multipliers;
+mod overrides;
 pub mod stability;
 
 pub use blend::{DEFAULT_RAMP_S, Ramp, TemporalBlend};
@@ -36,3 +37,4 @@ pub use gains::{GainPreset, Gains};
 pub use metrics::{ErrorStats, TrackingMetrics, angle_between};
 pub use modes::{DampingMode, ServoMode};
 pub use multipliers::{ClassMultipliers, LimbClass, MultiplierScope, Multipliers};
+pub use overrides::{GainOverrides, text_form as gain_text_form};

@@ -57,7 +57,7 @@ pub enum CommandError {
     /// The grasp was refused (out of reach, hand busy, …).
     #[error(transparent)]
     Grasp(#[from] GraspRefusal),
-    /// A gain string or a multiplier the controller refused.
+    /// A gain or a multiplier the controller refused.
     #[error(transparent)]
     Controller(#[from] KdError),
     /// A value out of range (the message is the reason alone: the field is the command's).

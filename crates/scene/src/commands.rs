@@ -34,7 +34,7 @@
 use std::path::{Path, PathBuf};
 
 use kdcap_contact::{GraspMode, GraspTarget};
-use kdcap_kd::{DampingMode, ServoMode};
+use kdcap_kd::{DampingMode, GainOverrides, ServoMode};
 use kdcap_physics::{SegmentKind, Side};
 use serde::{Deserialize, Serialize};
 
@@ -61,8 +61,9 @@ pub enum Command {
     },
     /// Switch the kinematic forces on or off (ramped by the controller).
     Kinematic(bool),
-    /// Gain overrides `kp=…,dp=…,kq=…,dq=…` on top of the current gains.
-    Gains(String),
+    /// Gain overrides on top of the current gains, written `kp=…,dp=…,kq=…,dq=…` (any
+    /// subset) in files.
+    Gains(#[serde(with = "kdcap_kd::gain_text_form")] GainOverrides),
     /// A command to a scene object (its `character` is ignored and may be left out).
     Object(crate::objects::ObjectCommand),
     /// Sets one segment's kinematic multiplier (a segment kind's name, `left_foot`).
@@ -167,7 +168,7 @@ impl CommandList {
         Self::parse(&text, path)
     }
 
-    /// Checks every character name, grasp target, gain string and object command against
+    /// Checks every character name, grasp target, gain value and object command against
     /// `world`, in order: a command may name an object an earlier one added. One naming an
     /// object an earlier one removed is left to the run, which records its refusal.
     pub fn check(&self, world: &World) -> Result<(), SceneError> {
@@ -209,10 +210,7 @@ impl CommandList {
                     }
                 }
                 Command::Gains(set) => {
-                    character
-                        .controller
-                        .gains
-                        .with_overrides(set)
+                    set.validate()
                         .map_err(|e| invalid("command", e.to_string()))?;
                 }
                 Command::Multiplier { segment, .. } | Command::Push { segment, .. } => {
@@ -306,7 +304,7 @@ impl World {
     }
 
     /// [`World::apply_command`], saying why the command was refused or skipped (the GUI
-    /// shows it): an unknown name, a grasp refusal, a bad gain string.
+    /// shows it): an unknown name, a grasp refusal, a bad gain value.
     pub fn try_command(&mut self, command: &TimedCommand) -> Result<(), CommandError> {
         if let Command::Object(o) = &command.command {
             return Ok(self.object_command(o)?);
@@ -349,7 +347,7 @@ impl World {
             Command::Kinematic(on) => c.controller.blend.set_kinematic_enabled(*on),
             Command::Object(_) => {}
             Command::Gains(set) => {
-                c.controller.gains = c.controller.gains.with_overrides(set)?;
+                c.controller.gains = set.apply_checked(c.controller.gains)?;
             }
             other => {
                 c.controller_command(other)?;

@@ -25,7 +25,7 @@
 
 use std::path::{Path, PathBuf};
 
-use kdcap_kd::{ClassMultipliers, GainPreset, Gains};
+use kdcap_kd::{ClassMultipliers, GainOverrides, GainPreset, Gains};
 use serde::{Deserialize, Serialize};
 
 use crate::paths::PathRule;
@@ -128,32 +128,6 @@ impl SourceSpec {
                 port: *port,
                 skeleton: base.join(skeleton),
             },
-        }
-    }
-}
-
-/// Gains to put on top of the preset: only the ones written change.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GainOverrides {
-    /// Cartesian stiffness per unit mass, s⁻².
-    pub kp: Option<f32>,
-    /// Cartesian damping per unit mass, s⁻¹.
-    pub dp: Option<f32>,
-    /// Joint stiffness per unit inertia, s⁻².
-    pub kq: Option<f32>,
-    /// Joint damping per unit inertia, s⁻¹.
-    pub dq: Option<f32>,
-}
-
-impl GainOverrides {
-    /// `base` with these overrides applied.
-    pub fn apply(&self, base: Gains) -> Gains {
-        Gains {
-            kp: self.kp.unwrap_or(base.kp),
-            dp: self.dp.unwrap_or(base.dp),
-            kq: self.kq.unwrap_or(base.kq),
-            dq: self.dq.unwrap_or(base.dq),
         }
     }
 }

@@ -301,9 +301,10 @@ mod tests {
             step: 240,
             at_s: 240.0 * f64::from(1.0_f32 / 480.0),
             character: "a".into(),
-            command: Command::Gains("kp=3".into()),
+            command: Command::Gains("kp=3".parse().unwrap()),
         }];
         let text = to_ron(&commands, &path).unwrap();
+        assert!(text.contains(r#"Gains("kp=3")"#), "{text}");
         let back: Vec<RecordedCommand> = ron::from_str(&text).unwrap();
         assert_eq!(back, commands);
         assert_eq!(

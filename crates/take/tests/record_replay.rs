@@ -264,7 +264,7 @@ fn replay_commands_replace_the_takes_and_are_recorded() {
     assert_eq!(listed[0].step, 240);
     assert_eq!(
         listed[0].command,
-        kdcap_scene::Command::Gains("kp=10".into())
+        kdcap_scene::Command::Gains("kp=10".parse().unwrap())
     );
 }
 

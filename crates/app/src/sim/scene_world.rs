@@ -164,12 +164,9 @@ impl SimWorld for SceneSim {
     fn apply(&mut self, command: &SimCommand) -> Result<(), String> {
         match *command {
             SimCommand::SetGains { character, gains } => {
+                // Refused before the take sees it; as a scene command, so a take records it.
                 gains.validate().map_err(|e| e.to_string())?;
-                // As a scene command, so a take records it (`{}` writes f32s exactly).
-                let set = format!(
-                    "kp={},dp={},kq={},dq={}",
-                    gains.kp, gains.dp, gains.kq, gains.dq
-                );
+                let set = kdcap_scene::GainOverrides::all(gains);
                 self.scene_command(character, Command::Gains(set))?;
             }
             SimCommand::SetMultiplier {
