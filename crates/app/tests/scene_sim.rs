@@ -7,7 +7,7 @@ use std::path::Path;
 use glam::Vec3;
 use kdcap::sim::{SceneSim, SimCommand, SimWorld, Snapshot, TakeConfig, TransportCommand};
 use kdcap_kd::{DampingMode, Gains, ServoMode};
-use kdcap_scene::{RunOptions, Scene, World};
+use kdcap_scene::{Command, ObjectCommand, RunOptions, Scene, World};
 
 fn default_sim() -> SceneSim {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron");
@@ -78,40 +78,33 @@ fn transport_pauses_and_resumes_the_performance() {
 #[test]
 fn commands_change_the_controller_and_bad_ones_are_refused() {
     let mut sim = default_sim();
+    let actor = sim.world().characters[0].name.clone();
     let gains = Gains::preset("glider").unwrap();
-    sim.apply(&SimCommand::SetGains {
-        character: 0,
-        gains,
-    })
-    .unwrap();
+    sim.apply(&SimCommand::gains(&actor, gains)).unwrap();
     assert_eq!(sim.world().characters[0].controller.gains, gains);
-    sim.apply(&SimCommand::SetMultiplier {
-        character: 0,
-        body: 2,
-        value: 7.0,
-    })
-    .unwrap();
+    let segment = sim.world().characters[0].character.spec().segments[2]
+        .kind
+        .name();
+    sim.apply(&SimCommand::multiplier(&actor, segment, 7.0))
+        .unwrap();
     assert_eq!(sim.world().characters[0].controller.multipliers.get(2), 7.0);
-    sim.apply(&SimCommand::ResetMultipliers { character: 0 })
+    sim.apply(&SimCommand::scene(&actor, Command::PaperMultipliers))
         .unwrap();
     assert_eq!(sim.world().characters[0].controller.multipliers.get(2), 1.0);
     let bad = [
-        SimCommand::SetGains {
-            character: 0,
-            gains: Gains {
+        SimCommand::gains(
+            &actor,
+            Gains {
                 kp: f32::NAN,
                 ..gains
             },
-        },
-        SimCommand::SetMultiplier {
-            character: 0,
-            body: 999,
-            value: 1.0,
-        },
-        SimCommand::SetKinematic {
-            character: 5,
-            on: false,
-        },
+        ),
+        SimCommand::multiplier(&actor, "tail", 1.0),
+        SimCommand::multiplier(&actor, segment, f32::NAN),
+        SimCommand::scene("nobody", Command::Kinematic(false)),
+        SimCommand::object(ObjectCommand::Remove {
+            object: "ghost".to_owned(),
+        }),
         SimCommand::Transport {
             source: 0,
             command: TransportCommand::SetSpeed(-2.0),
@@ -141,20 +134,11 @@ fn multiplier_damping_servo_and_time_offset_edits_are_recorded_and_replay_bit_fo
         .spec()
         .find(kdcap_physics::SegmentKind::LeftFoot)
         .unwrap();
+    let actor = sim.world().characters[0].name.clone();
     let edits = [
-        SimCommand::SetMultiplier {
-            character: 0,
-            body: left_foot,
-            value: 40.0,
-        },
-        SimCommand::SetDamping {
-            character: 0,
-            mode: DampingMode::Absolute,
-        },
-        SimCommand::SetServo {
-            character: 0,
-            mode: ServoMode::Explicit,
-        },
+        SimCommand::multiplier(&actor, "left_foot", 40.0),
+        SimCommand::scene(&actor, Command::Damping(DampingMode::Absolute)),
+        SimCommand::scene(&actor, Command::Servo(ServoMode::Explicit)),
         // The transport's time offset is in the take as the samples it delivered.
         SimCommand::Transport {
             source: 0,
@@ -169,7 +153,7 @@ fn multiplier_damping_servo_and_time_offset_edits_are_recorded_and_replay_bit_fo
     assert_eq!(controller.multipliers.get(left_foot), 40.0);
     assert_eq!(controller.damping, DampingMode::Absolute);
     assert_eq!(controller.servo, ServoMode::Explicit);
-    sim.apply(&SimCommand::ResetMultipliers { character: 0 })
+    sim.apply(&SimCommand::scene(&actor, Command::PaperMultipliers))
         .unwrap();
     run_for(&mut sim, 0.1);
     let recorded_hash = sim.world().state_hash();
@@ -216,7 +200,8 @@ fn a_gui_push_and_reaction_switch_show_in_the_snapshot_and_replay_bit_for_bit() 
     let mut sim = default_sim().with_takes(config);
     sim.apply(&SimCommand::RecordStart).unwrap();
     run_for(&mut sim, 0.1);
-    let push = kdcap::ui::reactions_section::PushTool::default().command(0);
+    let actor = sim.world().characters[0].name.clone();
+    let push = kdcap::ui::reactions_section::PushTool::default().command(&actor);
     sim.apply(&push).unwrap();
     let acting = run_for(&mut sim, 0.05);
     let arrows = &acting.characters[0].pushes;
@@ -228,19 +213,20 @@ fn a_gui_push_and_reaction_switch_show_in_the_snapshot_and_replay_bit_for_bit() 
         honest_support: true,
         ..done.characters[0].reactions
     };
-    sim.apply(&SimCommand::SetReactions {
-        character: 0,
-        reactions,
-    })
-    .unwrap();
+    let switch = Command::Reactions {
+        impact_blend: Some(reactions.impact_blend),
+        support_aware: Some(reactions.support_aware),
+        honest_support: Some(reactions.honest_support),
+    };
+    sim.apply(&SimCommand::scene(&actor, switch)).unwrap();
     let after = run_for(&mut sim, 0.05);
     assert!(after.characters[0].reactions.honest_support);
-    let refused = sim.apply(&SimCommand::Push {
-        character: 0,
+    let tail = Command::Push {
         segment: "tail".to_owned(),
         force_n: Vec3::Z,
         seconds: 0.1,
-    });
+    };
+    let refused = sim.apply(&SimCommand::scene(&actor, tail));
     assert!(refused.is_err());
     let recorded_hash = sim.world().state_hash();
     sim.apply(&SimCommand::RecordStop).unwrap();

@@ -1,9 +1,7 @@
 //! Commands from the UI to the simulation, and their log in simulation time.
 
-use kdcap_contact::GraspMode;
-use kdcap_kd::{DampingMode, Gains, ServoMode};
-use kdcap_physics::Side;
-use kdcap_scene::ObjectCommand;
+use kdcap_kd::Gains;
+use kdcap_scene::{Command, GainOverrides, ObjectCommand};
 
 /// What to do with a performance source's transport.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,50 +20,18 @@ pub enum TransportCommand {
     SetOffset(f64),
 }
 
-/// One operator action, applied by the simulation before its next step.
+/// One operator action, applied by the simulation before its next step: a scene command for
+/// a character, a source's transport, or the take being recorded.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SimCommand {
-    /// Replace a character's gains.
-    SetGains {
-        /// Character index in scene order.
-        character: usize,
-        /// The new gains.
-        gains: Gains,
-    },
-    /// Set one body's kinematic-servo multiplier.
-    SetMultiplier {
-        /// Character index.
-        character: usize,
-        /// Body index in the character's body order.
-        body: usize,
-        /// The multiplier (finite, ≥ 0).
-        value: f32,
-    },
-    /// Back to the paper's multipliers (feet 125, lower legs 25, upper legs 5, others 1).
-    ResetMultipliers {
-        /// Character index.
-        character: usize,
-    },
-    /// Kinematic forces on or off (ramped by the controller).
-    SetKinematic {
-        /// Character index.
-        character: usize,
-        /// On (true) or off.
-        on: bool,
-    },
-    /// What the servos damp.
-    SetDamping {
-        /// Character index.
-        character: usize,
-        /// The mode.
-        mode: DampingMode,
-    },
-    /// How the servos are integrated.
-    SetServo {
-        /// Character index.
-        character: usize,
-        /// The mode.
-        mode: ServoMode,
+    /// A scene command (gains, multipliers, modes, grasps, pushes, reactions, objects),
+    /// applied through the scene's own command path (as `kdcap run --commands` does) and
+    /// recorded in the take; one the scene's check refuses is refused before the take sees it.
+    Scene {
+        /// The character's name (empty for object commands).
+        character: String,
+        /// What to do.
+        command: Command,
     },
     /// Drive a performance source's transport.
     Transport {
@@ -74,50 +40,39 @@ pub enum SimCommand {
         /// What to do.
         command: TransportCommand,
     },
-    /// Start a grasp with one hand (the scene's `Grasp` command: refused, with the reason,
-    /// when out of reach).
-    GraspStart {
-        /// Character index.
-        character: usize,
-        /// Which hand.
-        hand: Side,
-        /// Soft or hard.
-        kind: GraspMode,
-        /// An object's name or `character/segment`.
-        target: String,
-    },
-    /// Release a hand's grasp.
-    GraspStop {
-        /// Character index.
-        character: usize,
-        /// Which hand.
-        hand: Side,
-    },
-    /// A scene object command (move, add, remove, buoyancy, drive, thrust, car), applied
-    /// through the scene's own command path.
-    Object(ObjectCommand),
-    /// Push a segment (the scene's `Push` command, so takes record it).
-    Push {
-        /// Character index.
-        character: usize,
-        /// The segment kind's name (`chest`).
-        segment: String,
-        /// The force, world newtons.
-        force_n: glam::Vec3,
-        /// How long it acts, seconds.
-        seconds: f64,
-    },
-    /// Switch a character's reactions (the scene's `Reactions` command).
-    SetReactions {
-        /// Character index.
-        character: usize,
-        /// The reactions it has from now on.
-        reactions: kdcap_scene::Reactions,
-    },
     /// Restart the scene and record a take from its start.
     RecordStart,
     /// End the take being recorded (its report is written).
     RecordStop,
+}
+
+impl SimCommand {
+    /// `command` for the character called `character`.
+    pub fn scene(character: &str, command: Command) -> Self {
+        Self::Scene {
+            character: character.to_owned(),
+            command,
+        }
+    }
+
+    /// Replaces all four of the character's gains.
+    pub fn gains(character: &str, gains: Gains) -> Self {
+        Self::scene(character, Command::Gains(GainOverrides::all(gains)))
+    }
+
+    /// Sets one segment's kinematic multiplier (a segment kind's name, `left_foot`).
+    pub fn multiplier(character: &str, segment: &str, value: f32) -> Self {
+        let segment = segment.to_owned();
+        Self::scene(character, Command::Multiplier { segment, value })
+    }
+
+    /// A scene object command (move, add, remove, buoyancy, drive, thrust, car).
+    pub fn object(command: ObjectCommand) -> Self {
+        Self::Scene {
+            character: String::new(),
+            command: Command::Object(command),
+        }
+    }
 }
 
 /// A command as it was applied: simulation time and step it took effect at.

@@ -217,11 +217,7 @@ mod tests {
         assert!(body.position.distance(expected) < 1e-5, "{body:?}");
         // The other character, with no state yet, stays where the scene put it.
         assert!(snap.characters[0].bodies[0].position.x.abs() < 0.5);
-        let command = SimCommand::SetMultiplier {
-            character: 0,
-            body: 0,
-            value: 1.0,
-        };
+        let command = SimCommand::scene("actor", kdcap_scene::Command::Kinematic(false));
         assert!(view.apply(&command).unwrap_err().contains("server"));
     }
 

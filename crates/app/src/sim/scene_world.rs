@@ -1,11 +1,12 @@
 //! The scene's simulation world behind the GUI: [`SimWorld`] for `kdcap_scene::World`, with
 //! each character's live source put behind a transport.
 
+use std::path::Path;
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
 use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton};
-use kdcap_scene::{Command, StepTiming, TimedCommand, World};
+use kdcap_scene::{Command, CommandList, StepTiming, TimedCommand, World};
 
 use super::command::SimCommand;
 use super::skins::SkinSet;
@@ -106,31 +107,21 @@ impl SceneSim {
     pub fn world(&self) -> &World {
         &self.world
     }
-
-    fn character_mut(&mut self, index: usize) -> Result<&mut kdcap_scene::DrivenCharacter, String> {
-        let count = self.world.characters.len();
-        self.world
-            .characters
-            .get_mut(index)
-            .ok_or_else(|| format!("character {index} does not exist (the scene has {count})"))
-    }
 }
 
 impl SceneSim {
-    /// Applies a scene command to character `index` now, through the scene's own command
-    /// path (as `kdcap run --commands` does); the error says why it was refused.
-    fn scene_command(&mut self, index: usize, command: Command) -> Result<(), String> {
-        let character = self.character_mut(index)?.name.clone();
-        self.apply_scene_command(character, command)
-    }
-
-    /// Applies a scene command now and records it in the take, if one is being recorded.
-    fn apply_scene_command(&mut self, character: String, command: Command) -> Result<(), String> {
+    /// Applies `command` to `character` now, through the scene's own command path (as `kdcap
+    /// run --commands` does), and records it in the take, if one is being recorded; one the
+    /// scene's check refuses is refused first, so a take holds only commands that replay.
+    fn scene_command(&mut self, character: &str, command: Command) -> Result<(), String> {
         let command = TimedCommand {
             at_s: self.world.time_s(),
-            character,
+            character: character.to_owned(),
             command,
         };
+        CommandList::new(vec![command.clone()], Path::new("operator"))
+            .check(&self.world)
+            .map_err(|e| e.to_string())?;
         let result = self.world.try_command(&command);
         if let Some(take) = &mut self.take {
             take.command(&self.world, &command);
@@ -162,44 +153,12 @@ impl SimWorld for SceneSim {
     }
 
     fn apply(&mut self, command: &SimCommand) -> Result<(), String> {
-        match *command {
-            SimCommand::SetGains { character, gains } => {
-                // Refused before the take sees it; as a scene command, so a take records it.
-                gains.validate().map_err(|e| e.to_string())?;
-                let set = kdcap_scene::GainOverrides::all(gains);
-                self.scene_command(character, Command::Gains(set))?;
-            }
-            SimCommand::SetMultiplier {
-                character,
-                body,
-                value,
-            } => {
-                let segments = &self.character_mut(character)?.character.spec().segments;
-                let count = segments.len();
-                let segment = segments
-                    .get(body)
-                    .ok_or_else(|| {
-                        format!("body {body} does not exist (the character has {count})")
-                    })?
-                    .kind
-                    .name()
-                    .to_owned();
-                self.scene_command(character, Command::Multiplier { segment, value })?;
-            }
-            SimCommand::ResetMultipliers { character } => {
-                self.scene_command(character, Command::PaperMultipliers)?;
-            }
-            SimCommand::SetKinematic { character, on } => {
-                self.scene_command(character, Command::Kinematic(on))?;
-            }
-            SimCommand::SetDamping { character, mode } => {
-                self.scene_command(character, Command::Damping(mode))?;
-            }
-            SimCommand::SetServo { character, mode } => {
-                self.scene_command(character, Command::Servo(mode))?;
+        match command {
+            SimCommand::Scene { character, command } => {
+                self.scene_command(character, command.clone())?;
             }
             SimCommand::Transport { source, command } => {
-                let state = self.transports.get(source).ok_or_else(|| {
+                let state = self.transports.get(*source).ok_or_else(|| {
                     format!(
                         "source {source} does not exist (the scene has {})",
                         self.transports.len()
@@ -208,60 +167,7 @@ impl SimWorld for SceneSim {
                 state
                     .lock()
                     .unwrap_or_else(PoisonError::into_inner)
-                    .apply(command)?;
-            }
-            SimCommand::GraspStart {
-                character,
-                hand,
-                kind,
-                ref target,
-            } => {
-                let command = Command::Grasp {
-                    hand,
-                    target: target.clone(),
-                    mode: kind,
-                };
-                self.scene_command(character, command)?;
-            }
-            SimCommand::GraspStop { character, hand } => {
-                self.scene_command(character, Command::Release { hand })?;
-            }
-            SimCommand::Object(ref object) => {
-                self.apply_scene_command(String::new(), Command::Object(object.clone()))?;
-            }
-            SimCommand::Push {
-                character,
-                ref segment,
-                force_n,
-                seconds,
-            } => {
-                let command = Command::Push {
-                    segment: segment.clone(),
-                    force_n,
-                    seconds,
-                };
-                // Refused before the take sees it: a take holds only pushes that replay.
-                let name = self.character_mut(character)?.name.clone();
-                let check = kdcap_scene::TimedCommand {
-                    at_s: self.world.time_s(),
-                    character: name,
-                    command: command.clone(),
-                };
-                kdcap_scene::CommandList::new(vec![check], std::path::Path::new("operator"))
-                    .check(&self.world)
-                    .map_err(|e| e.to_string())?;
-                self.scene_command(character, command)?;
-            }
-            SimCommand::SetReactions {
-                character,
-                reactions,
-            } => {
-                let command = Command::Reactions {
-                    impact_blend: Some(reactions.impact_blend),
-                    support_aware: Some(reactions.support_aware),
-                    honest_support: Some(reactions.honest_support),
-                };
-                self.scene_command(character, command)?;
+                    .apply(*command)?;
             }
             SimCommand::RecordStart => self.start_take()?,
             SimCommand::RecordStop => self.stop_take()?,

@@ -365,10 +365,10 @@ mod tests {
         assert!(snap.sim_time_s > held.sim_time_s);
         // Every published step is a step the world ran: none skipped.
         assert!((snap.sim_time_s - snap.stats.steps as f64 / 480.0).abs() < 1e-9);
-        assert!(handle.send(SimCommand::SetKinematic {
-            character: 0,
-            on: false
-        }));
+        assert!(handle.send(SimCommand::scene(
+            "actor",
+            kdcap_scene::Command::Kinematic(false)
+        )));
         assert!(handle.send(SimCommand::Transport {
             source: 0,
             command: TransportCommand::SetSpeed(-1.0),

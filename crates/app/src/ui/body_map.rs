@@ -3,6 +3,8 @@
 
 use egui::Ui;
 
+use kdcap_scene::Command;
+
 use crate::sim::{BodyView, CharacterView, SimCommand};
 
 /// A region of the body map.
@@ -67,12 +69,15 @@ const LAYOUT: [&[BodyRegion]; 3] = [
 
 /// Shows the multiplier of every segment of `character`, grouped on the body map; edits are
 /// pushed to `out`. Each entry is labelled with the segment's name.
-pub fn show(ui: &mut Ui, index: usize, character: &CharacterView, out: &mut Vec<SimCommand>) {
+pub fn show(ui: &mut Ui, character: &CharacterView, out: &mut Vec<SimCommand>) {
     if ui
         .button("Paper defaults (feet 125, lower legs 25, upper legs 5, others 1)")
         .clicked()
     {
-        out.push(SimCommand::ResetMultipliers { character: index });
+        out.push(SimCommand::scene(
+            &character.name,
+            Command::PaperMultipliers,
+        ));
     }
     for row in LAYOUT {
         ui.horizontal_top(|ui| {
@@ -80,7 +85,7 @@ pub fn show(ui: &mut Ui, index: usize, character: &CharacterView, out: &mut Vec<
                 ui.group(|ui| {
                     ui.vertical(|ui| {
                         ui.strong(region.title());
-                        region_entries(ui, index, region, &character.bodies, out);
+                        region_entries(ui, &character.name, region, &character.bodies, out);
                     });
                 });
             }
@@ -90,12 +95,12 @@ pub fn show(ui: &mut Ui, index: usize, character: &CharacterView, out: &mut Vec<
 
 fn region_entries(
     ui: &mut Ui,
-    index: usize,
+    character: &str,
     region: BodyRegion,
     bodies: &[BodyView],
     out: &mut Vec<SimCommand>,
 ) {
-    for (body, view) in bodies.iter().enumerate() {
+    for view in bodies {
         if BodyRegion::of(&view.name) != region {
             continue;
         }
@@ -111,11 +116,7 @@ fn region_entries(
                 )
                 .labelled_by(label.id);
             if response.changed() && value.is_finite() {
-                out.push(SimCommand::SetMultiplier {
-                    character: index,
-                    body,
-                    value,
-                });
+                out.push(SimCommand::multiplier(character, &view.name, value));
             }
         });
     }

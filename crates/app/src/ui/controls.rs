@@ -6,6 +6,8 @@ use kdcap_kd::{DampingMode, ServoMode};
 use kdcap_contact::{GraspMode, GraspRefusal};
 use kdcap_physics::Side;
 
+use kdcap_scene::Command;
+
 use crate::sim::{CharacterView, GraspTargetView, SimCommand, Snapshot, TransportCommand};
 
 /// UI-side choices of the grasp rows (what to grasp, soft or hard), per hand.
@@ -18,26 +20,20 @@ pub struct GraspChoice {
 }
 
 /// Kinematic forces on/off, damping mode and servo mode of one character.
-pub fn modes(ui: &mut Ui, index: usize, character: &CharacterView, out: &mut Vec<SimCommand>) {
+pub fn modes(ui: &mut Ui, character: &CharacterView, out: &mut Vec<SimCommand>) {
     let mut on = character.kinematic_on;
     let label = format!(
         "Kinematic forces (K) — weight {:.2}",
         character.kinematic_weight
     );
     if ui.checkbox(&mut on, label).changed() {
-        out.push(SimCommand::SetKinematic {
-            character: index,
-            on,
-        });
+        out.push(SimCommand::scene(&character.name, Command::Kinematic(on)));
     }
     ui.horizontal(|ui| {
         ui.label("Damping:");
         for mode in [DampingMode::Relative, DampingMode::Absolute] {
             if ui.radio(character.damping == mode, mode.name()).clicked() {
-                out.push(SimCommand::SetDamping {
-                    character: index,
-                    mode,
-                });
+                out.push(SimCommand::scene(&character.name, Command::Damping(mode)));
             }
         }
     });
@@ -45,10 +41,7 @@ pub fn modes(ui: &mut Ui, index: usize, character: &CharacterView, out: &mut Vec
         ui.label("Servo:");
         for mode in [ServoMode::Stable, ServoMode::Explicit] {
             if ui.radio(character.servo == mode, mode.name()).clicked() {
-                out.push(SimCommand::SetServo {
-                    character: index,
-                    mode,
-                });
+                out.push(SimCommand::scene(&character.name, Command::Servo(mode)));
             }
         }
     });
@@ -127,17 +120,17 @@ pub fn grasp_toggle(
 ) -> Option<SimCommand> {
     let c = snap.characters.get(character)?;
     if c.hands[hand.index()].holding.is_some() {
-        return Some(SimCommand::GraspStop { character, hand });
+        return Some(SimCommand::scene(&c.name, Command::Release { hand }));
     }
     if grasp_blocker(snap, character, hand, choice).is_some() {
         return None;
     }
-    Some(SimCommand::GraspStart {
-        character,
+    let command = Command::Grasp {
         hand,
-        kind: choice.kind,
         target: chosen_target(c, hand, choice)?.name.clone(),
-    })
+        mode: choice.kind,
+    };
+    Some(SimCommand::scene(&c.name, command))
 }
 
 /// Grasp rows for both hands: soft/hard, target (nearest or a named one, with its distance),
@@ -221,7 +214,7 @@ pub fn grasps(
                 egui::Button::new(format!("Stop grasp ({name})")),
             );
             if stop.clicked() {
-                out.push(SimCommand::GraspStop { character, hand });
+                out.push(SimCommand::scene(&c.name, Command::Release { hand }));
             }
         });
         match (holding, blocker) {

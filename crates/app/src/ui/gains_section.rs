@@ -86,7 +86,7 @@ impl GainsSection {
                 });
             }
             if ui.button("Load").clicked() {
-                self.message = Some(self.load(index, character, out));
+                self.message = Some(self.load(character, out));
             }
         });
         if let Some(message) = &self.message {
@@ -108,10 +108,7 @@ impl GainsSection {
             self.held = Some((index, gains));
         } else {
             self.held = None;
-            out.push(SimCommand::SetGains {
-                character: index,
-                gains,
-            });
+            out.push(SimCommand::gains(&character.name, gains));
         }
     }
 
@@ -158,10 +155,7 @@ impl GainsSection {
         if held.is_some() {
             ui.horizontal(|ui| {
                 if ui.button("Apply anyway").clicked() {
-                    out.push(SimCommand::SetGains {
-                        character: index,
-                        gains,
-                    });
+                    out.push(SimCommand::gains(&character.name, gains));
                     self.held = None;
                 }
                 if ui.button("Keep the current gains").clicked() {
@@ -188,22 +182,15 @@ impl GainsSection {
         }
     }
 
-    fn load(&self, index: usize, character: &CharacterView, out: &mut Vec<SimCommand>) -> String {
+    fn load(&self, character: &CharacterView, out: &mut Vec<SimCommand>) -> String {
         let path = PathBuf::from(&self.file);
         match GainSet::load(&path) {
             Ok(set) => {
-                out.push(SimCommand::SetGains {
-                    character: index,
-                    gains: set.gains,
-                });
+                out.push(SimCommand::gains(&character.name, set.gains));
                 let mut matched = 0;
                 for (name, value) in &set.multipliers {
-                    if let Some(body) = character.bodies.iter().position(|b| &b.name == name) {
-                        out.push(SimCommand::SetMultiplier {
-                            character: index,
-                            body,
-                            value: *value,
-                        });
+                    if character.bodies.iter().any(|b| &b.name == name) {
+                        out.push(SimCommand::multiplier(&character.name, name, *value));
                         matched += 1;
                     }
                 }

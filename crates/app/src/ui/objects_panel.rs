@@ -154,7 +154,7 @@ impl ObjectsPanel {
             });
         let spec = kind.spec(&name, base + Vec3::new(0.0, 1.0, 1.0)).ok()?;
         self.selected = Some(name);
-        Some(SimCommand::Object(ObjectCommand::Add(Box::new(spec))))
+        Some(SimCommand::object(ObjectCommand::Add(Box::new(spec))))
     }
 
     /// The arrow keys drive a car (the selected one if it is a car, else the first car):
@@ -192,7 +192,7 @@ impl ObjectsPanel {
             return;
         }
         self.car_sent = Some((car.name.clone(), input));
-        out.push(SimCommand::Object(ObjectCommand::Car {
+        out.push(SimCommand::object(ObjectCommand::Car {
             object: car.name.clone(),
             throttle: input.throttle,
             steer: input.steer,
@@ -214,7 +214,7 @@ fn edit_object(ui: &mut Ui, object: &ObjectView, out: &mut Vec<SimCommand>) {
         })
         .inner;
     if moved {
-        out.push(SimCommand::Object(ObjectCommand::Move {
+        out.push(SimCommand::object(ObjectCommand::Move {
             object: name.clone(),
             position,
             yaw_pitch_roll_deg: yaw_pitch_roll_deg(object.rotation),
@@ -227,7 +227,7 @@ fn edit_object(ui: &mut Ui, object: &ObjectView, out: &mut Vec<SimCommand>) {
             let changed = edit(ui, "lift (N/m³)", &mut lift, 0.0..=1000.0)
                 | edit(ui, "size (×)", &mut size, 0.05..=10.0);
             if changed {
-                out.push(SimCommand::Object(ObjectCommand::Buoyancy {
+                out.push(SimCommand::object(ObjectCommand::Buoyancy {
                     object: name.clone(),
                     lift_n_per_m3: Some(lift),
                     size: Some(size),
@@ -241,7 +241,7 @@ fn edit_object(ui: &mut Ui, object: &ObjectView, out: &mut Vec<SimCommand>) {
             let changed = edit(ui, "drive (N·m)", &mut amplitude, 0.0..=100.0)
                 | edit(ui, "frequency (Hz)", &mut frequency, 0.0..=20.0);
             if changed {
-                out.push(SimCommand::Object(ObjectCommand::Drive {
+                out.push(SimCommand::object(ObjectCommand::Drive {
                     object: name.clone(),
                     amplitude_nm: Some(amplitude),
                     frequency_hz: Some(frequency),
@@ -253,7 +253,7 @@ fn edit_object(ui: &mut Ui, object: &ObjectView, out: &mut Vec<SimCommand>) {
         let mut force = t.force_n;
         ui.horizontal(|ui| {
             if edit(ui, "thrust (N)", &mut force, -5000.0..=5000.0) {
-                out.push(SimCommand::Object(ObjectCommand::Thrust {
+                out.push(SimCommand::object(ObjectCommand::Thrust {
                     object: name.clone(),
                     force_n: force,
                 }));
@@ -266,7 +266,7 @@ fn edit_object(ui: &mut Ui, object: &ObjectView, out: &mut Vec<SimCommand>) {
             let changed = edit(ui, "throttle", &mut throttle, -1.0..=1.0)
                 | edit(ui, "steer", &mut steer, -1.0..=1.0);
             if changed {
-                out.push(SimCommand::Object(ObjectCommand::Car {
+                out.push(SimCommand::object(ObjectCommand::Car {
                     object: name.clone(),
                     throttle,
                     steer,
@@ -275,7 +275,7 @@ fn edit_object(ui: &mut Ui, object: &ObjectView, out: &mut Vec<SimCommand>) {
         });
     }
     if ui.button(format!("Remove {name}")).clicked() {
-        out.push(SimCommand::Object(ObjectCommand::Remove {
+        out.push(SimCommand::object(ObjectCommand::Remove {
             object: name.clone(),
         }));
     }

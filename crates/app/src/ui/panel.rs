@@ -12,6 +12,8 @@ use super::shortcuts::{self, Shortcut};
 use super::{body_map, status};
 use kdcap_physics::Side;
 
+use kdcap_scene::Command;
+
 use crate::sim::{LatencySummary, SharedPlots, SimCommand, Snapshot};
 
 /// The panel's tabs: each holds a few sections that fit the window, so every control is one
@@ -116,13 +118,13 @@ impl OperatorPanel {
                         .show(ui, |ui| self.tune.show(ui, index, character, &mut out));
                     CollapsingHeader::new("Modes (kinematic forces, damping, servo)")
                         .default_open(true)
-                        .show(ui, |ui| controls::modes(ui, index, character, &mut out));
+                        .show(ui, |ui| controls::modes(ui, character, &mut out));
                     CollapsingHeader::new("Multipliers (kinematic servo, per segment)")
                         .default_open(true)
-                        .show(ui, |ui| body_map::show(ui, index, character, &mut out));
+                        .show(ui, |ui| body_map::show(ui, character, &mut out));
                     CollapsingHeader::new("Reactions and push")
                         .default_open(true)
-                        .show(ui, |ui| self.reactions.show(ui, index, character, &mut out));
+                        .show(ui, |ui| self.reactions.show(ui, character, &mut out));
                 }
             }
             PanelTab::Grasp => {
@@ -166,10 +168,8 @@ impl OperatorPanel {
                 Shortcut::Restart => controls::restart_all(snap, out),
                 Shortcut::ToggleKinematic => {
                     if let Some(c) = snap.characters.get(character) {
-                        out.push(SimCommand::SetKinematic {
-                            character,
-                            on: !c.kinematic_on,
-                        });
+                        let on = Command::Kinematic(!c.kinematic_on);
+                        out.push(SimCommand::scene(&c.name, on));
                     }
                 }
                 Shortcut::GraspLeft | Shortcut::GraspRight => {

@@ -7,6 +7,8 @@ use egui::{Key, Ui};
 use glam::Vec3;
 use kdcap_render::{Color, DepthMode, DrawList};
 
+use kdcap_scene::Command;
+
 use crate::sim::{CharacterView, SimCommand};
 
 /// Length of a push arrow per newton, metres (200 N: 0.5 m).
@@ -76,25 +78,19 @@ impl Default for PushTool {
 }
 
 impl PushTool {
-    /// The push command these settings make for character `character`.
-    pub fn command(&self, character: usize) -> SimCommand {
-        SimCommand::Push {
-            character,
+    /// The push command these settings make for the character called `character`.
+    pub fn command(&self, character: &str) -> SimCommand {
+        let push = Command::Push {
             segment: self.segment.clone(),
             force_n: self.direction.axis() * self.force_n,
             seconds: self.seconds,
-        }
+        };
+        SimCommand::scene(character, push)
     }
 
-    /// Draws the section for character number `index`; pushes commands to `out`. P pushes
+    /// Draws the section for `character`; pushes commands to `out`. P pushes
     /// (unless a text field has the keyboard).
-    pub fn show(
-        &mut self,
-        ui: &mut Ui,
-        index: usize,
-        character: &CharacterView,
-        out: &mut Vec<SimCommand>,
-    ) {
+    pub fn show(&mut self, ui: &mut Ui, character: &CharacterView, out: &mut Vec<SimCommand>) {
         let mut r = character.reactions;
         ui.checkbox(&mut r.impact_blend, "Impact blending")
             .on_hover_text("a strike from an object or a push softens the struck limb's kinematic servo, which eases back");
@@ -103,10 +99,12 @@ impl PushTool {
         ui.checkbox(&mut r.honest_support, "Honest support")
             .on_hover_text("the kinematic servos lift no more than the support could: held up by nothing, the character falls");
         if r != character.reactions {
-            out.push(SimCommand::SetReactions {
-                character: index,
-                reactions: r,
-            });
+            let reactions = Command::Reactions {
+                impact_blend: Some(r.impact_blend),
+                support_aware: Some(r.support_aware),
+                honest_support: Some(r.honest_support),
+            };
+            out.push(SimCommand::scene(&character.name, reactions));
         }
         ui.separator();
         ui.horizontal(|ui| {
@@ -145,7 +143,7 @@ impl PushTool {
             );
             let key = !ui.ctx().egui_wants_keyboard_input() && ui.input(|i| i.key_pressed(Key::P));
             if ui.button("Push (P)").clicked() || key {
-                out.push(self.command(index));
+                out.push(self.command(&character.name));
             }
         });
     }
@@ -176,15 +174,17 @@ mod tests {
 
     #[test]
     fn the_default_push_is_the_papers_test_push() {
-        let command = PushTool::default().command(0);
+        let command = PushTool::default().command("actor");
         assert_eq!(
             command,
-            SimCommand::Push {
-                character: 0,
-                segment: "chest".to_owned(),
-                force_n: Vec3::new(0.0, 0.0, 200.0),
-                seconds: 0.1,
-            }
+            SimCommand::scene(
+                "actor",
+                Command::Push {
+                    segment: "chest".to_owned(),
+                    force_n: Vec3::new(0.0, 0.0, 200.0),
+                    seconds: 0.1,
+                }
+            )
         );
     }
 

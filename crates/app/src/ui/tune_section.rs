@@ -246,20 +246,16 @@ impl TuneSection {
                 best.violations.join("; ")
             ));
         }
-        let index = *index;
         let mut done = false;
         ui.horizontal(|ui| {
             if ui.button("Apply").clicked() {
-                out.push(SimCommand::SetGains {
-                    character: index,
-                    gains: g,
-                });
-                for (body, view) in character.bodies.iter().enumerate() {
-                    out.push(SimCommand::SetMultiplier {
-                        character: index,
-                        body,
-                        value: m.of(view.class),
-                    });
+                out.push(SimCommand::gains(&character.name, g));
+                for view in &character.bodies {
+                    out.push(SimCommand::multiplier(
+                        &character.name,
+                        &view.name,
+                        m.of(view.class),
+                    ));
                 }
                 done = true;
             }
