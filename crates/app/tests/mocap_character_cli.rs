@@ -4,7 +4,7 @@
 #[expect(dead_code, reason = "these tests use only some of the shared helpers")]
 mod common;
 
-use kdcap_mocap::testdata::shared_data;
+use kdcap_testkit::testdata::shared_data;
 
 use common::kdcap;
 

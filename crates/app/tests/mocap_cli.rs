@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 
-use kdcap_mocap::testdata::shared_data;
+use kdcap_testkit::testdata::shared_data;
 
 use common::kdcap;
 

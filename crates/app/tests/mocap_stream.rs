@@ -14,13 +14,13 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use kdcap_mocap::osc::{OscPacket, parse_packet};
-use kdcap_mocap::testdata::shared_data;
 use kdcap_mocap::udp::UdpReceiver;
 use kdcap_mocap::units::UnitScale;
 use kdcap_mocap::vmc::{BONE_ADDRESS, MAX_DATAGRAM_BYTES, OK_ADDRESS, VmcConfig, VmcReceiver};
 use kdcap_mocap::{
     Clip, ClockSync, LiveSource, Sample, SampleBuffer, read_bvh_file, write_bvh_file,
 };
+use kdcap_testkit::testdata::shared_data;
 
 use common::kdcap;
 

@@ -17,11 +17,11 @@ use kdcap::ui::panel::{OperatorPanel, PanelTab};
 use kdcap::ui::shortcuts;
 use kdcap::ui::{actor, toolbar};
 use kdcap_contact::GraspMode;
-use kdcap_mocap::testdata::skip;
 use kdcap_physics::SegmentKind;
 use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
 use kdcap_render::{OffscreenOptions, OffscreenRenderer, RenderError};
 use kdcap_scene::{RunOptions, Scene, World};
+use kdcap_testkit::testdata::skip;
 
 struct State {
     sim: SimHandle,

@@ -5,8 +5,9 @@ use std::collections::BTreeMap;
 
 use glam::{Mat4, Quat, Vec3};
 use kdcap_mannequin::{Capsule, Mannequin, MannequinError, Segment, segments_of};
-use kdcap_mocap::{UnitScale, read_bvh_file, testdata};
+use kdcap_mocap::{UnitScale, read_bvh_file};
 use kdcap_physics::{BuildOptions, CharacterSpec};
+use kdcap_testkit::testdata;
 
 fn standin() -> CharacterSpec {
     let skeleton = kdcap_performer::humanoid_skeleton(1.75);

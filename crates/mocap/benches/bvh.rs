@@ -8,8 +8,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use kdcap_mocap::bvh::parse_bvh_bytes;
-use kdcap_mocap::testdata::shared_data;
 use kdcap_mocap::{Pose, WorldPose};
+use kdcap_testkit::testdata::shared_data;
 
 fn parse(c: &mut Criterion) {
     let Some(path) = shared_data("mocap/cmu/131_02.bvh") else {

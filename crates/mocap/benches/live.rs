@@ -9,10 +9,10 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kdcap_mocap::osc::{OscArg, OscPacket, begin_bundle, encode_bundle_message, parse_packet};
-use kdcap_mocap::testdata::shared_data;
 use kdcap_mocap::udp::packet::{self, Packet};
 use kdcap_mocap::vmc::BoneMap;
 use kdcap_mocap::{Conditioner, ConditioningConfig, Sample, read_bvh_file};
+use kdcap_testkit::testdata::shared_data;
 
 fn live(c: &mut Criterion) {
     let Some(path) = shared_data("mocap/cmu/131_02.bvh") else {

@@ -7,7 +7,7 @@
 //! Files: a [`Clip`] (skeleton, exact frame time, raw channel values) comes from
 //! [`read_bvh_file`]/[`parse_bvh`] and goes back out through [`to_bvh_string`]/[`write_bvh_file`];
 //! [`Clip::pose`] and [`Clip::sample`] give [`Pose`]s, [`UnitScale::detect`] the metres per file
-//! unit. [`testdata`] finds the shared test data for tests in every crate.
+//! unit.
 //!
 //! ```
 //! use kdcap_mocap::{Joint, Pose, Skeleton};
@@ -38,7 +38,6 @@ pub mod reference_frames;
 mod sampling;
 mod skeleton;
 mod source;
-pub mod testdata;
 pub mod udp;
 pub mod units;
 pub mod vmc;

@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use glam::Vec3;
-use kdcap_mocap::testdata::{shared_data, shared_data_files};
 use kdcap_mocap::{parse_bvh, read_bvh_file, to_bvh_string};
+use kdcap_testkit::testdata::{shared_data, shared_data_files};
 
 /// `(frame, joint, position)` rows of a golden `frame,joint,x,y,z` CSV.
 fn read_golden(path: &Path) -> Vec<(usize, String, Vec3)> {

@@ -6,13 +6,13 @@
 
 use std::time::{Duration, Instant};
 
-use kdcap_mocap::testdata::shared_data;
 use kdcap_mocap::units::UnitScale;
 use kdcap_mocap::vmc::{VmcConfig, VmcReceiver, VmcSender};
 use kdcap_mocap::{
     AngularSpeedPolicy, ClipPlayback, ConditionCounters, Conditioned, ConditioningConfig,
     LiveSource, Pose, Sample, SampleBuffer, read_bvh_file,
 };
+use kdcap_testkit::testdata::shared_data;
 
 /// Plays CMU `131_02` through conditioning, polled at 480 Hz (4 polls per frame); returns the
 /// raw poses, the frame time, the conditioned samples and the counters.

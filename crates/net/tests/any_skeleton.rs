@@ -8,9 +8,9 @@
 mod common;
 
 use common::{client, server_hash_at, start_server_for};
-use kdcap_mocap::testdata::shared_data;
 use kdcap_net::control::{ControlMessage, decode_control};
 use kdcap_net::{ClientSource, NetError, run_client};
+use kdcap_testkit::testdata::shared_data;
 
 /// Joins as a version 2 client would (no skeleton flag, version 2) and returns the refusal.
 fn old_peer_refusal(server: &common::RunningServer) -> String {

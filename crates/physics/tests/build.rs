@@ -1,10 +1,11 @@
 //! Building the character from real skeletons: mass table, name mapping, geometry vs mocap FK.
 
-use kdcap_mocap::{Clip, Skeleton, UnitScale, read_bvh_file, testdata};
+use kdcap_mocap::{Clip, Skeleton, UnitScale, read_bvh_file};
 use kdcap_physics::{
     BuildError, BuildOptions, Character, CharacterOptions, CharacterSpec, PhysicsWorld,
     SegmentKind, SegmentMapping, WorldSettings,
 };
+use kdcap_testkit::testdata;
 
 /// de Leva (1996), Table 4, male segment mass fractions (the table the crate cites).
 const DE_LEVA_MALE: [(SegmentKind, f64); 14] = [

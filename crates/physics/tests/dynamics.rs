@@ -2,13 +2,14 @@
 //! no self-overlap at rest.
 
 use glam::{DMat3, DVec3, Vec3};
-use kdcap_mocap::{Clip, UnitScale, read_bvh_file, testdata};
+use kdcap_mocap::{Clip, UnitScale, read_bvh_file};
 use kdcap_physics::rapier3d::parry::query;
 use kdcap_physics::rapier3d::prelude::{ColliderBuilder, RigidBodyBuilder};
 use kdcap_physics::{
     BuildOptions, Character, CharacterOptions, CharacterSpec, PdGains, PhysicsWorld, ServoForm,
     TargetVelocities, WorldSettings, servo_acceleration,
 };
+use kdcap_testkit::testdata;
 
 fn cmu_clip() -> Option<Clip> {
     let path = testdata::shared_data("mocap/cmu/131_01.bvh")?;

@@ -5,8 +5,9 @@
 #![expect(clippy::unwrap_used, reason = "test helpers panic on broken fixtures")]
 
 use glam::{Quat, Vec3};
-use kdcap_mocap::{Pose, Skeleton, UnitScale, read_bvh_file, testdata};
+use kdcap_mocap::{Pose, Skeleton, UnitScale, read_bvh_file};
 use kdcap_physics::{BuildOptions, CharacterSpec, SegmentKind, SegmentShape, SegmentSpec};
+use kdcap_testkit::testdata;
 
 /// Every skeleton to check, with its metres per unit and the pose it stands in.
 fn skeletons() -> Vec<(String, Skeleton, f32, Pose)> {

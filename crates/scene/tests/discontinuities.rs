@@ -7,9 +7,10 @@
 use std::path::Path;
 
 use glam::Vec3;
-use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton, testdata};
+use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton};
 use kdcap_performer::{DEFAULT_HEIGHT_M, DEFAULT_RATE_HZ, Performance, Performer};
 use kdcap_scene::{OpenedSource, Report, Run, RunObserver, RunOptions, Scene, World};
+use kdcap_testkit::testdata;
 
 fn scene(name: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.ron"));

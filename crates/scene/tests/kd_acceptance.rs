@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use kdcap_kd::{GainPreset, ServoMode};
-use kdcap_mocap::testdata::shared_data_files;
 use kdcap_physics::SegmentKind;
 use kdcap_scene::{Report, Run, RunOptions, Scene, World, run_headless};
+use kdcap_testkit::testdata::shared_data_files;
 
 use support::workspace;
 

@@ -87,7 +87,7 @@ fn held_up_by_nothing_it_falls_with_honest_support_only() {
 
 #[test]
 fn support_aware_multipliers_on_the_cmu_clips() {
-    let clips = kdcap_mocap::testdata::shared_data_files("mocap/cmu", ".bvh").unwrap_or_default();
+    let clips = kdcap_testkit::testdata::shared_data_files("mocap/cmu", ".bvh").unwrap_or_default();
     let scene = Scene::load(&workspace().join("scenes/default.ron")).unwrap();
     for clip in clips {
         let name = clip.file_name().unwrap().to_string_lossy().into_owned();

@@ -10,8 +10,9 @@ mod support;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use kdcap_mocap::{Clip, Pose, read_bvh_file, testdata::shared_data, write_bvh_file};
+use kdcap_mocap::{Clip, Pose, read_bvh_file, write_bvh_file};
 use kdcap_scene::{CharacterReport, Report, RunOptions, Scene, World, run_headless};
+use kdcap_testkit::testdata::shared_data;
 
 use support::workspace;
 

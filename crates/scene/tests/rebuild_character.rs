@@ -7,10 +7,10 @@
 use std::path::Path;
 
 use kdcap_contact::ColliderOwner;
-use kdcap_mocap::testdata::shared_data;
 use kdcap_mocap::{LiveSource, SampleBuffer, Skeleton};
 use kdcap_physics::Side;
 use kdcap_scene::{OpenedSource, Rebuilt, RunOptions, Scene, SourceSpec, World, open_source};
+use kdcap_testkit::testdata::shared_data;
 
 fn tug_of_war() -> (Scene, World) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/tug_of_war.ron");

@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use kdcap_mocap::testdata::shared_data;
 use kdcap_scene::{PathRule, RunOptions, Scene, SceneError, World};
+use kdcap_testkit::testdata::shared_data;
 
 const SCRIPT: &str = "[(at: 0.0, action: Idle()), (at: 2.0, action: End)]";
 

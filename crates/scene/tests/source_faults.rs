@@ -374,7 +374,7 @@ fn a_skeleton_change_mid_stream_is_refused_and_the_old_skeleton_kept() {
 
 #[test]
 fn a_scene_file_drives_a_character_from_a_udp_stream() {
-    let Some(clip_path) = kdcap_mocap::testdata::shared_data("mocap/cmu/131_01.bvh") else {
+    let Some(clip_path) = kdcap_testkit::testdata::shared_data("mocap/cmu/131_01.bvh") else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

@@ -10,8 +10,8 @@ mod support;
 
 use glam::Vec3;
 use kdcap_kd::GainPreset;
-use kdcap_mocap::testdata::shared_data_files;
 use kdcap_scene::{Divergence, Run, RunOptions, Scene, World};
+use kdcap_testkit::testdata::shared_data_files;
 
 use support::workspace;
 

@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use kdcap_mocap::read_bvh_file;
-use kdcap_mocap::testdata::skip;
 use kdcap_scene::{CommandList, RunOptions};
+use kdcap_testkit::testdata::skip;
 
 fn here() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).to_owned()
@@ -287,7 +287,7 @@ fn a_tug_of_war_take_holds_both_characters_skinned_and_animated_per_joint() {
 
 #[test]
 fn a_cmu_clip_take_exports_its_31_joint_skeleton_to_pybvh_and_replays_bit_for_bit() {
-    let Some(clip_path) = kdcap_mocap::testdata::shared_data("mocap/cmu/131_02.bvh") else {
+    let Some(clip_path) = kdcap_testkit::testdata::shared_data("mocap/cmu/131_02.bvh") else {
         return;
     };
     if !available("pybvh", "python3", &["-c", "import pybvh"]) {

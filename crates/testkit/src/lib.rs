@@ -7,6 +7,11 @@
 //! joint friction, where it stands), [`StandingSetup::build`] builds it. The fixture is built
 //! from kdcap-physics primitives only, so every crate from kdcap-physics up can use it; it
 //! drives nothing: each user servos it its own way.
+//!
+//! [`testdata`] finds the shared test data (CMU clips, fixtures, goldens) for the tests and
+//! benchmarks of every crate, and skips — or fails under CI — when it is missing.
+
+pub mod testdata;
 
 use glam::Vec3;
 use kdcap_mocap::{Pose, Skeleton};
