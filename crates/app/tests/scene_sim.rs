@@ -16,6 +16,17 @@ fn default_sim() -> SceneSim {
     SceneSim::new(world, "default")
 }
 
+/// The default scene's simulation, recording its takes into `takes_dir`.
+fn recording_default_sim(takes_dir: &Path) -> SceneSim {
+    let config = TakeConfig {
+        scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
+        scene_text: None,
+        options: RunOptions::default(),
+        takes_dir: takes_dir.to_owned(),
+    };
+    default_sim().with_takes(config)
+}
+
 fn run_for(sim: &mut SceneSim, seconds: f64) -> Snapshot {
     let steps = (seconds / sim.dt_s()).round() as usize;
     for _ in 0..steps {
@@ -120,13 +131,7 @@ fn commands_change_the_controller_and_bad_ones_are_refused() {
 #[test]
 fn multiplier_damping_servo_and_time_offset_edits_are_recorded_and_replay_bit_for_bit() {
     let takes = tempfile::tempdir().unwrap();
-    let config = TakeConfig {
-        scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
-        scene_text: None,
-        options: RunOptions::default(),
-        takes_dir: takes.path().to_owned(),
-    };
-    let mut sim = default_sim().with_takes(config);
+    let mut sim = recording_default_sim(takes.path());
     sim.apply(&SimCommand::RecordStart).unwrap();
     run_for(&mut sim, 0.1);
     let left_foot = sim.world().characters[0]
@@ -191,13 +196,7 @@ fn multiplier_damping_servo_and_time_offset_edits_are_recorded_and_replay_bit_fo
 #[test]
 fn a_gui_push_and_reaction_switch_show_in_the_snapshot_and_replay_bit_for_bit() {
     let takes = tempfile::tempdir().unwrap();
-    let config = TakeConfig {
-        scene_file: Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/default.ron"),
-        scene_text: None,
-        options: RunOptions::default(),
-        takes_dir: takes.path().to_owned(),
-    };
-    let mut sim = default_sim().with_takes(config);
+    let mut sim = recording_default_sim(takes.path());
     sim.apply(&SimCommand::RecordStart).unwrap();
     run_for(&mut sim, 0.1);
     let actor = sim.world().characters[0].name.clone();
